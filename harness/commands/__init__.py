@@ -1,0 +1,1 @@
+"""Sub-commands of ``icerisk``; each module exposes ``register(subparsers)``."""

@@ -1,0 +1,1 @@
+"""icerisk statistics: extreme-value marginals, copulas, risk probabilities (no simulation imports)."""
