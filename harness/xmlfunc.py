@@ -1,0 +1,751 @@
+"""Vectorised evaluator for a documented subset of JSBSim ``<function>`` and ``<table>`` elements.
+
+Every property value may be a float or a numpy array of shape ``(B,)``; the result of an
+evaluation broadcasts over the batch. The semantics follow JSBSim's ``FGFunction`` and
+``FGTable`` (JSBSim 1.3):
+
+* tables interpolate linearly and are clamped at both ends (no extrapolation); a 2-D table
+  interpolates along the row variable first, then along the column variable; a 3-D table
+  interpolates linearly between its 2-D ``<tableData breakPoint="...">`` sub-tables;
+* ``<independentVar lookup="row|column|table">`` (default ``row``) names the key of each axis;
+* ``<quotient>`` returns ``+inf`` for a zero denominator, as JSBSim does;
+* comparison operators return 1.0 or 0.0, ``<ifthen>`` picks its second argument where the first
+  is non-zero, else its third;
+* a property name with a leading ``-`` is negated.
+
+The supported elements are listed in :data:`OPERATORS` plus ``table``/``t``, ``property``/``p``
+and ``value``/``v``; anything else raises :class:`XmlSubsetError` naming the file, line and
+element, so a model that uses an element the evaluator does not know fails at load time.
+
+Property names are canonicalised (:func:`canonical_name`): JSBSim treats ``a[0]/b`` and ``a/b``
+as the same node, so the index ``[0]`` is dropped everywhere.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import xml.parsers.expat
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from xml.etree import ElementTree as ET
+
+import numpy as np
+
+#: Type of a value flowing through an evaluation: a float or an array of shape (B,).
+Value = float | np.ndarray
+#: Type of a compiled expression.
+Expression = Callable[[Mapping[str, Value]], Value]
+
+
+class XmlSubsetError(ValueError):
+    """An XML element outside the supported subset, or malformed content.
+
+    The message names the file, the line and the element.
+    """
+
+
+class _Element(ET.Element):
+    """An ElementTree element that remembers its source file and line."""
+
+    source: str = "<string>"
+    line: int | None = None
+
+
+def _location(element: ET.Element, source: str | None = None) -> str:
+    file = source or getattr(element, "source", "<string>")
+    line = getattr(element, "line", None)
+    return f"{file}, line {line if line is not None else '?'}, <{element.tag}>"
+
+
+def _fail(element: ET.Element, message: str, source: str | None = None) -> XmlSubsetError:
+    return XmlSubsetError(f"{_location(element, source)}: {message}")
+
+
+def parse_xml(text: str, source: str = "<string>") -> ET.Element:
+    """Parse XML text into an element tree whose elements carry ``source`` and ``line``.
+
+    Parameters
+    ----------
+    text : str
+        The XML document.
+    source : str
+        File name used in error messages.
+
+    Returns
+    -------
+    xml.etree.ElementTree.Element
+        The root element; every element has attributes ``source`` (str) and ``line`` (int).
+    """
+    builder = ET.TreeBuilder(element_factory=_Element)
+    parser = xml.parsers.expat.ParserCreate()
+
+    def start(tag: str, attrib: dict[str, str]) -> None:
+        element = builder.start(tag, attrib)
+        element.source = source
+        element.line = parser.CurrentLineNumber
+
+    parser.StartElementHandler = start
+    parser.EndElementHandler = builder.end
+    parser.CharacterDataHandler = builder.data
+    parser.buffer_text = True
+    try:
+        parser.Parse(text, True)
+    except xml.parsers.expat.ExpatError as error:
+        raise XmlSubsetError(f"{source}: not well-formed XML: {error}") from error
+    return builder.close()
+
+
+def parse_xml_file(path: str | Path) -> ET.Element:
+    """Parse an XML file (see :func:`parse_xml`); error messages name ``path``."""
+    path = Path(path)
+    return parse_xml(path.read_text(encoding="utf-8"), source=str(path))
+
+
+_INDEX_ZERO = re.compile(r"\[0\]")
+
+
+def canonical_name(name: str) -> str:
+    """Return the canonical form of a JSBSim property name (``[0]`` indices dropped).
+
+    Examples
+    --------
+    >>> canonical_name("propulsion/engine[0]/thrust-lbs")
+    'propulsion/engine/thrust-lbs'
+    """
+    return _INDEX_ZERO.sub("", name.strip())
+
+
+def _lookup(props: Mapping[str, Value], name: str, element: ET.Element) -> Value:
+    try:
+        return props[name]
+    except KeyError:
+        for key, value in props.items():
+            if canonical_name(key) == name:
+                return value
+        raise KeyError(f"{_location(element)}: property '{name}' has no value") from None
+
+
+# ----------------------------------------------------------------------------------------
+# Leaves: property and value
+# ----------------------------------------------------------------------------------------
+
+
+def _property_expression(element: ET.Element, text: str | None = None) -> tuple[Expression, str]:
+    raw = (element.text if text is None else text) or ""
+    raw = raw.strip()
+    negate = raw.startswith("-")
+    name = canonical_name(raw[1:] if negate else raw)
+    if not name or any(ch.isspace() for ch in name):
+        raise _fail(element, f"invalid property name '{raw}'")
+    if negate:
+        return (lambda props: -_lookup(props, name, element)), name
+    return (lambda props: _lookup(props, name, element)), name
+
+
+def _parse_float(element: ET.Element, text: str | None) -> float:
+    try:
+        return float((text or "").strip())
+    except ValueError:
+        raise _fail(element, f"expected a number, got '{(text or '').strip()}'") from None
+
+
+# ----------------------------------------------------------------------------------------
+# Tables
+# ----------------------------------------------------------------------------------------
+
+
+def _strictly_increasing(element: ET.Element, keys: np.ndarray, what: str) -> None:
+    if keys.size < 1:
+        raise _fail(element, f"{what}: no breakpoints")
+    if np.any(np.diff(keys) <= 0.0):
+        raise _fail(element, f"{what} must be strictly increasing, got {keys.tolist()}")
+
+
+def _bracket(keys: np.ndarray, x: Value) -> tuple[np.ndarray, np.ndarray]:
+    """Return the lower index and the clamped fraction of ``x`` in ``keys`` (len >= 2)."""
+    x = np.asarray(x, dtype=float)
+    low = np.clip(np.searchsorted(keys, x, side="right") - 1, 0, keys.size - 2)
+    x0 = keys[low]
+    fraction = np.clip((x - x0) / (keys[low + 1] - x0), 0.0, 1.0)
+    return low, fraction
+
+
+@dataclass(frozen=True)
+class Table:
+    """A JSBSim lookup table in 1, 2 or 3 variables, clamped at the ends like ``FGTable``.
+
+    Attributes
+    ----------
+    row_keys : numpy.ndarray
+        Row breakpoints, shape (R,).
+    column_keys : numpy.ndarray or None
+        Column breakpoints, shape (C,), for 2-D and 3-D tables.
+    table_keys : numpy.ndarray or None
+        Sub-table breakpoints, shape (K,), for 3-D tables.
+    data : numpy.ndarray
+        Values, shape (R,), (R, C) or (K, R, C).
+    """
+
+    row_keys: np.ndarray
+    column_keys: np.ndarray | None = None
+    table_keys: np.ndarray | None = None
+    data: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    @property
+    def dimension(self) -> int:
+        """Number of independent variables (1, 2 or 3)."""
+        return self.data.ndim
+
+    def lookup(self, row: Value, column: Value | None = None, table: Value | None = None) -> Value:
+        """Interpolate the table at the given keys (floats or arrays that broadcast).
+
+        Parameters
+        ----------
+        row, column, table : float or numpy.ndarray
+            Keys of the row, column and sub-table axes (as many as :attr:`dimension`).
+
+        Returns
+        -------
+        float or numpy.ndarray
+            The linearly interpolated, end-clamped value.
+        """
+        if self.dimension == 1:
+            return self._lookup_1d(self.row_keys, self.data, row)
+        if self.dimension == 2:
+            return self._lookup_2d(self.data, row, column)
+        if self.table_keys.size == 1:
+            return self._lookup_2d(self.data[0], row, column)
+        low, fraction = _bracket(self.table_keys, table)
+        lower = self._lookup_2d(self.data, row, column, low)
+        upper = self._lookup_2d(self.data, row, column, low + 1)
+        return fraction * (upper - lower) + lower
+
+    @staticmethod
+    def _lookup_1d(keys: np.ndarray, values: np.ndarray, x: Value) -> Value:
+        if keys.size == 1:
+            return values[0] + 0.0 * np.asarray(x, dtype=float)
+        low, fraction = _bracket(keys, x)
+        y0 = values[low]
+        return fraction * (values[low + 1] - y0) + y0
+
+    def _lookup_2d(
+        self, data: np.ndarray, row: Value, column: Value, sub: np.ndarray | None = None
+    ) -> Value:
+        select = (lambda r, c: data[r, c]) if sub is None else (lambda r, c: data[sub, r, c])
+        rows, columns = self.row_keys, self.column_keys
+        if columns.size == 1:
+            c0 = np.zeros_like(np.asarray(row, dtype=int))
+            if rows.size == 1:
+                return select(0, c0) + 0.0 * np.asarray(row, dtype=float)
+            r, rf = _bracket(rows, row)
+            y0 = select(r, c0)
+            return rf * (select(r + 1, c0) - y0) + y0
+        c, cf = _bracket(columns, column)
+        if rows.size == 1:
+            y0 = select(0, c)
+            return cf * (select(0, c + 1) - y0) + y0
+        r, rf = _bracket(rows, row)
+        lower_column = rf * (select(r + 1, c) - select(r, c)) + select(r, c)
+        upper_column = rf * (select(r + 1, c + 1) - select(r, c + 1)) + select(r, c + 1)
+        return cf * (upper_column - lower_column) + lower_column
+
+
+def _numbers(element: ET.Element) -> list[list[float]]:
+    rows = []
+    for line in (element.text or "").splitlines():
+        tokens = line.split()
+        if tokens:
+            try:
+                rows.append([float(token) for token in tokens])
+            except ValueError:
+                raise _fail(element, f"non-numeric table entry in '{line.strip()}'") from None
+    if not rows:
+        raise _fail(element, "empty <tableData>")
+    return rows
+
+
+def _parse_1d(element: ET.Element) -> tuple[np.ndarray, np.ndarray]:
+    flat = [number for row in _numbers(element) for number in row]
+    if len(flat) % 2:
+        raise _fail(element, "a 1-D <tableData> needs pairs 'key value'")
+    pairs = np.array(flat, dtype=float).reshape(-1, 2)
+    _strictly_increasing(element, pairs[:, 0], "row breakpoints")
+    return pairs[:, 0], pairs[:, 1]
+
+
+def _parse_2d(element: ET.Element) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    rows = _numbers(element)
+    column_keys = np.array(rows[0], dtype=float)
+    body = rows[1:]
+    if not body or any(len(row) != column_keys.size + 1 for row in body):
+        raise _fail(
+            element,
+            f"a 2-D <tableData> needs a line of {column_keys.size} column breakpoints, then "
+            f"rows of 1 row breakpoint + {column_keys.size} values",
+        )
+    array = np.array(body, dtype=float)
+    _strictly_increasing(element, column_keys, "column breakpoints")
+    _strictly_increasing(element, array[:, 0], "row breakpoints")
+    return array[:, 0], column_keys, array[:, 1:]
+
+
+def parse_table(element: ET.Element) -> tuple[Table, list[Expression], list[str]]:
+    """Parse a ``<table>`` element.
+
+    Parameters
+    ----------
+    element : xml.etree.ElementTree.Element
+        The ``<table>`` (or ``<t>``) element.
+
+    Returns
+    -------
+    table : Table
+        The table data.
+    keys : list of callables
+        Expressions of the row, column and table keys (as many as the dimension).
+    names : list of str
+        Canonical property names of those keys.
+    """
+    variables: dict[str, tuple[Expression, str]] = {}
+    data_elements = []
+    for child in element:
+        if child.tag == "independentVar":
+            lookup = child.get("lookup", "row")
+            if lookup not in ("row", "column", "table"):
+                raise _fail(child, f"lookup='{lookup}' is not one of row, column, table")
+            if lookup in variables:
+                raise _fail(child, f"two independent variables with lookup='{lookup}'")
+            variables[lookup] = _property_expression(child)
+        elif child.tag == "tableData":
+            data_elements.append(child)
+        elif child.tag != "description":
+            raise _fail(child, "allowed in <table>: independentVar, tableData, description")
+    if not data_elements:
+        raise _fail(element, "no <tableData>")
+    order = ("row", "column", "table")[: len(variables)]
+    if tuple(key for key in ("row", "column", "table") if key in variables) != order or not order:
+        raise _fail(
+            element, f"independent variables {sorted(variables)} must be row[, column[, table]]"
+        )
+    dimension = len(order)
+    if dimension == 1:
+        if len(data_elements) != 1:
+            raise _fail(element, "a 1-D table has exactly one <tableData>")
+        row_keys, values = _parse_1d(data_elements[0])
+        table = Table(row_keys=row_keys, data=values)
+    elif dimension == 2:
+        if len(data_elements) != 1:
+            raise _fail(element, "a 2-D table has exactly one <tableData>")
+        row_keys, column_keys, values = _parse_2d(data_elements[0])
+        table = Table(row_keys=row_keys, column_keys=column_keys, data=values)
+    else:
+        parts = []
+        for data in data_elements:
+            if data.get("breakPoint") is None:
+                raise _fail(data, "a 3-D table needs breakPoint='...' on every <tableData>")
+            parts.append((_parse_float(data, data.get("breakPoint")), *_parse_2d(data)))
+        row_keys, column_keys = parts[0][1], parts[0][2]
+        for _, rows, columns, _values in parts[1:]:
+            if not (np.array_equal(rows, row_keys) and np.array_equal(columns, column_keys)):
+                raise _fail(element, "every sub-table of a 3-D table needs the same breakpoints")
+        table_keys = np.array([part[0] for part in parts])
+        _strictly_increasing(element, table_keys, "breakPoint values")
+        table = Table(
+            row_keys=row_keys,
+            column_keys=column_keys,
+            table_keys=table_keys,
+            data=np.stack([part[3] for part in parts]),
+        )
+    keys = [variables[axis][0] for axis in order]
+    names = [variables[axis][1] for axis in order]
+    return table, keys, names
+
+
+def _table_expression(element: ET.Element) -> tuple[Expression, set[str]]:
+    table, keys, names = parse_table(element)
+    if table.dimension == 1:
+        (row,) = keys
+        return (lambda props: table.lookup(row(props))), set(names)
+    if table.dimension == 2:
+        row, column = keys
+        return (lambda props: table.lookup(row(props), column(props))), set(names)
+    row, column, sub = keys
+    return (lambda props: table.lookup(row(props), column(props), sub(props))), set(names)
+
+
+# ----------------------------------------------------------------------------------------
+# Operators
+# ----------------------------------------------------------------------------------------
+
+
+def _product(args: list[Expression]) -> Expression:
+    def evaluate(props: Mapping[str, Value]) -> Value:
+        result = args[0](props)
+        for arg in args[1:]:
+            result = result * arg(props)
+        return result
+
+    return evaluate
+
+
+def _sum(args: list[Expression]) -> Expression:
+    def evaluate(props: Mapping[str, Value]) -> Value:
+        result = args[0](props)
+        for arg in args[1:]:
+            result = result + arg(props)
+        return result
+
+    return evaluate
+
+
+def _difference(args: list[Expression]) -> Expression:
+    def evaluate(props: Mapping[str, Value]) -> Value:
+        result = args[0](props)
+        for arg in args[1:]:
+            result = result - arg(props)
+        return result
+
+    return evaluate
+
+
+def _quotient(args: list[Expression]) -> Expression:
+    numerator, denominator = args
+
+    def evaluate(props: Mapping[str, Value]) -> Value:
+        y = np.asarray(denominator(props), dtype=float)
+        x = numerator(props)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(y != 0.0, x / np.where(y != 0.0, y, 1.0), np.inf)
+
+    return evaluate
+
+
+def _reduce(function: Callable[[Value, Value], Value]) -> Callable[[list[Expression]], Expression]:
+    def build(args: list[Expression]) -> Expression:
+        def evaluate(props: Mapping[str, Value]) -> Value:
+            result = args[0](props)
+            for arg in args[1:]:
+                result = function(result, arg(props))
+            return result
+
+        return evaluate
+
+    return build
+
+
+def _unary(function: Callable[[Value], Value]) -> Callable[[list[Expression]], Expression]:
+    def build(args: list[Expression]) -> Expression:
+        (arg,) = args
+        return lambda props: function(arg(props))
+
+    return build
+
+
+def _binary(function: Callable[[Value, Value], Value]) -> Callable[[list[Expression]], Expression]:
+    def build(args: list[Expression]) -> Expression:
+        first, second = args
+        return lambda props: function(first(props), second(props))
+
+    return build
+
+
+def _compare(function: Callable[[Value, Value], Value]) -> Callable[[list[Expression]], Expression]:
+    def build(args: list[Expression]) -> Expression:
+        first, second = args
+        return lambda props: np.where(function(first(props), second(props)), 1.0, 0.0)
+
+    return build
+
+
+def _ifthen(args: list[Expression]) -> Expression:
+    condition, then, otherwise = args
+    return lambda props: np.where(
+        np.asarray(condition(props)) != 0.0, then(props), otherwise(props)
+    )
+
+
+#: Supported operators: tag -> (builder, minimum argument count, maximum or None).
+OPERATORS: dict[str, tuple[Callable[[list[Expression]], Expression], int, int | None]] = {
+    "product": (_product, 1, None),
+    "sum": (_sum, 1, None),
+    "difference": (_difference, 1, None),
+    "quotient": (_quotient, 2, 2),
+    "pow": (_binary(np.power), 2, 2),
+    "abs": (_unary(np.abs), 1, 1),
+    "sqrt": (_unary(np.sqrt), 1, 1),
+    "sin": (_unary(np.sin), 1, 1),
+    "cos": (_unary(np.cos), 1, 1),
+    "tan": (_unary(np.tan), 1, 1),
+    "atan": (_unary(np.arctan), 1, 1),
+    "toradians": (_unary(lambda x: x * (math.pi / 180.0)), 1, 1),
+    "todegrees": (_unary(lambda x: x * (180.0 / math.pi)), 1, 1),
+    "min": (_reduce(np.minimum), 1, None),
+    "max": (_reduce(np.maximum), 1, None),
+    "lt": (_compare(np.less), 2, 2),
+    "le": (_compare(np.less_equal), 2, 2),
+    "gt": (_compare(np.greater), 2, 2),
+    "ge": (_compare(np.greater_equal), 2, 2),
+    "eq": (_compare(np.equal), 2, 2),
+    "nq": (_compare(np.not_equal), 2, 2),
+    "ifthen": (_ifthen, 3, 3),
+}
+
+#: Every element tag the evaluator accepts inside a ``<function>``.
+SUPPORTED_ELEMENTS: frozenset[str] = frozenset(
+    {*OPERATORS, "table", "t", "property", "p", "value", "v", "description"}
+)
+
+
+def _compile(element: ET.Element) -> tuple[Expression, set[str]]:
+    tag = element.tag
+    if tag in ("property", "p"):
+        expression, name = _property_expression(element)
+        return expression, {name}
+    if tag in ("value", "v"):
+        number = _parse_float(element, element.text)
+        return (lambda props: number), set()
+    if tag in ("table", "t"):
+        return _table_expression(element)
+    if tag not in OPERATORS:
+        raise _fail(
+            element,
+            "element outside the supported subset; allowed: "
+            + ", ".join(sorted(SUPPORTED_ELEMENTS - {"description"})),
+        )
+    builder, low, high = OPERATORS[tag]
+    args, names = [], set()
+    for child in element:
+        if child.tag == "description":
+            continue
+        expression, needed = _compile(child)
+        args.append(expression)
+        names |= needed
+    if len(args) < low or (high is not None and len(args) > high):
+        expected = f"{low}" if low == high else f"{low}..{high if high is not None else 'n'}"
+        raise _fail(element, f"needs {expected} arguments, got {len(args)}")
+    return builder(args), names
+
+
+@dataclass(frozen=True)
+class XmlFunction:
+    """A compiled ``<function>`` (or any supported expression element).
+
+    Call it with a mapping of canonical property names to floats or arrays of shape (B,).
+
+    Attributes
+    ----------
+    name : str or None
+        Canonical property name of a named function.
+    required_properties : frozenset of str
+        Canonical names of every property the expression reads.
+    source : str
+        ``file, line`` of the element, for messages.
+    """
+
+    name: str | None
+    required_properties: frozenset[str]
+    source: str
+    expression: Expression
+
+    def __call__(self, props: Mapping[str, Value]) -> Value:
+        """Evaluate the function; a missing property raises ``KeyError`` naming it."""
+        return self.expression(props)
+
+
+def parse_function(element: ET.Element) -> XmlFunction:
+    """Compile a ``<function>`` element (named or not) or a bare expression element.
+
+    Parameters
+    ----------
+    element : xml.etree.ElementTree.Element
+        A ``<function>`` with exactly one expression child (``<description>`` ignored), or
+        directly an operator, ``<table>``, ``<property>`` or ``<value>`` element.
+
+    Returns
+    -------
+    XmlFunction
+        The compiled callable ``f(props) -> float | ndarray``.
+
+    Raises
+    ------
+    XmlSubsetError
+        On any element outside the subset or malformed content (file, line, element named).
+    """
+    if element.tag == "function":
+        children = [child for child in element if child.tag != "description"]
+        if len(children) != 1:
+            raise _fail(element, f"needs exactly one expression element, got {len(children)}")
+        expression, names = _compile(children[0])
+        name = element.get("name")
+        name = canonical_name(name) if name else None
+    else:
+        expression, names = _compile(element)
+        name = None
+    return XmlFunction(
+        name=name,
+        required_properties=frozenset(names),
+        source=_location(element),
+        expression=expression,
+    )
+
+
+def required_properties(element: ET.Element) -> frozenset[str]:
+    """Return the canonical names of every property an expression element reads."""
+    return parse_function(element).required_properties
+
+
+#: Names of the aerodynamic axes JSBSim accepts in ``<aerodynamics>``.
+AXES: tuple[str, ...] = (
+    "LIFT", "DRAG", "SIDE", "X", "Y", "Z", "AXIAL", "NORMAL", "ROLL", "PITCH", "YAW",
+)  # fmt: skip
+
+
+@dataclass
+class FunctionSet:
+    """All named functions of one or more XML files, plus the aerodynamic axis sums.
+
+    Attributes
+    ----------
+    functions : dict of str to XmlFunction
+        Named functions by canonical property name, in document order.
+    axes : dict of str to tuple of str
+        Axis name (``LIFT``, ``PITCH``, ...) -> names of the functions summed on that axis.
+    """
+
+    functions: dict[str, XmlFunction] = field(default_factory=dict)
+    axes: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    _order: list[str] | None = field(default=None, repr=False)
+
+    @property
+    def inputs(self) -> frozenset[str]:
+        """Properties the functions read that no function of the set defines."""
+        needed = set().union(*(f.required_properties for f in self.functions.values()))
+        return frozenset(needed - set(self.functions))
+
+    def add(self, function: XmlFunction) -> None:
+        """Add a named function; a duplicate name is an error."""
+        if function.name is None:
+            raise XmlSubsetError(f"{function.source}: only named functions can be collected")
+        if function.name in self.functions:
+            raise XmlSubsetError(
+                f"{function.source}: function '{function.name}' already defined at "
+                f"{self.functions[function.name].source}"
+            )
+        self.functions[function.name] = function
+        self._order = None
+
+    def evaluation_order(self) -> list[str]:
+        """Names in an order where every function comes after the functions it reads.
+
+        Raises
+        ------
+        XmlSubsetError
+            If the functions read each other in a cycle.
+        """
+        if self._order is not None:
+            return self._order
+        order: list[str] = []
+        state: dict[str, int] = {}
+
+        def visit(name: str, chain: tuple[str, ...]) -> None:
+            if state.get(name) == 2:
+                return
+            if state.get(name) == 1:
+                cycle = " -> ".join((*chain, name))
+                raise XmlSubsetError(f"{self.functions[name].source}: cyclic functions {cycle}")
+            state[name] = 1
+            for needed in sorted(self.functions[name].required_properties):
+                if needed in self.functions:
+                    visit(needed, (*chain, name))
+            state[name] = 2
+            order.append(name)
+
+        for name in self.functions:
+            visit(name, ())
+        self._order = order
+        return order
+
+    def evaluate(self, props: Mapping[str, Value]) -> dict[str, Value]:
+        """Evaluate every function; return ``props`` merged with the function values.
+
+        Parameters
+        ----------
+        props : mapping of str to float or numpy.ndarray
+            Values of :attr:`inputs` (canonical names).
+
+        Returns
+        -------
+        dict
+            Input values and one entry per function name.
+        """
+        values = dict(props)
+        for name in self.evaluation_order():
+            values[name] = self.functions[name](values)
+        return values
+
+    def axis_sum(self, axis: str, values: Mapping[str, Value]) -> Value:
+        """Sum of the functions of an aerodynamic axis, from values of :meth:`evaluate`."""
+        total: Value = 0.0
+        for name in self.axes[axis]:
+            total = total + values[name]
+        return total
+
+
+def collect_functions(root: ET.Element, into: FunctionSet | None = None) -> FunctionSet:
+    """Collect every named ``<function>`` under ``root`` and the ``<axis>`` membership.
+
+    Functions inside an ``<aerodynamics><axis name=...>`` are listed under that axis
+    (unnamed ones get the name ``aero/axis/<AXIS>/<index>``). Unnamed functions elsewhere
+    (inside control-system components) are not collected.
+
+    Parameters
+    ----------
+    root : xml.etree.ElementTree.Element
+        A parsed document (see :func:`parse_xml_file`).
+    into : FunctionSet, optional
+        A set to extend (to combine files).
+    """
+    result = into if into is not None else FunctionSet()
+    axis_of: dict[int, tuple[str, int]] = {}
+    axes: dict[str, list[str]] = {}
+    for axis in root.iter("axis"):
+        name = (axis.get("name") or "").upper()
+        if name not in AXES:
+            raise _fail(axis, f"axis name '{axis.get('name')}' is not one of {', '.join(AXES)}")
+        axes.setdefault(name, [])
+        for index, child in enumerate(axis.iter("function")):
+            axis_of[id(child)] = (name, index)
+    for element in root.iter("function"):
+        axis = axis_of.get(id(element))
+        if element.get("name") is None and axis is None:
+            continue
+        function = parse_function(element)
+        if function.name is None:
+            function = replace(function, name=f"aero/axis/{axis[0]}/{axis[1]}")
+        result.add(function)
+        if axis is not None:
+            axes[axis[0]].append(function.name)
+    for name, members in axes.items():
+        result.axes[name] = (*result.axes.get(name, ()), *members)
+    return result
+
+
+def load_functions(*paths: str | Path) -> FunctionSet:
+    """Parse XML files and collect their named functions and aerodynamic axes.
+
+    Parameters
+    ----------
+    *paths : str or pathlib.Path
+        XML files (aircraft, engine or system files).
+
+    Returns
+    -------
+    FunctionSet
+        All named functions of all files; a name defined twice is an error.
+    """
+    result = FunctionSet()
+    for path in paths:
+        collect_functions(parse_xml_file(path), into=result)
+    return result
