@@ -1,0 +1,188 @@
+"""Flight-risk probabilities (seed paper Eq. 9), their intervals and MIL-STD-882 levels.
+
+The risk event of one run is ``V_min < V_c`` or ``alpha_max > alpha_c``. The analysis works on
+*oriented* variables, both maxima (``stats.analysis``): ``Y_v = V_c / V_min`` and
+``Y_a = alpha_max / alpha_c``, so that each one-parameter event is ``Y > 1`` and
+
+    P_joint = 1 - P(V_min >= V_c, alpha_max <= alpha_c) = 1 - P(Y_v <= 1, Y_a <= 1)
+            = 1 - C(F_v(1), F_a(1)),
+
+with ``C`` the copula of ``(Y_v, Y_a)`` and ``F_v``, ``F_a`` their marginal distribution
+functions. Because ``Y_v`` decreases with ``V_min``, ``C`` is the 90-degree rotation of the
+copula of the raw pair ``(V_min, alpha_max)``; fitting it on the oriented pseudo-observations
+takes care of that. In raw terms the same probability is
+``1 - (u_a - C_raw(u_v, u_a))`` with ``u_v = P(V_min < V_c)`` and ``u_a = P(alpha_max <= alpha_c)``
+(:func:`joint_risk_raw`), which the tests use as a cross-check.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from statsmodels.stats.proportion import proportion_confint
+
+from stats import marginals
+
+#: MIL-STD-882D probability levels: (level, name, lower bound exclusive) from the most frequent.
+LEVELS: tuple[tuple[str, str, float], ...] = (
+    ("A", "Frequent", 1e-1),
+    ("B", "Probable", 1e-2),
+    ("C", "Occasional", 1e-3),
+    ("D", "Remote", 1e-6),
+    ("E", "Improbable", 0.0),
+)
+
+
+def risk_level(p: float) -> str:
+    """MIL-STD-882D probability level of a probability ``p`` in [0, 1].
+
+    A: p > 1e-1, B: 1e-2 < p <= 1e-1, C: 1e-3 < p <= 1e-2, D: 1e-6 < p <= 1e-3, E: p <= 1e-6.
+    """
+    if not 0.0 <= p <= 1.0:
+        raise ValueError(f"probability must be in [0, 1], got {p!r}")
+    for level, _, lower in LEVELS[:-1]:
+        if p > lower:
+            return level
+    return LEVELS[-1][0]
+
+
+def level_name(level: str) -> str:
+    """Name of a MIL-STD-882D level letter (``"B"`` -> ``"Probable"``)."""
+    return {lv: name for lv, name, _ in LEVELS}[level]
+
+
+def exceedance_probability(family: str, params, threshold) -> np.ndarray:
+    """Model probability ``P(Y > threshold)`` of an oriented variable, ``1 - F(threshold)``."""
+    p = np.asarray(params, dtype=float)
+    return 1.0 - marginals.cdf(family, p, np.asarray(threshold, dtype=float))[..., 0]
+
+
+def joint_risk(copula_cdf: Callable, f_v, f_a) -> np.ndarray:
+    """``1 - C(F_v(y_vc), F_a(y_ac))``: probability that either oriented variable exceeds its limit.
+
+    Parameters
+    ----------
+    copula_cdf : callable
+        ``C(u, v)`` of the oriented pair, vectorised.
+    f_v, f_a : float or array_like
+        Marginal cdf of each oriented variable at its critical value.
+    """
+    return 1.0 - np.asarray(copula_cdf(np.asarray(f_v, float), np.asarray(f_a, float)), float)
+
+
+def joint_risk_raw(raw_copula_cdf: Callable, p_v_low, f_a) -> np.ndarray:
+    """The joint risk through the copula of the raw pair ``(V_min, alpha_max)``.
+
+    ``P(V_min >= V_c, alpha_max <= alpha_c) = u_a - C_raw(u_v, u_a)`` with
+    ``u_v = P(V_min < V_c)`` (``p_v_low``) and ``u_a = P(alpha_max <= alpha_c)`` (``f_a``).
+    """
+    p_v_low, f_a = np.asarray(p_v_low, float), np.asarray(f_a, float)
+    return 1.0 - (f_a - np.asarray(raw_copula_cdf(p_v_low, f_a), float))
+
+
+def empirical_risk(events, confidence: float = 0.95) -> dict:
+    """Exceedance fraction of a sample of run outcomes with Wilson and Clopper-Pearson intervals.
+
+    Parameters
+    ----------
+    events : array_like of bool
+        One entry per run, True when the risk event happened.
+    confidence : float, optional
+        Two-sided confidence level of the intervals.
+
+    Returns
+    -------
+    dict
+        ``p``, ``ci_low``, ``ci_high`` (Clopper-Pearson, exact), ``wilson_low``, ``wilson_high``,
+        ``clopper_pearson_low``, ``clopper_pearson_high``, ``k``, ``n``, ``level``,
+        ``level_name``, ``interval`` (``"clopper-pearson"``).
+    """
+    ev = np.asarray(events, dtype=bool)
+    n, k = int(ev.size), int(ev.sum())
+    alpha = 1.0 - confidence
+    w_lo, w_hi = proportion_confint(k, n, alpha=alpha, method="wilson")
+    cp_lo, cp_hi = proportion_confint(k, n, alpha=alpha, method="beta")
+    p = k / n
+    lv = risk_level(p)
+    return {
+        "p": p, "ci_low": float(cp_lo), "ci_high": float(cp_hi), "interval": "clopper-pearson",
+        "wilson_low": float(w_lo), "wilson_high": float(w_hi),
+        "clopper_pearson_low": float(cp_lo), "clopper_pearson_high": float(cp_hi),
+        "k": k, "n": n, "confidence": confidence, "level": lv, "level_name": level_name(lv),
+    }
+
+
+def model_risk_record(p: float, boot, confidence: float = 0.95, **extra) -> dict:
+    """Risk record of a model-based probability with its percentile bootstrap interval.
+
+    Parameters
+    ----------
+    p : float
+        Probability from the fit to the full sample.
+    boot : array_like
+        The same probability recomputed on each bootstrap resample.
+    confidence : float, optional
+        Two-sided level of the percentile interval.
+    **extra
+        Further fields copied into the record (the model used, for instance).
+    """
+    b = np.asarray(boot, dtype=float)
+    b = b[np.isfinite(b)]
+    q = (1.0 - confidence) / 2.0
+    lo, hi = (np.quantile(b, [q, 1.0 - q]) if b.size else (np.nan, np.nan))
+    lv = risk_level(float(p))
+    rec = {"p": float(p), "ci_low": float(lo), "ci_high": float(hi),
+           "interval": "bootstrap-percentile", "confidence": confidence,
+           "n_boot": int(b.size), "level": lv, "level_name": level_name(lv)}
+    rec.update(extra)
+    return rec
+
+
+def bootstrap_risks(y_v, y_a, model_v: tuple, model_a: tuple, refit_copula: Callable,
+                    n_boot: int, rng: np.random.Generator, limit_v: float = 1.0,
+                    limit_a: float = 1.0):
+    """Recompute the three model risks on ``n_boot`` resamples of the runs (whole fit pipeline).
+
+    Each resample draws runs (pairs) with replacement, refits both marginals (the selected
+    families, all resamples at once) and the selected copula on the resample's own
+    pseudo-observations, and evaluates the risks. The choice of families is held fixed.
+
+    Parameters
+    ----------
+    y_v, y_a : array_like, shape (n,)
+        Oriented variables (maxima) of each run.
+    model_v, model_a : tuple
+        ``(family, params)`` of the selected marginal of each variable (params warm-start the
+        GEV refits).
+    refit_copula : callable
+        ``refit_copula(y_v, y_a) -> C`` fits the selected copula to one resample and returns
+        its vectorised cdf ``C(u, v)``.
+    n_boot : int
+        Number of resamples.
+    rng : numpy.random.Generator
+        Source of the resampling indices.
+    limit_v, limit_a : float, optional
+        Critical values of the oriented variables (1 for ratios to the critical value).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(p_v, p_a, p_joint)``, each of shape ``(n_boot,)``.
+    """
+    y_v, y_a = np.asarray(y_v, float), np.asarray(y_a, float)
+    idx = rng.integers(0, y_v.size, size=(n_boot, y_v.size))
+
+    def cdf_at_limit(model, y, limit):
+        family, params = model
+        yb = y[idx]
+        pb = marginals.fit_params(family, yb, start=params if family == "gev" else None)
+        return marginals.cdf(family, pb, np.full((n_boot, 1), limit))[:, 0]
+
+    fv = cdf_at_limit(model_v, y_v, limit_v)
+    fa = cdf_at_limit(model_a, y_a, limit_a)
+    p_joint = np.empty(n_boot)
+    for b in range(n_boot):
+        cop = refit_copula(y_v[idx[b]], y_a[idx[b]])
+        p_joint[b] = float(joint_risk(cop, fv[b], fa[b]))
+    return 1.0 - fv, 1.0 - fa, p_joint
