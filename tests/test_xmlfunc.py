@@ -1,7 +1,8 @@
 """Tests of harness.xmlfunc: tables and operators by hand, and equality with JSBSim.
 
-The JSBSim cross-check loads the stub airframe ``tests/jsbsim/aircraft/xmlfunc_stub`` in a child
-process (one FGFDMExec per process) and compares every function value on a grid of inputs.
+The JSBSim cross-check loads the stub airframe ``tests/jsbsim/aircraft/xmlfunc_stub`` through
+``harness.fdm.FDMSession`` in a child process (one FGFDMExec per process) and compares every
+function value on a grid of inputs.
 """
 
 from __future__ import annotations
@@ -244,19 +245,16 @@ def test_function_set_rejects_cycles_and_duplicates():
 
 PROBE = """
 import json, sys
-import jsbsim
+from pathlib import Path
+from harness.fdm import FDMSession
 root, model, names = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
 points = json.loads(sys.stdin.read())
-fdm = jsbsim.FGFDMExec(root)
-if not fdm.load_model(model):
-    sys.exit("load_model failed")
-manager = fdm.get_property_manager()
-missing = [name for name in names if not manager.hasNode(name)]
+session = FDMSession(root=Path(root), aircraft=model)
+missing = [name for name in names if not session.has_property(name)]
 values = []
 for point in points:
-    for key, value in point.items():
-        fdm.set_property_value(key, value)
-    values.append([fdm.get_property_value(name) for name in names])
+    session.set_properties(point)
+    values.append([session.get(name) for name in names])
 print(json.dumps({"missing": missing, "values": values}))
 """
 
