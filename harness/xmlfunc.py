@@ -9,8 +9,8 @@ evaluation broadcasts over the batch. The semantics follow JSBSim's ``FGFunction
   interpolates linearly between its 2-D ``<tableData breakPoint="...">`` sub-tables;
 * ``<independentVar lookup="row|column|table">`` (default ``row``) names the key of each axis;
 * ``<quotient>`` returns ``+inf`` for a zero denominator, as JSBSim does;
-* comparison operators return 1.0 or 0.0, ``<ifthen>`` picks its second argument where the first
-  is non-zero, else its third;
+* comparison and logic operators (``and``, ``or``, ``not``: non-zero is true) return 1.0 or
+  0.0; ``<ifthen>`` picks its second argument where the first is non-zero, else its third;
 * a property name with a leading ``-`` is negated.
 
 The supported elements are listed in :data:`OPERATORS` plus ``table``/``t``, ``property``/``p``
@@ -466,6 +466,26 @@ def _ifthen(args: list[Expression]) -> Expression:
     )
 
 
+def _all_nonzero(args: list[Expression]) -> Expression:
+    def evaluate(props: Mapping[str, Value]) -> Value:
+        result = np.asarray(args[0](props)) != 0.0
+        for arg in args[1:]:
+            result = result & (np.asarray(arg(props)) != 0.0)
+        return np.where(result, 1.0, 0.0)
+
+    return evaluate
+
+
+def _any_nonzero(args: list[Expression]) -> Expression:
+    def evaluate(props: Mapping[str, Value]) -> Value:
+        result = np.asarray(args[0](props)) != 0.0
+        for arg in args[1:]:
+            result = result | (np.asarray(arg(props)) != 0.0)
+        return np.where(result, 1.0, 0.0)
+
+    return evaluate
+
+
 #: Supported operators: tag -> (builder, minimum argument count, maximum or None).
 OPERATORS: dict[str, tuple[Callable[[list[Expression]], Expression], int, int | None]] = {
     "product": (_product, 1, None),
@@ -489,6 +509,9 @@ OPERATORS: dict[str, tuple[Callable[[list[Expression]], Expression], int, int | 
     "ge": (_compare(np.greater_equal), 2, 2),
     "eq": (_compare(np.equal), 2, 2),
     "nq": (_compare(np.not_equal), 2, 2),
+    "and": (_all_nonzero, 1, None),
+    "or": (_any_nonzero, 1, None),
+    "not": (_unary(lambda x: np.where(np.asarray(x) == 0.0, 1.0, 0.0)), 1, 1),
     "ifthen": (_ifthen, 3, 3),
 }
 
