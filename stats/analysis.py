@@ -1,0 +1,352 @@
+"""The whole statistical analysis of a sample of run extremes, from arrays to a result record.
+
+``analyze`` orients the two extremes as maxima, describes them (Table 1), fits and tests the six
+marginal families (Tables 2-4), fits the copulas (Table 5), computes the one-parameter and joint
+risks with bootstrap intervals, the empirical exceedance fractions with exact intervals and the
+MIL-STD-882 levels, and optionally compares the sample with a second one (Fig. 7).
+``write_outputs`` turns the result into CSV and Markdown tables, figures and a JSON file.
+
+Orientation (stated in the result under ``variables``):
+
+* ``v_min_mps`` is a sample of minima. It is fitted as the relative velocity
+  ``Y_v = V_ref / V_min`` (the paper's ``V_stable / V_min``), a maximum. ``V_ref`` is the run's
+  critical speed ``v_c_mps`` when given (then ``Y_v > 1`` is the risk event), otherwise the
+  sample median of ``v_min_mps``. Every fit, test and risk is invariant to the choice of
+  ``V_ref`` (all six families are scale families), so it only sets the numbers' scale.
+* ``alpha_max_deg`` is fitted as ``Y_a = alpha_max / alpha_c`` when ``alpha_c_deg`` is given
+  (then ``Y_a > 1`` is the risk event), otherwise as ``alpha_max_deg`` itself, in degrees.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from stats import copulas, gof, plots, risk, twosample
+from stats.describe import SampleError, describe, validate_sample
+
+VARIABLES = ("v_min_mps", "alpha_max_deg")
+#: Resamples behind each bootstrap risk interval when the caller gives none.
+DEFAULT_N_BOOT_RISK = 200
+
+
+@dataclass
+class AnalysisResult:
+    """Everything ``analyze`` found: the JSON-ready ``summary`` and what the figures need."""
+
+    summary: dict
+    raw: dict[str, np.ndarray]
+    oriented: dict[str, np.ndarray]
+    copula_fits: list = field(default_factory=list)
+    compare_raw: dict[str, np.ndarray] | None = None
+
+
+def _limit(value, n: int, name: str, source: str):
+    """Return a critical value as an ``(n,)`` array (or None), checked finite and positive."""
+    if value is None:
+        return None
+    arr = np.broadcast_to(np.asarray(value, dtype=float), (n,)) if np.ndim(value) == 0 else (
+        np.asarray(value, dtype=float))
+    if arr.shape != (n,):
+        raise SampleError(f"{source}: '{name}' must be one value or one per run ({n}), "
+                          f"got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
+        raise SampleError(f"{source}: '{name}' must be finite and > 0 for every run")
+    return np.array(arr)
+
+
+def orient(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, source: str = "input"):
+    """Validate the two extremes and orient them as maxima.
+
+    Parameters
+    ----------
+    v_min_mps, alpha_max_deg : array_like, shape (n,)
+        Minimum airspeed (m/s) and maximum angle of attack (deg) of each run.
+    v_c_mps, alpha_c_deg : float or array_like, optional
+        Critical speed (m/s) and stall angle of attack (deg), one value or one per run.
+    source : str, optional
+        Name of the data's origin for error messages.
+
+    Returns
+    -------
+    tuple
+        ``(raw, oriented, info)``: the raw arrays, the oriented arrays (keyed by the raw
+        column names) and, per variable, ``orientation``, ``fitted_variable``, ``units``,
+        ``limit`` (critical value of the oriented variable, or None) and ``v_ref_mps``.
+    """
+    v = validate_sample(v_min_mps, "v_min_mps", source)
+    a = validate_sample(alpha_max_deg, "alpha_max_deg", source)
+    if a.size != v.size:
+        raise SampleError(f"{source}: 'v_min_mps' has {v.size} values, "
+                          f"'alpha_max_deg' {a.size}; they must pair run by run")
+    if np.any(v <= 0):
+        raise SampleError(f"{source}: 'v_min_mps' must be > 0 m/s for every run")
+    vc = _limit(v_c_mps, v.size, "v_c_mps", source)
+    ac = _limit(alpha_c_deg, v.size, "alpha_c_deg", source)
+    info = {}
+    if vc is not None:
+        y_v = vc / v
+        info["v_min_mps"] = {
+            "orientation": "maxima of the relative velocity V_c / V_min (per-run critical speed);"
+                           " larger is closer to stall, the risk event is > 1",
+            "fitted_variable": "v_c_mps / v_min_mps", "units": "1", "limit": 1.0,
+            "v_ref_mps": None}
+    else:
+        v_ref = float(np.median(v))
+        y_v = v_ref / v
+        info["v_min_mps"] = {
+            "orientation": "maxima of the relative velocity V_ref / V_min with V_ref the sample"
+                           " median of v_min_mps (no critical speed given)",
+            "fitted_variable": "v_ref_mps / v_min_mps", "units": "1", "limit": None,
+            "v_ref_mps": v_ref}
+    if ac is not None:
+        y_a = a / ac
+        info["alpha_max_deg"] = {
+            "orientation": "maxima of alpha_max / alpha_c (per-run stall angle of attack);"
+                           " the risk event is > 1",
+            "fitted_variable": "alpha_max_deg / alpha_c_deg", "units": "1", "limit": 1.0,
+            "v_ref_mps": None}
+    else:
+        y_a = a
+        info["alpha_max_deg"] = {
+            "orientation": "maxima of alpha_max_deg as measured (no stall angle given)",
+            "fitted_variable": "alpha_max_deg", "units": "deg", "limit": None, "v_ref_mps": None}
+    raw = {"v_min_mps": v, "alpha_max_deg": a}
+    if vc is not None:
+        raw["v_c_mps"] = vc
+    if ac is not None:
+        raw["alpha_c_deg"] = ac
+    return raw, {"v_min_mps": y_v, "alpha_max_deg": y_a}, info
+
+
+def _copula_refitter(selected):
+    """Return ``refit(y_v, y_a) -> cdf`` refitting the selected copula family and rotation."""
+
+    def refit(y_v, y_a):
+        u = copulas.pseudo_observations(y_v)
+        w = copulas.pseudo_observations(y_a)
+        return copulas.fit(u, w, selected.family, selected.rotation, start=selected.theta).cdf
+
+    return refit
+
+
+def analyze(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *,
+            n_boot_gof: int = gof.DEFAULT_N_BOOT, n_boot_risk: int = DEFAULT_N_BOOT_RISK,
+            seed: int = 0, compare: dict | None = None, source: str = "input",
+            confidence: float = 0.95) -> AnalysisResult:
+    """Run the whole analysis of paired run extremes.
+
+    Parameters
+    ----------
+    v_min_mps, alpha_max_deg : array_like, shape (n,)
+        Minimum airspeed (m/s) and maximum angle of attack (deg) of each run, n >= 30.
+    v_c_mps, alpha_c_deg : float or array_like, optional
+        Critical speed (m/s) and stall angle of attack (deg), one value or one per run. The
+        risks are computed only when both are given.
+    n_boot_gof : int, optional
+        Parametric-bootstrap size of each K-S / A-D p-value.
+    n_boot_risk : int, optional
+        Resamples of the whole fit pipeline behind each risk interval.
+    seed : int, optional
+        Root seed; every random stream is a child of ``numpy.random.SeedSequence(seed)``.
+    compare : dict, optional
+        A second sample ``{"v_min_mps": ..., "alpha_max_deg": ...}`` (test data, another
+        backend) for the two-sample credibility tests.
+    source : str, optional
+        Name of the data's origin, for error messages and the record.
+    confidence : float, optional
+        Two-sided level of every interval.
+
+    Returns
+    -------
+    AnalysisResult
+        ``summary`` holds every number (see ``docs/statistics.md`` for its layout).
+    """
+    for name, value in (("n_boot_gof", n_boot_gof), ("n_boot_risk", n_boot_risk)):
+        if int(value) < 1:
+            raise ValueError(f"{name} must be >= 1, got {value}")
+    if not 0.5 <= confidence < 1.0:
+        raise ValueError(f"confidence must be in [0.5, 1), got {confidence}")
+    raw, oriented, info = orient(v_min_mps, alpha_max_deg, v_c_mps, alpha_c_deg, source)
+    compare_raw = None
+    if compare is not None:
+        compare_raw = {k: validate_sample(compare.get(k), k, "comparison sample")
+                       for k in VARIABLES}
+    ss_gof_v, ss_gof_a, ss_risk, ss_cmp = np.random.SeedSequence(seed).spawn(4)
+    n = raw["v_min_mps"].size
+    summary = {
+        "schema": "icerisk.analysis/1", "source": source, "n": int(n), "seed": int(seed),
+        "n_boot_gof": int(n_boot_gof), "n_boot_risk": int(n_boot_risk),
+        "confidence": confidence, "variables": info,
+        "describe": {k: describe(raw[k], k) for k in VARIABLES},
+        "describe_oriented": {k: describe(oriented[k], k) for k in VARIABLES},
+        "marginal_ranking": "AIC, lowest first, among the families applicable to the sample",
+    }
+    summary["marginals"] = {}
+    for name, ss in (("v_min_mps", ss_gof_v), ("alpha_max_deg", ss_gof_a)):
+        recs = gof.fit_and_test(oriented[name], n_boot_gof, ss)
+        summary["marginals"][name] = {r["family"]: r for r in recs}
+
+    u = copulas.pseudo_observations(oriented["v_min_mps"])
+    w = copulas.pseudo_observations(oriented["alpha_max_deg"])
+    fits = copulas.fit_all(u, w)
+    summary["copulas"] = [f.to_dict() for f in sorted(fits, key=lambda f: f.rank)]
+    summary["copula_variables"] = ["v_min_mps (oriented)", "alpha_max_deg (oriented)"]
+
+    summary["risk"] = None
+    if "v_c_mps" in raw and "alpha_c_deg" in raw:
+        summary["risk"] = _risks(oriented, summary, fits, n_boot_risk, ss_risk, confidence)
+    summary["twosample"] = None
+    if compare_raw is not None:
+        summary["twosample"] = {
+            k: twosample.compare(raw[k], compare_raw[k], k, child)
+            for k, child in zip(VARIABLES, ss_cmp.spawn(2), strict=True)}
+    return AnalysisResult(summary, raw, oriented, fits, compare_raw)
+
+
+def _risks(oriented, summary, fits, n_boot, ss, confidence) -> dict:
+    y_v, y_a = oriented["v_min_mps"], oriented["alpha_max_deg"]
+    best_v = gof.best(summary["marginals"]["v_min_mps"].values())
+    best_a = gof.best(summary["marginals"]["alpha_max_deg"].values())
+    model_v = (best_v["family"], np.array(list(best_v["params"].values())))
+    model_a = (best_a["family"], np.array(list(best_a["params"].values())))
+    selected = min(fits, key=lambda f: f.rank)
+    p_v = float(risk.exceedance_probability(*model_v, [1.0]))
+    p_a = float(risk.exceedance_probability(*model_a, [1.0]))
+    f_v, f_a = 1.0 - p_v, 1.0 - p_a
+    p_joint = float(risk.joint_risk(selected.cdf, f_v, f_a))
+    boot_v, boot_a, boot_j = risk.bootstrap_risks(
+        y_v, y_a, model_v, model_a, _copula_refitter(selected), n_boot,
+        np.random.default_rng(ss))
+    copula_name = f"{selected.family} rotated {int(selected.rotation)} deg"
+    ev_v, ev_a = y_v > 1.0, y_a > 1.0
+    empirical = risk.empirical_risk(ev_v | ev_a, confidence)
+    empirical["event"] = "v_min_mps < v_c_mps or alpha_max_deg > alpha_c_deg"
+    empirical["v_min"] = risk.empirical_risk(ev_v, confidence)
+    empirical["alpha_max"] = risk.empirical_risk(ev_a, confidence)
+    return {
+        "v_min": risk.model_risk_record(p_v, boot_v, confidence, model=model_v[0],
+                                        event="v_min_mps < v_c_mps"),
+        "alpha_max": risk.model_risk_record(p_a, boot_a, confidence, model=model_a[0],
+                                            event="alpha_max_deg > alpha_c_deg"),
+        "joint": risk.model_risk_record(
+            p_joint, boot_j, confidence, model=f"{model_v[0]} x {model_a[0]}, {copula_name}",
+            copula_family=selected.family, copula_rotation=int(selected.rotation),
+            event="v_min_mps < v_c_mps or alpha_max_deg > alpha_c_deg",
+            formula="1 - C(F_v(1), F_a(1)) on the oriented variables"),
+        "empirical": empirical,
+        "bootstrap": "runs resampled with replacement; selected families refitted on each",
+    }
+
+
+# --------------------------------------------------------------------------- outputs
+def _fmt(value) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)
+
+
+def tables(summary: dict) -> dict[str, tuple[list[str], list[list]]]:
+    """The paper's Tables 1-5 (and a risk table) as ``{name: (header, rows)}``."""
+    out = {}
+    rows = []
+    for k in VARIABLES:
+        d = summary["describe"][k]
+        rows.append([k, d["n"], d["median"], d["variance"], d["skewness"], d["kurtosis"]])
+    out["table1_describe"] = (["variable", "n", "median", "variance", "skewness",
+                               "kurtosis (Pearson)"], rows)
+    rows = []
+    for k in VARIABLES:
+        fitted = summary["variables"][k]["fitted_variable"]
+        for fam, r in summary["marginals"][k].items():
+            params = "; ".join(f"{p}={_fmt(v)}" for p, v in r.get("params", {}).items())
+            rows.append([k, fitted, fam, params or r.get("reason", "")])
+    out["table2_parameters"] = (["variable", "fitted variable", "family", "parameters"], rows)
+    gof_header = ["family", "loglik", "AIC", "BIC", "K-S", "K-S p", "A-D", "A-D p",
+                  "chi2", "chi2 cells", "chi2 dof", "chi2 p", "rank"]
+    for name, k in (("table3_gof_v_min", "v_min_mps"), ("table4_gof_alpha_max", "alpha_max_deg")):
+        rows = []
+        for fam, r in summary["marginals"][k].items():
+            if not r["applicable"]:
+                rows.append([fam] + ["n/a"] * 11 + [""])
+                continue
+            rows.append([fam, r["loglik"], r["aic"], r["bic"], r["ks"], r["ks_p"], r["ad"],
+                         r["ad_p"], r["chi2"], r["chi2_bins"], r["chi2_dof"], r["chi2_p"],
+                         r["rank"]])
+        out[name] = (gof_header, rows)
+    rows = [[c["family"], c["rotation"], c["theta"], c["loglik"], c["aic"], c["bic"], c["chi2"],
+             c["p"], c["rank"]] for c in summary["copulas"]]
+    out["table5_copulas"] = (["family", "rotation (deg)", "theta", "loglik", "AIC", "BIC",
+                              "chi2", "p", "rank"], rows)
+    if summary["risk"] is not None:
+        rows = []
+        for key in ("v_min", "alpha_max", "joint", "empirical"):
+            r = summary["risk"][key]
+            rows.append([key, r.get("model", "exceedance fraction"), r["p"], r["ci_low"],
+                         r["ci_high"], r["interval"], r["level"], r["level_name"]])
+        out["table_risk"] = (["risk", "model", "p", "ci low", "ci high", "interval",
+                              "MIL-STD-882 level", "level name"], rows)
+    return out
+
+
+def _write_table(path_stem: Path, header, rows) -> list[Path]:
+    csv_path = path_stem.with_suffix(".csv")
+    with csv_path.open("w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(header)
+        writer.writerows([[_fmt(v) for v in row] for row in rows])
+    md_path = path_stem.with_suffix(".md")
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(_fmt(v) for v in row) + " |" for row in rows]
+    md_path.write_text("\n".join(lines) + "\n")
+    return [csv_path, md_path]
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {k: _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
+    return obj
+
+
+def write_outputs(result: AnalysisResult, out_dir, json_path=None) -> list[Path]:
+    """Write the tables (CSV and Markdown), the figures (PNG) and the JSON of an analysis.
+
+    Parameters
+    ----------
+    result : AnalysisResult
+        Output of :func:`analyze`.
+    out_dir : path-like
+        Folder for the tables and figures (created if needed).
+    json_path : path-like, optional
+        Where to write the JSON; ``out_dir / "analysis.json"`` by default.
+
+    Returns
+    -------
+    list of pathlib.Path
+        Every file written.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, (header, rows) in tables(result.summary).items():
+        written += _write_table(out / name, header, rows)
+    written += plots.all_figures(result, out)
+    jp = Path(json_path) if json_path is not None else out / "analysis.json"
+    jp.parent.mkdir(parents=True, exist_ok=True)
+    jp.write_text(json.dumps(_jsonable(result.summary), indent=2, allow_nan=False) + "\n")
+    written.append(jp)
+    return written
+
+
