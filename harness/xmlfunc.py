@@ -9,8 +9,11 @@ evaluation broadcasts over the batch. The semantics follow JSBSim's ``FGFunction
   interpolates linearly between its 2-D ``<tableData breakPoint="...">`` sub-tables;
 * ``<independentVar lookup="row|column|table">`` (default ``row``) names the key of each axis;
 * ``<quotient>`` returns ``+inf`` for a zero denominator, as JSBSim does;
-* comparison and logic operators (``and``, ``or``, ``not``: non-zero is true) return 1.0 or
-  0.0; ``<ifthen>`` picks its second argument where the first is non-zero, else its third;
+* comparison and logic operators return 1.0 or 0.0; the operands of ``and``, ``or``, ``not``
+  and the condition of ``ifthen`` follow JSBSim's ``GetBinary``: |x| < 1e-9 is false,
+  |x| <= 1 + 1e-9 is true and anything larger raises :class:`XmlEvaluationError` (JSBSim
+  aborts); ``<ifthen>`` picks its second argument where the condition is true, else its third;
+* ``<sqrt>`` of a negative number is ``-inf`` (JSBSim's ``-HUGE_VAL``);
 * a property name with a leading ``-`` is negated.
 
 The supported elements are listed in :data:`OPERATORS` plus ``table``/``t``, ``property``/``p``
@@ -459,31 +462,57 @@ def _compare(function: Callable[[Value, Value], Value]) -> Callable[[list[Expres
     return build
 
 
-def _ifthen(args: list[Expression]) -> Expression:
-    condition, then, otherwise = args
-    return lambda props: np.where(
-        np.asarray(condition(props)) != 0.0, then(props), otherwise(props)
-    )
+class XmlEvaluationError(ValueError):
+    """A run-time value JSBSim rejects, e.g. a logical operand that is neither 0 nor 1."""
 
 
-def _all_nonzero(args: list[Expression]) -> Expression:
-    def evaluate(props: Mapping[str, Value]) -> Value:
-        result = np.asarray(args[0](props)) != 0.0
-        for arg in args[1:]:
-            result = result & (np.asarray(arg(props)) != 0.0)
-        return np.where(result, 1.0, 0.0)
+def _truth(value: Value, element: ET.Element) -> np.ndarray:
+    """JSBSim's ``GetBinary``: |x| < 1e-9 is false, |x| <= 1 + 1e-9 is true, else an error."""
+    magnitude = np.abs(np.asarray(value, dtype=float))
+    if np.any(~(magnitude - 1.0 < 1e-9)):
+        bad = np.asarray(value, dtype=float)[~(magnitude - 1.0 < 1e-9)].ravel()[:3]
+        raise XmlEvaluationError(
+            f"{_location(element)}: logical operand {bad.tolist()} is not 0 or 1 "
+            "(JSBSim: malformed conditional check)"
+        )
+    return magnitude >= 1e-9
 
-    return evaluate
+
+def _logic(element: ET.Element, combine: Callable) -> Callable[[list[Expression]], Expression]:
+    def build(args: list[Expression]) -> Expression:
+        def evaluate(props: Mapping[str, Value]) -> Value:
+            result = _truth(args[0](props), element)
+            for arg in args[1:]:
+                result = combine(result, _truth(arg(props), element))
+            return np.where(result, 1.0, 0.0)
+
+        return evaluate
+
+    return build
 
 
-def _any_nonzero(args: list[Expression]) -> Expression:
-    def evaluate(props: Mapping[str, Value]) -> Value:
-        result = np.asarray(args[0](props)) != 0.0
-        for arg in args[1:]:
-            result = result | (np.asarray(arg(props)) != 0.0)
-        return np.where(result, 1.0, 0.0)
+def _not(element: ET.Element) -> Callable[[list[Expression]], Expression]:
+    def build(args: list[Expression]) -> Expression:
+        (arg,) = args
+        return lambda props: np.where(_truth(arg(props), element), 0.0, 1.0)
 
-    return evaluate
+    return build
+
+
+def _ifthen(element: ET.Element) -> Callable[[list[Expression]], Expression]:
+    def build(args: list[Expression]) -> Expression:
+        condition, then, otherwise = args
+        return lambda props: np.where(
+            _truth(condition(props), element), then(props), otherwise(props)
+        )
+
+    return build
+
+
+def _sqrt(x: Value) -> Value:
+    x = np.asarray(x, dtype=float)
+    with np.errstate(invalid="ignore"):
+        return np.where(x >= 0.0, np.sqrt(x), -np.inf)  # JSBSim: -HUGE_VAL below zero
 
 
 #: Supported operators: tag -> (builder, minimum argument count, maximum or None).
@@ -494,7 +523,7 @@ OPERATORS: dict[str, tuple[Callable[[list[Expression]], Expression], int, int | 
     "quotient": (_quotient, 2, 2),
     "pow": (_binary(np.power), 2, 2),
     "abs": (_unary(np.abs), 1, 1),
-    "sqrt": (_unary(np.sqrt), 1, 1),
+    "sqrt": (_unary(_sqrt), 1, 1),
     "sin": (_unary(np.sin), 1, 1),
     "cos": (_unary(np.cos), 1, 1),
     "tan": (_unary(np.tan), 1, 1),
@@ -509,15 +538,19 @@ OPERATORS: dict[str, tuple[Callable[[list[Expression]], Expression], int, int | 
     "ge": (_compare(np.greater_equal), 2, 2),
     "eq": (_compare(np.equal), 2, 2),
     "nq": (_compare(np.not_equal), 2, 2),
-    "and": (_all_nonzero, 1, None),
-    "or": (_any_nonzero, 1, None),
-    "not": (_unary(lambda x: np.where(np.asarray(x) == 0.0, 1.0, 0.0)), 1, 1),
+}
+
+#: Operators whose builder needs the element (for run-time error messages).
+LOGIC_OPERATORS: dict[str, tuple[Callable, int, int | None]] = {
+    "and": (lambda element: _logic(element, np.logical_and), 2, None),
+    "or": (lambda element: _logic(element, np.logical_or), 2, None),
+    "not": (_not, 1, 1),
     "ifthen": (_ifthen, 3, 3),
 }
 
 #: Every element tag the evaluator accepts inside a ``<function>``.
 SUPPORTED_ELEMENTS: frozenset[str] = frozenset(
-    {*OPERATORS, "table", "t", "property", "p", "value", "v", "description"}
+    {*OPERATORS, *LOGIC_OPERATORS, "table", "t", "property", "p", "value", "v", "description"}
 )
 
 
@@ -531,13 +564,17 @@ def _compile(element: ET.Element) -> tuple[Expression, set[str]]:
         return (lambda props: number), set()
     if tag in ("table", "t"):
         return _table_expression(element)
-    if tag not in OPERATORS:
+    if tag not in OPERATORS and tag not in LOGIC_OPERATORS:
         raise _fail(
             element,
             "element outside the supported subset; allowed: "
             + ", ".join(sorted(SUPPORTED_ELEMENTS - {"description"})),
         )
-    builder, low, high = OPERATORS[tag]
+    if tag in LOGIC_OPERATORS:
+        make, low, high = LOGIC_OPERATORS[tag]
+        builder = make(element)
+    else:
+        builder, low, high = OPERATORS[tag]
     args, names = [], set()
     for child in element:
         if child.tag == "description":

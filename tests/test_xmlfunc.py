@@ -140,13 +140,14 @@ OPERATOR_CASES = [
     ("<ge><p>x</p><v>2</v></ge>", 0.0),
     ("<eq><p>x</p><v>1.5</v></eq>", 1.0),
     ("<nq><p>x</p><v>1.5</v></nq>", 0.0),
-    ("<and><p>x</p><v>1</v><v>-2</v></and>", 1.0),
-    ("<and><p>x</p><v>0</v></and>", 0.0),
-    ("<or><v>0</v><p>x</p></or>", 1.0),
-    ("<or><v>0</v><v>0</v></or>", 0.0),
-    ("<not><p>x</p></not>", 0.0),
+    ("<sqrt><v>-1</v></sqrt>", -math.inf),  # JSBSim returns -HUGE_VAL
+    ("<and><v>1</v><v>-1</v><v>0.5</v></and>", 1.0),  # |x| in [1e-9, 1 + 1e-9] is true
+    ("<and><v>1</v><v>0</v></and>", 0.0),
+    ("<or><v>0</v><v>1</v></or>", 1.0),
+    ("<or><v>0</v><v>1e-10</v></or>", 0.0),  # |x| < 1e-9 is false
+    ("<not><v>1</v></not>", 0.0),
     ("<not><v>0</v></not>", 1.0),
-    ("<ifthen><p>x</p><v>7</v><v>8</v></ifthen>", 7.0),
+    ("<ifthen><gt><p>x</p><v>1</v></gt><v>7</v><v>8</v></ifthen>", 7.0),
     ("<ifthen><v>0</v><v>7</v><v>8</v></ifthen>", 8.0),
     ("<property>-x</property>", -1.5),
     ("<value>-2.5e1</value>", -25.0),
@@ -160,12 +161,20 @@ def test_operator(text, expected):
 
 def test_every_operator_is_tested():
     tested = {text[1 : text.index(">")] for text, _ in OPERATOR_CASES}
-    assert set(xmlfunc.OPERATORS) <= tested
+    assert {*xmlfunc.OPERATORS, *xmlfunc.LOGIC_OPERATORS} <= tested
+
+
+@pytest.mark.parametrize("operator", ["and", "or", "not", "ifthen"])
+def test_logical_operand_outside_zero_one_is_an_error_like_jsbsim(operator):
+    arguments = {"and": 2, "or": 2, "not": 1, "ifthen": 3}[operator]
+    text = f"<function>\n<{operator}>" + "<p>x</p>" * arguments + f"</{operator}></function>"
+    with pytest.raises(xmlfunc.XmlEvaluationError, match=f"line 2, <{operator}>.*not 0 or 1"):
+        compile_text(text)({"x": np.array([0.0, 1.0, 1.5])})
 
 
 def test_ifthen_selects_per_batch_element():
     f = compile_text("<function><ifthen><p>c</p><p>a</p><p>-a</p></ifthen></function>")
-    result = f({"c": np.array([1.0, 0.0, -2.0]), "a": np.array([1.0, 2.0, 3.0])})
+    result = f({"c": np.array([1.0, 0.0, -1.0]), "a": np.array([1.0, 2.0, 3.0])})
     assert_close(result, [1.0, -2.0, 3.0], rtol=0.0, atol=0.0)
 
 
@@ -199,6 +208,7 @@ def test_indexed_names_are_canonical():
             "<tableData>0 1\n0 2</tableData></table></function>",
             "2-D <tableData>",
         ),
+        ("<function><and><v>1</v></and></function>", "needs 2..n arguments, got 1"),
     ],
 )
 def test_bad_input_names_file_line_and_element(text, fragment):

@@ -106,9 +106,9 @@
         <product><v>16</v><eq><p>test/x</p><v>0.0</v></eq></product>
         <product><v>32</v><nq><p>test/y</p><v>0.0</v></nq></product>
         <ifthen><gt><p>test/x</p><v>0</v></gt><p>test/table3</p><p>-test/arith</p></ifthen>
-        <product><v>64</v><and><p>test/x</p><gt><p>test/y</p><v>0</v></gt></and></product>
-        <product><v>128</v><or><p>test/z</p><lt><p>test/y</p><v>0</v></lt></or></product>
-        <product><v>256</v><not><p>test/x</p></not></product>
+        <product><v>64</v><and><gt><p>test/x</p><v>0</v></gt><gt><p>test/y</p><v>0</v></gt></and></product>
+        <product><v>128</v><or><lt><p>test/z</p><v>1</v></lt><lt><p>test/y</p><v>0</v></lt></or></product>
+        <product><v>256</v><not><eq><p>test/x</p><v>0</v></eq></not></product>
       </sum>
     </function>
     <function name="test/trig">
