@@ -1,0 +1,270 @@
+"""Campaigns: fly many resolved scenarios on an executor and stream the records into the store.
+
+Executors
+---------
+- :class:`SerialExecutor`: in this process (one backend, for tests and debugging).
+- :class:`PoolExecutor`: a ``concurrent.futures`` process pool; each worker process builds its
+  backend once in the pool initializer (for JSBSim: one ``FDMSession``, reused and reset for every
+  run). A worker process that dies breaks the pool: the runs that were in flight are then re-run
+  one at a time in a fresh pool, so the run that kills its worker is identified exactly and
+  recorded as ``worker_died``; every other run is flown normally.
+- :class:`DaskExecutor`: a Dask ``distributed`` cluster (``--scheduler tcp://host:port``). Each
+  worker process builds its backend on first use and flies one run at a time (a lock serialises
+  threads, so start workers with ``--nthreads 1``). A run whose worker dies is retried by Dask on
+  another worker; after Dask's ``allowed-failures`` it is recorded as ``worker_died``.
+
+All executors yield :class:`~harness.backend.RunRecord` objects in completion order; the store
+keys them by run index, so results do not depend on the executor, the worker count or the order.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import threading
+import time
+from collections import deque
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
+from multiprocessing import get_context
+from pathlib import Path
+from typing import TextIO
+
+from harness import manifest, sampling
+from harness.backend import Backend, RunRecord, failed_record, make_backend
+from harness.progress import Progress
+from harness.scenario import ResolvedScenario, Scenario
+from harness.store import ResultStore
+
+DATABASE = "results.sqlite"
+
+_worker_backends: dict[str, Backend] = {}
+_worker_lock = threading.Lock()
+
+
+def _worker_backend(spec: str) -> Backend:
+    backend = _worker_backends.get(spec)
+    if backend is None:
+        backend = _worker_backends[spec] = make_backend(spec)
+    return backend
+
+
+def init_worker(spec: str) -> None:
+    """Pool initializer: build this worker process's backend once."""
+    _worker_backend(spec)
+
+
+def fly_one(spec: str, scenario: ResolvedScenario) -> RunRecord:
+    """Fly one scenario on this process's backend; an exception becomes an ``error`` record."""
+    start = time.perf_counter()
+    with _worker_lock:
+        try:
+            return _worker_backend(spec).fly([scenario])[0].record
+        except Exception as error:  # one bad run must not stop the campaign
+            return failed_record(scenario, "error", f"{type(error).__name__}: {error}",
+                                 time.perf_counter() - start)
+
+
+class SerialExecutor:
+    """Fly the runs one after the other in this process."""
+
+    def __init__(self, backend: str):
+        self.backend = backend
+
+    def run(self, scenarios: Sequence[ResolvedScenario]) -> Iterator[RunRecord]:
+        """Yield the record of each scenario."""
+        for scenario in scenarios:
+            yield fly_one(self.backend, scenario)
+
+
+class PoolExecutor:
+    """Fly the runs on ``workers`` processes (see the module docstring for dead workers).
+
+    Parameters
+    ----------
+    backend : str
+        Backend spec (:func:`harness.backend.make_backend`).
+    workers : int
+        Number of worker processes (>= 1).
+    """
+
+    def __init__(self, backend: str, workers: int):
+        if workers < 1:
+            raise ValueError(f"--workers must be >= 1, got {workers}")
+        self.backend = backend
+        self.workers = workers
+        self._context = get_context("fork" if sys.platform.startswith("linux") else "spawn")
+
+    def _pool(self) -> ProcessPoolExecutor:
+        return ProcessPoolExecutor(max_workers=self.workers, mp_context=self._context,
+                                   initializer=init_worker, initargs=(self.backend,))
+
+    def run(self, scenarios: Sequence[ResolvedScenario]) -> Iterator[RunRecord]:
+        """Yield the record of each scenario as it completes."""
+        pending = deque(scenarios)
+        suspects: deque[ResolvedScenario] = deque()
+        in_flight: dict = {}
+        isolated: set = set()
+        pool = self._pool()
+        try:
+            while pending or suspects or in_flight:
+                if suspects:
+                    if not in_flight:  # a suspect flies alone: a crash is then its own
+                        scenario = suspects.popleft()
+                        isolated.add(id(scenario))
+                        in_flight[pool.submit(fly_one, self.backend, scenario)] = scenario
+                else:
+                    while pending and len(in_flight) < 2 * self.workers:
+                        scenario = pending.popleft()
+                        in_flight[pool.submit(fly_one, self.backend, scenario)] = scenario
+                done, _ = wait(in_flight, return_when=FIRST_COMPLETED)
+                broken = False
+                for future in done:
+                    scenario = in_flight.pop(future)
+                    try:
+                        yield future.result()
+                    except BrokenProcessPool:
+                        broken = True
+                        if id(scenario) in isolated:
+                            yield failed_record(scenario, "worker_died",
+                                                "the worker process died while flying this run")
+                        else:
+                            suspects.append(scenario)
+                    except Exception as error:
+                        yield failed_record(scenario, "error", f"{type(error).__name__}: {error}")
+                if broken:
+                    suspects.extend(in_flight.values())
+                    in_flight.clear()
+                    pool.shutdown(wait=True, cancel_futures=True)
+                    pool = self._pool()
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
+
+
+class DaskExecutor:
+    """Fly the runs on a Dask distributed cluster.
+
+    Parameters
+    ----------
+    backend : str
+        Backend spec.
+    address : str or distributed.Client
+        Scheduler address (``tcp://host:port``) or an existing client.
+    """
+
+    def __init__(self, backend: str, address):
+        self.backend = backend
+        self.address = address
+
+    def run(self, scenarios: Sequence[ResolvedScenario]) -> Iterator[RunRecord]:
+        """Yield the record of each scenario as it completes."""
+        try:
+            from distributed import Client, as_completed
+        except ImportError as error:
+            raise RuntimeError("--scheduler needs dask distributed (pip install "
+                               "'icerisk[dask]')") from error
+        client = self.address if isinstance(self.address, Client) else Client(self.address)
+        try:
+            workers = max(1, len(client.scheduler_info()["workers"]))
+            pending = deque(scenarios)
+            futures = {}
+            queue = as_completed()
+            while pending and len(futures) < 2 * workers:
+                scenario = pending.popleft()
+                future = client.submit(fly_one, self.backend, scenario, pure=False)
+                futures[future.key] = scenario
+                queue.add(future)
+            for future in queue:
+                scenario = futures.pop(future.key)
+                try:
+                    yield future.result()
+                except Exception as error:
+                    status = "worker_died" if type(error).__name__ == "KilledWorker" else "error"
+                    yield failed_record(scenario, status, f"{type(error).__name__}: {error}")
+                if pending:
+                    scenario = pending.popleft()
+                    new = client.submit(fly_one, self.backend, scenario, pure=False)
+                    futures[new.key] = scenario
+                    queue.add(new)
+        finally:
+            if client is not self.address:
+                client.close()
+
+
+@dataclass
+class CampaignSummary:
+    """Outcome of a campaign call: runs flown now, runs already done, counts per status."""
+
+    flown: int
+    skipped: int
+    counts: dict[str, int]
+    warnings: list[str]
+
+    def text(self) -> str:
+        """One-line human summary."""
+        parts = ", ".join(f"{n} {status}" for status, n in sorted(self.counts.items()))
+        failed = sum(n for status, n in self.counts.items() if status != "ok")
+        return (f"{self.flown} runs flown now, {self.skipped} already done; database: {parts}; "
+                f"{failed} not ok")
+
+
+def run_campaign(scenario: Scenario, n_runs: int, root_seed: int, out_dir: Path,
+                 executor, backend: str, *, stream: TextIO | None = None,
+                 on_record: Callable[[RunRecord], None] | None = None) -> CampaignSummary:
+    """Fly a campaign into ``out_dir`` (resuming it if it is there).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Validated scenario (with its ``--set`` overrides).
+    n_runs : int
+        Number of runs (>= 1).
+    root_seed : int
+        Root seed of the draws (>= 0).
+    out_dir : pathlib.Path
+        Campaign folder: ``results.sqlite``, ``manifest.json`` and the marker file.
+    executor : SerialExecutor, PoolExecutor or DaskExecutor
+        Where the runs fly.
+    backend : str
+        Backend spec recorded in the manifest (must equal the executor's).
+    stream : file, optional
+        Progress output (a bar only when it is a terminal); default ``sys.stderr``.
+    on_record : callable, optional
+        Called with each record after it is committed.
+
+    Raises
+    ------
+    harness.manifest.CampaignFolderError
+        If ``out_dir`` belongs to another campaign.
+    """
+    stream = sys.stderr if stream is None else stream
+    runs = sampling.resolved_runs(scenario, root_seed, n_runs)  # validates every draw first
+    out_dir = Path(out_dir)
+    warnings = manifest.prepare(out_dir, manifest.build(scenario, root_seed, n_runs, backend))
+    for text in warnings:
+        print(f"warning: {text}", file=stream)
+    with ResultStore(out_dir / DATABASE, scenario.random_keys()) as store:
+        done = store.done_indices()
+        todo = [run for run in runs if run.run_index not in done]
+        progress = Progress(total=len(runs), done=len(runs) - len(todo), stream=stream)
+        flown = 0
+        for record in executor.run(todo):
+            store.add(record)
+            flown += 1
+            progress.update(record.status)
+            if on_record is not None:
+                on_record(record)
+        progress.close()
+        counts = store.status_counts()
+    return CampaignSummary(flown=flown, skipped=len(runs) - len(todo), counts=counts,
+                           warnings=warnings)
+
+
+def make_executor(backend: str, workers: int | None = None, scheduler: str | None = None):
+    """Return the executor for ``--workers W`` (default: CPU count) or ``--scheduler ADDRESS``."""
+    if scheduler:
+        return DaskExecutor(backend, scheduler)
+    return PoolExecutor(backend, workers or os.cpu_count() or 1)
+

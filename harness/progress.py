@@ -1,0 +1,66 @@
+"""Campaign progress: a one-line bar (runs done, runs/s, ETA, failures)
+on a terminal; quiet otherwise.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import TextIO
+
+
+class Progress:
+    """Progress of a campaign; draws only when ``stream`` is a terminal.
+
+    Parameters
+    ----------
+    total : int
+        Runs in the campaign.
+    done : int
+        Runs already done before this call (resume).
+    stream : file
+        Where the bar goes (normally ``sys.stderr``).
+    min_interval_s : float
+        Least time between two redraws (s).
+    """
+
+    def __init__(self, total: int, done: int, stream: TextIO, min_interval_s: float = 0.2):
+        self.total = total
+        self.done = done
+        self.failed = 0
+        self._start_done = done
+        self._stream = stream
+        self._tty = bool(getattr(stream, "isatty", lambda: False)())
+        self._start = time.monotonic()
+        self._last = 0.0
+        self._interval = min_interval_s
+
+    def rate_runs_per_s(self) -> float:
+        """Runs per second flown in this call."""
+        elapsed = time.monotonic() - self._start
+        return (self.done - self._start_done) / elapsed if elapsed > 0 else 0.0
+
+    def line(self) -> str:
+        """Return the progress line text."""
+        width = 30
+        filled = int(width * self.done / self.total) if self.total else width
+        rate = self.rate_runs_per_s()
+        eta = (self.total - self.done) / rate if rate > 0 else float("nan")
+        eta_text = time.strftime("%H:%M:%S", time.gmtime(eta)) if eta == eta else "--:--:--"
+        return (f"[{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} runs "
+                f"{rate:.2f} runs/s ETA {eta_text} not ok {self.failed}")
+
+    def update(self, status: str) -> None:
+        """Count one finished run with its status and redraw if due."""
+        self.done += 1
+        self.failed += status != "ok"
+        now = time.monotonic()
+        if self._tty and (now - self._last >= self._interval or self.done == self.total):
+            self._last = now
+            self._stream.write("\r" + self.line())
+            self._stream.flush()
+
+    def close(self) -> None:
+        """End the bar's line (terminal only)."""
+        if self._tty:
+            self._stream.write("\r" + self.line() + "\n")
+            self._stream.flush()

@@ -1,0 +1,189 @@
+"""Campaign executors, resume and failure handling, with a small pure-Python backend.
+
+The toy backend below stands in for the flight model: its extremes are closed-form functions of
+the draws, so every expected value is known exactly. Worker processes import it by the spec
+``test_campaign:toy`` (the tests folder is on ``sys.path`` under pytest and in the subprocesses).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+
+import pytest
+
+from harness import sampling
+from harness.backend import FlightResult, RunRecord, failed_record
+from harness.campaign import (
+    DATABASE,
+    PoolExecutor,
+    SerialExecutor,
+    run_campaign,
+)
+from harness.manifest import MARKER, CampaignFolderError
+from harness.scenario import build
+from harness.store import ResultStore
+
+TOY = "test_campaign:toy"
+TOY_TABLE = {
+    "scenario": {"name": "toy", "duration_s": 10.0},
+    "icing": {"eta_final": 0.2},
+    "distributions": {
+        "icing.eta_final": {"dist": "uniform", "low": 0.1, "high": 0.3},
+        "pilot.tau_s": {"dist": "uniform", "low": 0.15, "high": 0.3},
+    },
+}
+
+
+class ToyBackend:
+    """Closed-form 'flight': v_min = 100 - 100 eta, alpha_max = 10 + 20 tau (no simulation).
+
+    Environment variables make chosen runs misbehave: ``TOY_ERROR_RUNS`` (raise), ``TOY_DIE_RUNS``
+    (the worker process exits), ``TOY_SLEEP_S`` (time per run).
+    """
+
+    name = "toy"
+
+    def __init__(self):
+        self.pid = os.getpid()
+
+    @staticmethod
+    def _runs(variable):
+        return {int(v) for v in os.environ.get(variable, "").split(",") if v}
+
+    def fly(self, scenarios, *, timeseries=False):
+        results = []
+        for s in scenarios:
+            time.sleep(float(os.environ.get("TOY_SLEEP_S", "0.005")))
+            if s.run_index in self._runs("TOY_DIE_RUNS"):
+                os._exit(3)
+            if s.run_index in self._runs("TOY_ERROR_RUNS"):
+                raise RuntimeError(f"toy failure in run {s.run_index}")
+            eta, tau = s.icing.eta_final, s.pilot.tau_s
+            extremes = {"v_min_mps": 100.0 - 100.0 * eta, "alpha_max_deg": 10.0 + 20.0 * tau,
+                        "t_v_min_s": 1.0, "t_alpha_max_s": 2.0, "v_c_mps": 75.0,
+                        "alpha_c_deg": 15.0}
+            extremes["stall_exceeded"] = (extremes["v_min_mps"] < 75.0
+                                          or extremes["alpha_max_deg"] > 15.0)
+            results.append(FlightResult(RunRecord(
+                run_index=s.run_index, seed=s.seed, draws=dict(s.draws), status="ok",
+                wall_time_s=0.0, extremes=extremes)))
+        return results
+
+
+def toy():
+    return ToyBackend()
+
+
+def toy_scenario(**changes):
+    table = json.loads(json.dumps(TOY_TABLE))
+    for key, value in changes.items():
+        section, name = key.split("__")
+        table.setdefault(section, {})[name] = value
+    return build(table, "toy.toml")
+
+
+def rows_without_wall_time(folder):
+    with ResultStore(folder / DATABASE, toy_scenario().random_keys()) as store:
+        return [{k: v for k, v in row.items() if k != "wall_time_s"} for row in store.rows()]
+
+
+def expected_row(run):
+    eta, tau = run.draws["icing.eta_final"], run.draws["pilot.tau_s"]
+    return 100.0 - 100.0 * eta, 10.0 + 20.0 * tau
+
+
+def test_serial_campaign_records_every_run_with_closed_form_extremes(tmp_path):
+    scenario = toy_scenario()
+    summary = run_campaign(scenario, 12, 5, tmp_path / "c", SerialExecutor(TOY), TOY)
+    assert summary.flown == 12 and summary.counts == {"ok": 12}
+    rows = rows_without_wall_time(tmp_path / "c")
+    runs = sampling.resolved_runs(scenario, 5, 12)
+    assert [r["run_index"] for r in rows] == list(range(12))
+    for row, run in zip(rows, runs, strict=True):
+        v_min, alpha_max = expected_row(run)
+        # Same float arithmetic on both sides, through SQLite REAL (exact for doubles).
+        assert row["v_min_mps"] == v_min and row["alpha_max_deg"] == alpha_max
+        assert row["seed"] == run.seed == sampling.run_seed(5, run.run_index)
+        assert row["draw.icing.eta_final"] == run.draws["icing.eta_final"]
+        assert row["stall_exceeded"] == int(v_min < 75.0 or alpha_max > 15.0)
+        assert math.isnan(row["nz_min_g"])  # not given by the toy: stored NULL, read as NaN
+    manifest = json.loads((tmp_path / "c" / "manifest.json").read_text())
+    assert manifest["root_seed"] == 5 and manifest["n_runs"] == 12
+    assert manifest["sampling_method"] == "mc" and manifest["backend"] == TOY
+    assert set(manifest["packages"]) >= {"python", "numpy", "scipy", "jsbsim"}
+    assert isinstance(manifest["xml_sha256"], dict) and manifest["code_version"]
+    assert (tmp_path / "c" / MARKER).is_file()
+
+
+def test_results_do_not_depend_on_worker_count(tmp_path):
+    scenario = toy_scenario()
+    run_campaign(scenario, 20, 9, tmp_path / "serial", SerialExecutor(TOY), TOY)
+    run_campaign(scenario, 20, 9, tmp_path / "pool", PoolExecutor(TOY, 2), TOY)
+    assert rows_without_wall_time(tmp_path / "serial") == rows_without_wall_time(tmp_path / "pool")
+
+
+def test_resume_skips_done_runs_and_extends_a_monte_carlo_campaign(tmp_path):
+    scenario = toy_scenario()
+    folder = tmp_path / "c"
+    first = run_campaign(scenario, 8, 3, folder, SerialExecutor(TOY), TOY)
+    again = run_campaign(scenario, 8, 3, folder, SerialExecutor(TOY), TOY)
+    assert (first.flown, again.flown, again.skipped) == (8, 0, 8)
+    more = run_campaign(scenario, 13, 3, folder, SerialExecutor(TOY), TOY)
+    assert (more.flown, more.skipped) == (5, 8)
+    run_campaign(scenario, 13, 3, tmp_path / "ref", SerialExecutor(TOY), TOY)
+    assert rows_without_wall_time(folder) == rows_without_wall_time(tmp_path / "ref")
+
+
+@pytest.mark.parametrize("change, match", [
+    ({"seed": 4}, "root_seed"),
+    ({"scenario": {"icing__eta_final": 0.25}}, "scenario"),
+    ({"scenario": {"sampling__method": "lhs"}}, "scenario"),
+])
+def test_a_different_campaign_on_the_same_folder_is_refused(tmp_path, change, match):
+    folder = tmp_path / "c"
+    run_campaign(toy_scenario(), 4, 3, folder, SerialExecutor(TOY), TOY)
+    scenario = toy_scenario(**change.get("scenario", {}))
+    with pytest.raises(CampaignFolderError, match=match):
+        run_campaign(scenario, 4, change.get("seed", 3), folder, SerialExecutor(TOY), TOY)
+    assert len(rows_without_wall_time(folder)) == 4
+
+
+def test_latin_hypercube_run_count_is_fixed_and_foreign_folders_are_refused(tmp_path):
+    scenario = toy_scenario(sampling__method="lhs")
+    run_campaign(scenario, 4, 3, tmp_path / "c", SerialExecutor(TOY), TOY)
+    with pytest.raises(CampaignFolderError, match="--runs must stay 4"):
+        run_campaign(scenario, 6, 3, tmp_path / "c", SerialExecutor(TOY), TOY)
+    user = tmp_path / "mine"
+    user.mkdir()
+    (user / "notes.txt").write_text("keep me")
+    with pytest.raises(CampaignFolderError, match="not an icerisk campaign folder"):
+        run_campaign(scenario, 4, 3, user, SerialExecutor(TOY), TOY)
+    assert sorted(p.name for p in user.iterdir()) == ["notes.txt"]
+
+
+def test_errors_and_dead_workers_are_recorded_and_the_campaign_goes_on(tmp_path, monkeypatch):
+    monkeypatch.setenv("TOY_ERROR_RUNS", "2")
+    monkeypatch.setenv("TOY_DIE_RUNS", "5,11")
+    scenario = toy_scenario()
+    summary = run_campaign(scenario, 16, 1, tmp_path / "c", PoolExecutor(TOY, 2), TOY)
+    assert summary.counts == {"ok": 13, "error": 1, "worker_died": 2}
+    rows = {r["run_index"]: r for r in rows_without_wall_time(tmp_path / "c")}
+    assert rows[2]["status"] == "error" and "toy failure in run 2" in rows[2]["reason"]
+    assert {i for i, r in rows.items() if r["status"] == "worker_died"} == {5, 11}
+    # Runs that shared the pool with a dying worker are flown again and are exact.
+    runs = {r.run_index: r for r in sampling.resolved_runs(scenario, 1, 16)}
+    for i, row in rows.items():
+        if row["status"] == "ok":
+            assert (row["v_min_mps"], row["alpha_max_deg"]) == expected_row(runs[i])
+
+
+def test_failed_record_has_no_extremes():
+    run = toy_scenario().resolve(run_index=3, seed=7)
+    row = failed_record(run, "trim_failed", "no trim").to_row()
+    assert row["status"] == "trim_failed" and math.isnan(row["v_min_mps"])
+    assert row["ground_impact"] is False
+    with pytest.raises(ValueError, match="status"):
+        RunRecord(run_index=0, seed=0, draws={}, status="exploded")
