@@ -361,7 +361,7 @@ def logpdf(family: str, params, x) -> np.ndarray:
         if family == "gumbel":
             z = (x - p[0]) / p[1]
             return -np.log(p[1]) - z - np.exp(-z)
-        pos = x > 0
+        pos = (x >= 0) if family == "exponential" else (x > 0)
         xp = np.where(pos, x, 1.0)
         if family == "lognormal":
             z = (np.log(xp) - p[0]) / p[1]

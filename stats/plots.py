@@ -51,7 +51,7 @@ def fig7_credibility(result, path: Path) -> Path:
             ax.plot(rec["qq_a"], rec["qq_b"], "o", ms=3, color="tab:blue",
                     label=f"K-S p = {rec['ks_p']:.3g}, A-D p = {rec['ad_p']:.3g}")
             ax.set_xlabel(f"sample quantile of {LABELS[name]}")
-            ax.set_ylabel(f"comparison quantile of {LABELS[name]}")
+            ax.set_ylabel("comparison-sample quantile (same units)")
             ax.set_title(f"QQ plot, {name}: sample vs comparison")
             lo, hi = min(rec["qq_a"][0], rec["qq_b"][0]), max(rec["qq_a"][-1], rec["qq_b"][-1])
         else:
@@ -62,8 +62,8 @@ def fig7_credibility(result, path: Path) -> Path:
             ax.plot(model, y, "o", ms=3, color="tab:blue",
                     label=f"best fit: {best['family']} (K-S p = {best['ks_p']:.3g})")
             label = _oriented_label(s["variables"][name])
-            ax.set_xlabel(f"model quantile of {label}")
-            ax.set_ylabel(f"sample quantile of {label}")
+            ax.set_xlabel(f"{best['family']} model quantile of {label}")
+            ax.set_ylabel("sample quantile (same variable)")
             ax.set_title(f"QQ plot, {name}: sample vs best marginal")
             lo, hi = min(model[0], y[0]), max(model[-1], y[-1])
         ax.plot([lo, hi], [lo, hi], color="black", lw=1, label="y = x")
@@ -124,14 +124,15 @@ def fig9_joint_histogram(result, path: Path) -> Path:
     fig, ax = plt.subplots(figsize=(7.5, 6))
     counts, xe, ye, img = ax.hist2d(v, a, bins=25, cmap=CMAP, cmin=1)
     fig.colorbar(img, ax=ax, label="runs per cell")
-    for key, axis, label in (("v_c_mps", ax.axvline, "V_c"), ("alpha_c_deg", ax.axhline,
-                                                                "alpha_c")):
+    limits = (("v_c_mps", ax.axvline, "V_c (m/s)", "red", "--"),
+              ("alpha_c_deg", ax.axhline, "alpha_c (deg)", "darkorange", "-."))
+    for key, axis, label, colour, ls in limits:
         if key in result.raw:
             val = result.raw[key]
             if np.ptp(val) == 0:
-                axis(val[0], color="red", lw=1.5, ls="--", label=f"{label} = {val[0]:.4g}")
+                axis(val[0], color=colour, lw=1.8, ls=ls, label=f"{label} = {val[0]:.4g}")
             else:
-                axis(np.median(val), color="red", lw=1.5, ls="--",
+                axis(np.median(val), color=colour, lw=1.8, ls=ls,
                      label=f"median {label} = {np.median(val):.4g} (varies by run)")
     ax.set_xlabel(LABELS["v_min_mps"])
     ax.set_ylabel(LABELS["alpha_max_deg"])
@@ -161,16 +162,18 @@ def fig10_copula_densities(result, path: Path) -> Path:
         d = np.log10(np.clip(f.pdf(gu, gv), 1e-3, None))
         dens.append(d)
         vmax = max(vmax, float(np.max(d)))
-    step = max(1, u.size // 600)
+    step = max(1, u.size // 300)
     for ax, f, d in zip(axes[0], fits, dens, strict=True):
-        img = ax.contourf(gu, gv, d, levels=np.linspace(-1.0, max(vmax, 0.5), 16),
-                          cmap=CMAP, extend="both")
-        ax.scatter(u[::step], w[::step], s=2, color="white", alpha=0.5, label="data")
+        img = ax.contourf(gu, gv, d, levels=np.linspace(-1.0, np.ceil(2 * max(vmax, 0.5)) / 2,
+                                                         16), cmap=CMAP, extend="both")
+        ax.scatter(u[::step], w[::step], s=3, color="red", alpha=0.6,
+                   label=f"data (every {step}th pair)")
         ax.set_title(f"{f.family} {f.rotation} deg, theta = {f.theta:.3g}\n"
                      f"rank {f.rank}, AIC {f.aic:.4g}", fontsize=10)
         ax.set_xlabel("u: pseudo-obs. of oriented v_min (1)")
         ax.set_aspect("equal")
     axes[0, 0].set_ylabel("v: pseudo-obs. of oriented alpha_max (1)")
+    axes[0, 0].legend(loc="lower right", fontsize=8)
     fig.colorbar(img, ax=axes[0].tolist(), label="log10 copula density", shrink=0.85)
     fig.suptitle("Copula densities, best rotation of each family (analogue of paper Fig. 10)")
     fig.savefig(path, dpi=110, bbox_inches="tight")

@@ -1,0 +1,156 @@
+"""Known-truth tests of the six marginal families (stats.marginals).
+
+Each recovery tolerance is a multiple of the estimator's asymptotic standard error (SE) at the
+sample size used, so a correct MLE fails with probability < 1e-4 per parameter (4 SE, normal
+approximation); the SEs come from the Fisher information of each family (closed forms cited
+inline, or the numerical Hessian of scipy's independent log-density for the GEV).
+"""
+
+import numpy as np
+import pytest
+from scipy import stats as sps
+
+from stats import marginals
+
+N = 4000
+Z = 4.0  # standard errors allowed: two-sided normal tail 6e-5
+
+
+def _check(name, est, true, se):
+    err = abs(est - true)
+    assert err < Z * se, f"{name}: estimate {est:.6g}, truth {true:.6g}, error {err:.3g} > {Z} SE"
+
+
+def _scipy_gev_se(x, xi, mu, sigma):
+    """SE of (xi, mu, sigma) from the observed information of scipy's genextreme log-density."""
+    theta = np.array([xi, mu, sigma])
+
+    def ll(t):
+        return sps.genextreme.logpdf(x, -t[0], t[1], t[2]).sum()
+
+    h = np.array([1e-4, 1e-4 * sigma, 1e-4 * sigma])
+    hess = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            ei, ej = np.eye(3)[i] * h[i], np.eye(3)[j] * h[j]
+            hess[i, j] = (ll(theta + ei + ej) - ll(theta + ei - ej) - ll(theta - ei + ej)
+                          + ll(theta - ei - ej)) / (4 * h[i] * h[j])
+    return np.sqrt(np.diag(np.linalg.inv(-hess)))
+
+
+@pytest.mark.parametrize("xi", [-0.25, 0.0, 0.2])
+def test_gev_recovers_truth_and_matches_scipy(xi):
+    rng = np.random.default_rng(11)
+    mu, sigma = 1.2, 0.08
+    x = sps.genextreme.rvs(-xi, loc=mu, scale=sigma, size=N, random_state=rng)
+    est = marginals.fit_params("gev", x)
+    se = _scipy_gev_se(x, xi, mu, sigma)
+    for name, e, t, s in zip(("xi", "mu", "sigma"), est, (xi, mu, sigma), se, strict=True):
+        _check(name, e, t, s)
+    # Second implementation: scipy's own MLE. Ours must reach at least its likelihood
+    # (1e-6 absolute: both optimisers stop on relative tolerances of about 1e-9 * |loglik|).
+    c, loc, scale = sps.genextreme.fit(x)
+    ll_scipy = sps.genextreme.logpdf(x, c, loc, scale).sum()
+    ll_ours = sps.genextreme.logpdf(x, -est[0], est[1], est[2]).sum()
+    assert ll_ours >= ll_scipy - 1e-6, f"loglik {ll_ours} below scipy's {ll_scipy}"
+
+
+def test_gev_batch_fit_equals_row_fits():
+    rng = np.random.default_rng(5)
+    xb = marginals.sample("gev", [0.1, 0.0, 1.0], 500, rng, n_rep=4)
+    batch = marginals.fit_params("gev", xb)
+    rows = np.array([marginals.fit_params("gev", row) for row in xb])
+    # same algorithm and starts per row; differences come only from stopping tolerances
+    np.testing.assert_allclose(batch, rows, rtol=0, atol=1e-6)
+
+
+def test_lmoment_start_is_close_to_truth():
+    rng = np.random.default_rng(2)
+    x = sps.genextreme.rvs(-0.1, loc=10.0, scale=2.0, size=20000, random_state=rng)
+    xi, mu, sigma = marginals.gev_lmoment_start(x)
+    # L-moment estimators have SEs within ~20 % of the MLE's (Hosking et al. 1985, Table 3):
+    # at n = 20000 the MLE SEs are about 0.006 (xi), 0.017 (mu), 0.012 (sigma).
+    assert abs(xi - 0.1) < 0.03 and abs(mu - 10.0) < 0.08 and abs(sigma - 2.0) < 0.06
+
+
+def test_gev_with_xi_to_zero_equals_gumbel():
+    x = np.linspace(-3.0, 8.0, 200)
+    gum = (0.5, 1.3)
+    for xi in (0.0, 1e-9, -1e-9):
+        gev = (xi, *gum)
+        # identical formulas up to O(xi): 1e-12 leaves room for rounding only
+        np.testing.assert_allclose(marginals.cdf("gev", gev, x), marginals.cdf("gumbel", gum, x),
+                                   atol=1e-12)
+        np.testing.assert_allclose(marginals.logpdf("gev", gev, x),
+                                   marginals.logpdf("gumbel", gum, x), atol=1e-9)
+    u = np.linspace(0.001, 0.999, 99)
+    np.testing.assert_allclose(marginals.ppf("gev", (0.0, *gum), u),
+                               marginals.ppf("gumbel", gum, u), atol=1e-12)
+    # continuity: at xi = 1e-4 the cdf differs from Gumbel's by O(xi z^2) only
+    diff = np.abs(marginals.cdf("gev", (1e-4, *gum), x) - marginals.cdf("gumbel", gum, x))
+    assert diff.max() < 1e-3
+    # A GEV fitted to a Gumbel sample nests the Gumbel: likelihood at least as high, xi near 0.
+    rng = np.random.default_rng(8)
+    y = rng.gumbel(0.5, 1.3, N)
+    p_gev, p_gum = marginals.fit_params("gev", y), marginals.fit_params("gumbel", y)
+    assert marginals.loglik("gev", p_gev, y) >= marginals.loglik("gumbel", p_gum, y) - 1e-8
+    # SE(xi) at xi = 0 is 0.69 / sqrt(n) (inverse observed information of scipy's GEV
+    # log-density on 1e5 Gumbel values, computed with _scipy_gev_se)
+    assert abs(p_gev[0]) < Z * 0.69 / np.sqrt(N)
+
+
+def test_normal_lognormal_exponential_recover_truth():
+    rng = np.random.default_rng(3)
+    mu, sd = 5.0, 0.7
+    m, s = marginals.fit_params("normal", rng.normal(mu, sd, N))
+    _check("normal mu", m, mu, sd / np.sqrt(N))  # SE = sigma / sqrt(n)
+    _check("normal sigma", s, sd, sd / np.sqrt(2 * N))  # SE = sigma / sqrt(2 n)
+    ml, sl = marginals.fit_params("lognormal", rng.lognormal(0.3, 0.2, N))
+    _check("lognormal mu_log", ml, 0.3, 0.2 / np.sqrt(N))
+    _check("lognormal sigma_log", sl, 0.2, 0.2 / np.sqrt(2 * N))
+    (scale,) = marginals.fit_params("exponential", rng.exponential(2.5, N))
+    _check("exponential scale", scale, 2.5, 2.5 / np.sqrt(N))  # SE = scale / sqrt(n)
+
+
+def test_weibull_and_gumbel_recover_truth_and_match_scipy():
+    rng = np.random.default_rng(4)
+    k, lam = 3.5, 1.1
+    x = lam * rng.weibull(k, N)
+    k_hat, lam_hat = marginals.fit_params("weibull", x)
+    # Weibull MLE: var(k) = 0.608 k^2 / n, var(lambda) = 1.109 lambda^2 / (k^2 n)
+    _check("weibull shape", k_hat, k, np.sqrt(0.608 / N) * k)
+    _check("weibull scale", lam_hat, lam, np.sqrt(1.109 / N) * lam / k)
+    c, _, sc = sps.weibull_min.fit(x, floc=0)
+    np.testing.assert_allclose([k_hat, lam_hat], [c, sc], rtol=1e-4)  # scipy's optimiser tol
+    mu, sigma = 2.0, 0.4
+    y = rng.gumbel(mu, sigma, N)
+    m, s = marginals.fit_params("gumbel", y)
+    # Gumbel MLE: var(mu) = 1.1087 sigma^2 / n, var(sigma) = 0.6079 sigma^2 / n
+    _check("gumbel mu", m, mu, np.sqrt(1.1087 / N) * sigma)
+    _check("gumbel sigma", s, sigma, np.sqrt(0.6079 / N) * sigma)
+    np.testing.assert_allclose([m, s], sps.gumbel_r.fit(y), rtol=1e-5)
+
+
+@pytest.mark.parametrize("family,params,frozen", [
+    ("gev", (0.2, 1.0, 0.5), sps.genextreme(-0.2, 1.0, 0.5)),
+    ("gev", (-0.3, 1.0, 0.5), sps.genextreme(0.3, 1.0, 0.5)),
+    ("normal", (1.0, 0.5), sps.norm(1.0, 0.5)),
+    ("lognormal", (0.1, 0.3), sps.lognorm(0.3, scale=np.exp(0.1))),
+    ("weibull", (2.5, 1.2), sps.weibull_min(2.5, scale=1.2)),
+    ("exponential", (0.8,), sps.expon(scale=0.8)),
+    ("gumbel", (1.0, 0.5), sps.gumbel_r(1.0, 0.5)),
+])
+def test_distribution_functions_match_scipy(family, params, frozen):
+    x = np.linspace(-1.0, 4.0, 301)
+    np.testing.assert_allclose(marginals.cdf(family, params, x), frozen.cdf(x), atol=1e-13)
+    np.testing.assert_allclose(marginals.logpdf(family, params, x), frozen.logpdf(x),
+                               rtol=1e-10, atol=1e-12)
+    u = np.linspace(0.01, 0.99, 50)
+    np.testing.assert_allclose(marginals.ppf(family, params, u), frozen.ppf(u), rtol=1e-10)
+
+
+def test_bad_family_and_support_errors():
+    with pytest.raises(ValueError, match="unknown marginal family 'frechet'"):
+        marginals.fit_params("frechet", np.ones(40))
+    with pytest.raises(ValueError, match="weibull family needs strictly positive"):
+        marginals.fit_params("weibull", np.linspace(-1, 1, 40))
