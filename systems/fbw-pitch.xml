@@ -32,10 +32,10 @@
  <property value="0.0">fcs/fbw/param/nz-min-flaps-down-g</property>
  <property value="30.0">fcs/fbw/param/theta-max-deg</property>
  <property value="-15.0">fcs/fbw/param/theta-min-deg</property>
- <property value="0.10">fcs/fbw/param/theta-limit-gain-g_deg</property>
+ <property value="0.20">fcs/fbw/param/theta-limit-gain-g_deg</property>
  <property value="4.0">fcs/fbw/param/alpha-prot-margin-deg</property>
  <property value="2.0">fcs/fbw/param/alpha-max-margin-deg</property>
- <property value="8.0">fcs/fbw/param/alpha-forward-range-deg</property>
+ <property value="0.5">fcs/fbw/param/alpha-phase-advance-s</property>
  <property value="0.15">fcs/fbw/param/alpha-limit-gain-g_deg</property>
  <property value="188.0">fcs/fbw/param/vmo-cas-mps</property>
  <property value="0.92">fcs/fbw/param/mmo</property>
@@ -179,36 +179,39 @@
    <input>-fcs/fbw/param/alpha-max-margin-deg</input>
   </summer>
   <fcs_function name="fcs/fbw/alpha-cmd-deg">
-   <description>alpha commanded by the column in protection (deg): alpha_prot at neutral,
-    alpha_max full aft, alpha_prot - alpha-forward-range full forward</description>
+   <description>alpha commanded by the column in protection (deg): alpha_prot at neutral and
+    forward (a forward column then demands less than the alpha path and takes over, so the
+    pilot can always push out of the protection), alpha_max full aft, linear between</description>
    <function>
-    <ifthen>
-     <ge><property>fcs/fbw/column-norm</property><value>0</value></ge>
-     <sum>
-      <property>fcs/fbw/alpha-prot-deg</property>
-      <product>
-       <min><property>fcs/fbw/column-norm</property><value>1</value></min>
-       <difference><property>fcs/fbw/alpha-max-deg</property><property>fcs/fbw/alpha-prot-deg</property></difference>
-      </product>
-     </sum>
-     <sum>
-      <property>fcs/fbw/alpha-prot-deg</property>
-      <product>
-       <max><property>fcs/fbw/column-norm</property><value>-1</value></max>
-       <property>fcs/fbw/param/alpha-forward-range-deg</property>
-      </product>
-     </sum>
-    </ifthen>
+    <sum>
+     <property>fcs/fbw/alpha-prot-deg</property>
+     <product>
+      <max><min><property>fcs/fbw/column-norm</property><value>1</value></min><value>0</value></max>
+      <difference><property>fcs/fbw/alpha-max-deg</property><property>fcs/fbw/alpha-prot-deg</property></difference>
+     </product>
+    </sum>
    </function>
   </fcs_function>
-  <lead_lag_filter name="fcs/fbw/alpha-lead-deg">
-   <description>sensed alpha with phase advance (0.4 s + 1)/(0.1 s + 1), to catch fast entries</description>
-   <input>sensors/alpha-deg</input>
-   <c1>0.4</c1>
-   <c2>1.0</c2>
-   <c3>0.1</c3>
-   <c4>1.0</c4>
-  </lead_lag_filter>
+  <fcs_function name="fcs/fbw/alpha-lead-deg">
+   <description>sensed alpha with phase advance (deg): alpha + T_adv * alpha_dot, with the alpha
+    rate estimated from the inertial sensors, alpha_dot = q - gamma_dot = q - g dnz / V, (561.88 = g 180/pi, deg m/s^2), so a
+    step on the AOA sensor (a fault onset) is not amplified</description>
+   <function>
+    <sum>
+     <property>sensors/alpha-deg</property>
+     <product>
+      <property>fcs/fbw/param/alpha-phase-advance-s</property>
+      <difference>
+       <property>sensors/q-deg_sec</property>
+       <quotient>
+        <product><value>561.8796561619687</value><property>fcs/fbw/dnz-g</property></product>
+        <max><property>sensors/airspeed-mps</property><value>50</value></max>
+       </quotient>
+      </difference>
+     </product>
+    </sum>
+   </function>
+  </fcs_function>
   <fcs_function name="fcs/fbw/dnz-alpha-limit-g">
    <description>load-factor increment that steers the sensed alpha to the commanded alpha (g)</description>
    <function>
