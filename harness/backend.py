@@ -116,21 +116,25 @@ class Backend(Protocol):
 BACKENDS = {"jsbsim": "harness.flight:JSBSimBackend", "native": "harness.native:NativeBackend"}
 
 
-def make_backend(spec: str) -> Backend:
-    """Build the backend named by ``spec`` (``jsbsim``, ``native`` or ``module:factory``).
+def resolve_factory(spec: str):
+    """Return the factory named by ``spec`` (``jsbsim``, ``native`` or ``module:factory``).
 
     Raises
     ------
     ValueError
         If the spec is unknown or the backend is not available (e.g. the native model is not
-        installed yet).
+        written yet).
     """
     target = BACKENDS.get(spec, spec)
     if ":" not in target:
         raise ValueError(f"backend {spec!r}: allowed: {', '.join(BACKENDS)} (or module:factory)")
     module_name, _, attribute = target.partition(":")
     try:
-        factory = getattr(importlib.import_module(module_name), attribute)
+        return getattr(importlib.import_module(module_name), attribute)
     except (ImportError, AttributeError) as error:
         raise ValueError(f"backend {spec!r} is not available ({target}: {error})") from error
-    return factory()
+
+
+def make_backend(spec: str) -> Backend:
+    """Build the backend named by ``spec`` (see :func:`resolve_factory`)."""
+    return resolve_factory(spec)()

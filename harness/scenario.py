@@ -165,12 +165,12 @@ class Distribution:
         return values[np.minimum((u * len(values)).astype(int), len(values) - 1)]
 
     def support(self) -> tuple[float, float]:
-        """Return the smallest and largest value the distribution can give."""
+        """Return the range the draws are checked against (a normal: mean +- 6 std)."""
         p = self.params
         if self.kind == "uniform":
             return p["low"], p["high"]
-        if self.kind == "normal":
-            return -math.inf, math.inf
+        if self.kind == "normal":  # +-6 std: P(outside) = 2e-9; a draw outside still fails
+            return p["mean"] - 6.0 * p["std"], p["mean"] + 6.0 * p["std"]
         if self.kind == "truncnormal":
             return p["low"], p["high"]
         return min(p["values"]), max(p["values"])

@@ -1,0 +1,53 @@
+"""``icerisk campaign``: fly N seeded draws of a scenario into a results database (resumable)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from harness import scenario as scenario_mod
+from harness.backend import resolve_factory
+from harness.campaign import make_executor, run_campaign
+from harness.commands.fly import add_scenario_arguments
+from harness.manifest import CampaignFolderError
+
+
+def run(args: argparse.Namespace) -> int:
+    """Handle ``icerisk campaign``."""
+    try:
+        if args.runs < 1:
+            raise ValueError(f"--runs = {args.runs}: must be >= 1")
+        if args.seed < 0:
+            raise ValueError(f"--seed = {args.seed}: must be >= 0")
+        scenario = scenario_mod.load(args.scenario, args.set or [])
+        resolve_factory(args.backend)  # fail here, not in every worker, if it is missing
+        executor = make_executor(args.backend, args.workers, args.scheduler)
+        summary = run_campaign(scenario, args.runs, args.seed, Path(args.out), executor,
+                               args.backend)
+    except (scenario_mod.ScenarioError, CampaignFolderError, ValueError) as error:
+        print(f"icerisk campaign: {error}", file=sys.stderr)
+        return 2
+    print(summary.text())
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add the ``campaign`` sub-command."""
+    parser = subparsers.add_parser(
+        "campaign", help="Monte-Carlo campaign into a results database",
+        description="Fly --runs seeded draws of a scenario on a process pool or a Dask cluster; "
+                    "results stream into DIR/results.sqlite. Rerunning the same command on the "
+                    "same DIR resumes it.")
+    add_scenario_arguments(parser)
+    parser.add_argument("--runs", type=int, required=True, metavar="N", help="number of runs")
+    parser.add_argument("--seed", type=int, default=0, metavar="S", help="root seed (default 0)")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, metavar="W",
+                       help="worker processes (default: the CPU count)")
+    where.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                       help="Dask distributed scheduler address instead of a local pool")
+    parser.add_argument("--out", required=True, metavar="DIR", help="campaign folder")
+    parser.set_defaults(handler=run)
+
+

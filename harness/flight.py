@@ -1,0 +1,195 @@
+"""The JSBSim backend: fly one resolved scenario at a time on this process's ``FDMSession``.
+
+One flight
+----------
+1. Initial conditions (altitude, true airspeed, heading), then a reset that writes every run
+   parameter (configuration, weight, icing ramp, faults, direct law, autopilot off, column 0,
+   fuel frozen so the mass is constant: both backends fly the same mass).
+2. Longitudinal trim in the direct law with the column at 0. A failed trim ends the run with
+   status ``trim_failed``.
+3. The normal law (``fcs/fbw/engaged`` = 1) and, if asked, the autopilot are engaged; then every
+   frame: record the state, let the pilot read the displayed attitude ``sensors/theta-deg`` and
+   write ``pilot/column-norm``, step JSBSim.
+4. JSBSim flies on through the ground and through NaN, so the run ends with status
+   ``ground_impact`` when the altitude above ground reaches 0 and ``non_finite`` when the state
+   stops being finite. The extremes are taken from the frames flown.
+
+Recording is into preallocated arrays; a campaign records only the channels the extremes need,
+``icerisk fly`` records every column of ``timeseries.csv``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+
+import numpy as np
+
+from harness import aircraft, envelope
+from harness.backend import FlightResult, RunRecord, failed_record
+from harness.extremes import extremes, stall_limits
+from harness.fdm import FT_PER_M, FDMSession, session
+from harness.pilot import ScalarPilot, attitude_target_deg
+from harness.scenario import ResolvedScenario
+
+M_PER_FT = 1.0 / FT_PER_M
+
+#: Channels recorded in every run: (time-series column, JSBSim property, scale to the unit).
+CORE_CHANNELS = (
+    ("airspeed_mps", "velocities/vt-fps", M_PER_FT),
+    ("alpha_deg", "aero/alpha-deg", 1.0),
+    ("theta_deg", "attitude/theta-deg", 1.0),
+    ("q_deg_s", "velocities/q-rad_sec", math.degrees(1.0)),
+    ("nz_g", "accelerations/Nz", 1.0),
+    ("phi_deg", "attitude/phi-deg", 1.0),
+    ("altitude_m", "position/h-sl-ft", M_PER_FT),
+    ("altitude_agl_m", "position/h-agl-ft", M_PER_FT),
+    ("mach", "velocities/mach", 1.0),
+    ("eta", "icing/eta", 1.0),
+    ("theta_sensed_deg", "sensors/theta-deg", 1.0),
+)
+#: Further channels of ``icerisk fly`` (``timeseries.csv``).
+DETAIL_CHANNELS = (
+    ("alpha_sensed_deg", "sensors/alpha-deg", 1.0),
+    ("alpha_stall_deg", "aero/alpha-stall-deg", 1.0),
+    ("elevator_left_deg", "fcs/elevator-left-pos-deg", 1.0),
+    ("elevator_right_deg", "fcs/elevator-right-pos-deg", 1.0),
+    ("stabilizer_deg", "fcs/stabilizer-pos-deg", 1.0),
+    ("throttle", "fcs/throttle-pos-norm[0]", 1.0),
+    ("column", "pilot/column-norm", 1.0),
+    ("gamma_deg", "flight-path/gamma-deg", 1.0),
+)
+_ALTITUDE_AGL = [name for name, _, _ in CORE_CHANNELS].index("altitude_agl_m")
+_THETA_SENSED = [name for name, _, _ in CORE_CHANNELS].index("theta_sensed_deg")
+_ALTITUDE = [name for name, _, _ in CORE_CHANNELS].index("altitude_m")
+
+
+def run_properties(scenario: ResolvedScenario) -> dict[str, float]:
+    """Return every property written after the reset, for this run (docs/interfaces.md names)."""
+    props = {
+        "fcs/flap-cmd-deg": scenario.initial.flaps_deg,
+        "gear/gear-cmd-norm": 1.0 if scenario.initial.gear_down else 0.0,
+        "icing/t0-s": scenario.icing.t0_s,
+        "icing/tmax-s": scenario.icing.tmax_s,
+        "icing/eta-final": scenario.icing.eta_final,
+        "icing/shape": float(scenario.icing.shape_index()),
+        "fcs/fbw/engaged": 0.0,
+        "fcs/ap/engaged": 0.0,
+        "pilot/column-norm": 0.0,
+        "pilot/wheel-norm": 0.0,
+        "pilot/pedal-norm": 0.0,
+        "propulsion/fuel_freeze": 1.0,
+        **aircraft.weight_properties(scenario.initial.weight_lbf),
+    }
+    for fault in scenario.faults:
+        prefix = f"fault/{fault.jsbsim_channel}"
+        props[f"{prefix}/mode"] = float(fault.mode_code())
+        props[f"{prefix}/onset-s"] = fault.onset_s
+        if fault.channel == "aoa":
+            props[f"{prefix}/stuck-deg"] = fault.value_deg if fault.mode == "stuck" else 0.0
+            props[f"{prefix}/bias-deg"] = fault.value_deg if fault.mode == "bias" else 0.0
+            props[f"{prefix}/scale"] = fault.factor if fault.mode == "scale" else 1.0
+        else:
+            props[f"{prefix}/stuck-deg"] = fault.value_deg if fault.mode == "stuck" else 0.0
+            props[f"{prefix}/effectiveness"] = fault.factor if fault.mode == "loss" else 1.0
+    return props
+
+
+def engage_properties(scenario: ResolvedScenario) -> dict[str, float]:
+    """Return the properties written after the trim (normal law, autopilot)."""
+    ap = scenario.autopilot
+    props = {"fcs/fbw/engaged": 1.0, "fcs/ap/engaged": 1.0 if ap.engaged else 0.0}
+    if ap.engaged:
+        props.update({"fcs/ap/airspeed-cmd-mps": ap.airspeed_cmd_mps,
+                      "fcs/ap/theta-cmd-deg": ap.theta_cmd_deg,
+                      "fcs/ap/phi-cmd-deg": ap.phi_cmd_deg})
+    return props
+
+
+class JSBSimBackend:
+    """Flies resolved scenarios one by one on this process's :class:`~harness.fdm.FDMSession`."""
+
+    name = "jsbsim"
+
+    def __init__(self, fdm: FDMSession | None = None):
+        self.fdm = fdm or session()
+
+    def fly(self, scenarios: Sequence[ResolvedScenario], *,
+            timeseries: bool = False) -> list[FlightResult]:
+        """Fly each scenario; return its record (and time series when ``timeseries``)."""
+        return [self.fly_one(s, timeseries=timeseries) for s in scenarios]
+
+    def fly_one(self, scenario: ResolvedScenario, *, timeseries: bool = False) -> FlightResult:
+        """Fly one scenario (see the module docstring)."""
+        start = time.perf_counter()
+        fdm = self.fdm
+        if abs(fdm.dt_s - scenario.dt_s) > 1e-12:
+            fdm.exec.set_dt(scenario.dt_s)
+            fdm.dt_s = scenario.dt_s
+        init = scenario.initial
+        fdm.set_initial_conditions(altitude_m=init.altitude_m, speed_mps=init.airspeed_mps,
+                                   heading_deg=init.heading_deg)
+        fdm.reset(run_properties(scenario))
+        trim = fdm.trim(strict=False)
+        if not trim.converged:
+            return FlightResult(failed_record(scenario, "trim_failed", trim.reason,
+                                              time.perf_counter() - start),
+                                trim=trim.as_dict())
+        fdm.set_properties(engage_properties(scenario))
+        channels = CORE_CHANNELS + (DETAIL_CHANNELS if timeseries else ())
+        frames, status, reason = self._fly_frames(scenario, trim.theta_deg, channels)
+        data = self._series(frames, channels, scenario.dt_s)
+        found = extremes(data, init.altitude_m)
+        found.update(stall_limits(found, init.weight_lbf, init.flaps_deg,
+                                  envelope.stall_alpha_deg, envelope.stall_speed_mps))
+        record = RunRecord(
+            run_index=scenario.run_index, seed=scenario.seed, draws=dict(scenario.draws),
+            status=status, reason=reason, wall_time_s=time.perf_counter() - start,
+            extremes={**{k: float(v) for k, v in found.items()},
+                      "stall_exceeded": bool(found["stall_exceeded"]),
+                      "ground_impact": status == "ground_impact",
+                      "non_finite": status == "non_finite"})
+        return FlightResult(record, timeseries=data if timeseries else None, trim=trim.as_dict())
+
+    def _fly_frames(self, scenario: ResolvedScenario, theta_trim_deg: float, channels):
+        """Fly the frames; return the recorded rows (array ``(n, channels)``), status, reason."""
+        fdm = self.fdm
+        n_frames = int(round(scenario.duration_s / scenario.dt_s)) + 1
+        getters = [fdm.handle(prop).get for _, prop, _ in channels]
+        rows = np.full((n_frames, len(channels)), np.nan)
+        set_column = fdm.handle("pilot/column-norm").set
+        step = fdm.step
+        p = scenario.pilot
+        flying = p.task != "none"
+        pilot = ScalarPilot(p.kp_norm_per_deg, p.tau_s, p.tn_s, scenario.dt_s)
+        target = theta_trim_deg
+        altitude_task = p.task == "altitude"
+        h0 = scenario.initial.altitude_m
+        status, reason = "ok", ""
+        for k in range(n_frames):
+            row = tuple(get() for get in getters)
+            rows[k] = row
+            if not math.isfinite(sum(row)):
+                status, reason = "non_finite", f"non-finite state at t = {k * scenario.dt_s:.2f} s"
+                return rows[:k], status, reason
+            if row[_ALTITUDE_AGL] * M_PER_FT <= 0.0:
+                status, reason = "ground_impact", f"ground impact at t = {k * scenario.dt_s:.2f} s"
+                break
+            if k == n_frames - 1:
+                break
+            if flying:
+                if altitude_task:
+                    target = attitude_target_deg("altitude", theta_trim_deg,
+                                                 h0 - row[_ALTITUDE] * M_PER_FT,
+                                                 p.altitude_gain_deg_per_m, p.theta_limit_deg)
+                set_column(pilot.step(target - row[_THETA_SENSED]))
+            step()
+        return rows[:k + 1], status, reason
+
+    @staticmethod
+    def _series(rows: np.ndarray, channels, dt_s: float) -> dict[str, np.ndarray]:
+        data = {"time_s": np.arange(rows.shape[0]) * dt_s}
+        for j, (name, _, scale) in enumerate(channels):
+            data[name] = rows[:, j] * scale
+        return data

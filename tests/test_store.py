@@ -1,0 +1,85 @@
+"""SQLite results store: round trip, NULL for missing extremes, refusals, CSV export."""
+
+import csv
+import math
+import sqlite3
+
+import pytest
+
+from harness.backend import EXTREME_FIELDS, RunRecord
+from harness.store import ResultStore, export_csv, export_parquet
+
+KEYS = ["icing.eta_final", "pilot.tau_s"]
+
+
+def record(i, status="ok"):
+    extremes = {"v_min_mps": 90.0 + i / 7, "alpha_max_deg": 12.5 - i / 3,
+                "stall_exceeded": i % 2 == 0}
+    return RunRecord(run_index=i, seed=1000 + i, status=status, reason="" if status == "ok"
+                     else "why", wall_time_s=0.5,
+                     draws={"icing.eta_final": 0.1 + i / 100, "pilot.tau_s": 0.2},
+                     extremes=extremes if status == "ok" else {})
+
+
+def test_round_trip_and_wal(tmp_path):
+    path = tmp_path / "r.sqlite"
+    with ResultStore(path, KEYS) as store:
+        for i in (3, 0, 1):
+            store.add(record(i))
+        store.add(record(2, "trim_failed"))
+        rows = store.rows()
+        assert store.done_indices() == {0, 1, 2, 3}
+        assert store.status_counts() == {"ok": 3, "trim_failed": 1}
+    assert [r["run_index"] for r in rows] == [0, 1, 2, 3]
+    assert rows[1]["v_min_mps"] == 90.0 + 1 / 7  # REAL keeps the double exactly
+    assert rows[1]["draw.icing.eta_final"] == 0.11 and rows[0]["stall_exceeded"] == 1
+    assert math.isnan(rows[2]["v_min_mps"]) and rows[2]["reason"] == "why"
+    assert set(rows[0]) >= set(EXTREME_FIELDS)
+    mode = sqlite3.connect(path).execute("PRAGMA journal_mode").fetchone()[0]
+    assert mode == "wal"
+
+
+def test_duplicates_and_foreign_tables_are_refused(tmp_path):
+    path = tmp_path / "r.sqlite"
+    with ResultStore(path, KEYS) as store:
+        store.add(record(0))
+        with pytest.raises(sqlite3.IntegrityError):
+            store.add(record(0))
+    with pytest.raises(ValueError, match="columns"):
+        ResultStore(path, ["icing.eta_final"])
+
+
+def test_csv_export_has_one_row_per_run(tmp_path):
+    path = tmp_path / "r.sqlite"
+    with ResultStore(path, KEYS) as store:
+        for i in range(5):
+            store.add(record(i))
+        names = store.column_names
+    assert export_csv(path, tmp_path / "out.csv") == 5
+    with open(tmp_path / "out.csv") as handle:
+        rows = list(csv.DictReader(handle))
+    assert list(rows[0]) == names and [int(r["run_index"]) for r in rows] == list(range(5))
+    assert float(rows[4]["v_min_mps"]) == 90.0 + 4 / 7 and rows[4]["nz_min_g"] == ""
+
+
+def test_parquet_export(tmp_path):
+    pytest.importorskip("pyarrow")
+    path = tmp_path / "r.sqlite"
+    with ResultStore(path, KEYS) as store:
+        store.add(record(0))
+    assert export_parquet(path, tmp_path / "out.parquet") == 1
+
+
+def test_parquet_without_pyarrow_says_so(tmp_path, monkeypatch):
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_pyarrow(name, *args, **kwargs):
+        if name.startswith("pyarrow"):
+            raise ImportError(name)
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_pyarrow)
+    with pytest.raises(RuntimeError, match="pyarrow"):
+        export_parquet(tmp_path / "r.sqlite", tmp_path / "out.parquet")
