@@ -43,6 +43,7 @@ POSITIVE_SUPPORT: frozenset[str] = frozenset({"lognormal", "weibull", "exponenti
 
 _XI_SMALL = 1e-6  # below this |xi| the GEV uses its series expansion about the Gumbel limit
 _XI_MIN = -1.0  # the GEV likelihood is unbounded for xi <= -1
+_BHHH_STEPS = 8  # GEV fit steps with the BHHH curvature before switching to the Hessian
 _EULER = 0.5772156649015329
 
 
@@ -135,27 +136,50 @@ def _make_feasible(theta, x):
     return theta
 
 
+def _curvature(theta, x, g, opg):
+    """Negative Hessian of the log-likelihood where positive definite, else ``opg``."""
+    h = 1e-6 * np.maximum(1.0, np.abs(theta))
+    cols = []
+    for j in range(3):
+        shifted = theta.copy()
+        shifted[:, j] += h[:, j]
+        _, sj, _ = _gev_score(shifted, x)
+        cols.append((sj.sum(axis=1) - g) / h[:, j : j + 1])
+    neg_h = -np.stack(cols, axis=-1)
+    neg_h = 0.5 * (neg_h + np.swapaxes(neg_h, 1, 2))
+    finite = np.all(np.isfinite(neg_h), axis=(1, 2))
+    safe = np.where(finite[:, None, None], neg_h, opg)
+    definite = finite & (np.linalg.eigvalsh(safe)[:, 0] > 0)
+    return np.where(definite[:, None, None], safe, opg)
+
+
 def _gev_fit_theta(x, theta0, max_iter=200, tol=1e-9):
     """Levenberg-Marquardt ascent of the GEV log-likelihood, vectorised over rows of ``x``.
 
-    The curvature is the outer product of the per-observation scores (BHHH), which equals the
-    Fisher information at the optimum of a well-specified model, so warm starts converge in a
-    few steps. A step is kept only if it stays in the support and raises the likelihood.
+    The curvature is the outer product of the per-observation scores (BHHH, one score
+    evaluation per step; it equals the Fisher information at the optimum of a well-specified
+    model, so large samples from a warm start converge in a few steps). Rows still running after
+    ``_BHHH_STEPS`` steps switch to the negative Hessian (forward differences of the analytic
+    score) where it is positive definite, which converges quadratically on small samples.
+    A step is kept only if it stays in the support and raises the likelihood; the damping
+    ``lam`` falls after a success and rises after a failure.
     """
     theta = _make_feasible(theta0, x)
     lam = np.full(theta.shape[0], 1e-3)
     logpdf, score, _ = _gev_score(theta, x)
     ll = logpdf.sum(-1)
     active = np.ones(theta.shape[0], dtype=bool)
-    for _ in range(max_iter):
+    for iteration in range(max_iter):
         if not active.any():
             break
         idx = np.flatnonzero(active)
         sc = score[idx]
         g = sc.sum(axis=1)
-        opg = np.einsum("bni,bnj->bij", sc, sc)
-        diag = np.einsum("bii->bi", opg)
-        a = opg + (lam[idx, None] * diag + 1e-12)[:, :, None] * np.eye(3)
+        curv = np.einsum("bni,bnj->bij", sc, sc)
+        if iteration >= _BHHH_STEPS:
+            curv = _curvature(theta[idx], x[idx], g, curv)
+        diag = np.einsum("bii->bi", curv)
+        a = curv + (lam[idx, None] * diag + 1e-12)[:, :, None] * np.eye(3)
         step = np.linalg.solve(a, g[..., None])[..., 0]
         cand = theta[idx] + step
         lp_c, sc_c, ok = _gev_score(cand, x[idx])
@@ -168,8 +192,8 @@ def _gev_fit_theta(x, theta0, max_iter=200, tol=1e-9):
         score[acc] = sc_c[better]
         lam[acc] = np.maximum(lam[acc] / 10.0, 1e-9)
         lam[idx[~better]] *= 10.0
-        # Newton decrement in the BHHH metric: converged when the predicted gain is negligible.
-        newton = np.linalg.solve(opg + 1e-12 * np.eye(3), g[..., None])[..., 0]
+        # Newton decrement: converged when the predicted gain is negligible.
+        newton = np.linalg.solve(curv + 1e-12 * np.eye(3), g[..., None])[..., 0]
         decrement = np.einsum("bi,bi->b", g, newton)
         done = (better & (gain < tol * np.maximum(1.0, np.abs(ll[idx])))) | (decrement < 1e-10)
         done |= lam[idx] > 1e12

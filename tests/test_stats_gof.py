@@ -1,0 +1,80 @@
+"""Goodness-of-fit statistics and the calibration of the bootstrap p-values (stats.gof)."""
+
+import numpy as np
+import pytest
+from scipy import stats as sps
+
+from stats import gof, marginals
+
+
+def test_ks_statistic_matches_scipy():
+    rng = np.random.default_rng(1)
+    x = rng.normal(0.2, 1.1, 500)
+    ours = gof.ks_statistic(sps.norm.cdf(x))
+    ref = sps.kstest(x, "norm").statistic
+    assert abs(ours - ref) < 1e-14, f"K-S {ours} vs scipy {ref}"
+
+
+def test_ad_statistic_matches_scipy_anderson():
+    rng = np.random.default_rng(2)
+    x = rng.normal(3.0, 2.0, 300)
+    # scipy.stats.anderson fits mean and the ddof=1 standard deviation, then computes A^2
+    ref = sps.anderson(x, "norm", method="interpolate").statistic
+    ours = gof.ad_statistic(sps.norm.cdf(x, x.mean(), x.std(ddof=1)))
+    assert abs(ours - ref) < 1e-10 * ref, f"A-D {ours} vs scipy {ref}"
+
+
+def test_chi2_matches_scipy_chisquare_with_reduced_dof():
+    rng = np.random.default_rng(3)
+    u = rng.random(1000)
+    stat, k, dof, p = gof.chi2_test(u, n_fitted=2, bins=10)
+    counts = np.bincount(np.floor(u * 10).astype(int), minlength=10)
+    ref = sps.chisquare(counts, ddof=2)  # dof = 10 - 1 - 2
+    assert (k, dof) == (10, 7)
+    assert abs(stat - ref.statistic) < 1e-10 and abs(p - ref.pvalue) < 1e-12
+    assert gof.chi2_bins(3000) == round(2 * 3000**0.4)  # Moore's rule, 49 cells
+
+
+def test_fit_and_test_ranks_the_true_family_first_and_flags_support():
+    rng = np.random.default_rng(4)
+    x = marginals.sample("gev", (0.25, 10.0, 2.0), 2000, rng)
+    recs = {r["family"]: r for r in gof.fit_and_test(x, n_boot=49, seed=1)}
+    assert recs["gev"]["rank"] == 1
+    assert recs["gev"]["ks_p"] > 0.01 and recs["normal"]["ks_p"] == 1 / 50  # smallest possible
+    shifted = x - 20.0  # negative values: positive-support families are not applicable
+    recs = {r["family"]: r for r in gof.fit_and_test(shifted, n_boot=19, seed=1)}
+    for fam in ("lognormal", "weibull", "exponential"):
+        assert not recs[fam]["applicable"] and "strictly positive" in recs[fam]["reason"]
+    assert recs["gev"]["rank"] == 1
+
+
+def test_bootstrap_is_reproducible_from_the_seed():
+    x = marginals.sample("gumbel", (0.0, 1.0), 200, np.random.default_rng(5))
+    a = gof.fit_and_test(x, n_boot=29, seed=np.random.SeedSequence(7))
+    b = gof.fit_and_test(x, n_boot=29, seed=np.random.SeedSequence(7))
+    assert a == b
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("family,params", [("gev", (0.1, 0.0, 1.0)), ("normal", (0.0, 1.0))])
+def test_bootstrap_pvalues_are_calibrated_under_the_null(family, params):
+    """Under the null the K-S and A-D tests reject 5 % of samples at the 5 % level.
+
+    R = 300 samples of n = 60 from the fitted family, each tested with 99 bootstrap refits. The
+    number of rejections is Binomial(300, 0.05) (mean 15, SD 3.8) if the p-values are valid;
+    [4, 28] holds it with probability 0.998. The naive p-value (scipy's K-S table with the
+    parameters treated as known) is far too conservative, which the last assertion shows.
+    """
+    rng = np.random.default_rng(2024)
+    r_samples, n, n_boot = 300, 60, 99
+    rej_ks = rej_ad = rej_naive = 0
+    for _ in range(r_samples):
+        x = marginals.sample(family, params, n, rng)
+        fitted = marginals.fit_params(family, x)
+        res = gof.bootstrap_pvalues(family, fitted, x, n_boot, rng)
+        rej_ks += res["ks_p"] <= 0.05
+        rej_ad += res["ad_p"] <= 0.05
+        rej_naive += sps.kstwo.sf(res["ks"], n) <= 0.05
+    assert 4 <= rej_ks <= 28, f"K-S rejected {rej_ks}/300 (expected ~15)"
+    assert 4 <= rej_ad <= 28, f"A-D rejected {rej_ad}/300 (expected ~15)"
+    assert rej_naive <= 3, f"naive K-S rejected {rej_naive}/300; expected almost none"
