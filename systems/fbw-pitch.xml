@@ -42,12 +42,12 @@
  <property value="0.05">fcs/fbw/param/overspeed-gain-g_mps</property>
  <property value="5.0">fcs/fbw/param/overspeed-gain-g_mach</property>
  <property value="6547.0">fcs/fbw/param/design-qbar-pa</property>
- <property value="6.0">fcs/fbw/param/kp-deg_g</property>
- <property value="6.0">fcs/fbw/param/ki-deg_g_s</property>
- <property value="10.0">fcs/fbw/param/kff-deg_g</property>
+ <property value="12.0">fcs/fbw/param/kp-deg_g</property>
+ <property value="8.0">fcs/fbw/param/ki-deg_g_s</property>
+ <property value="6.0">fcs/fbw/param/kff-deg_g</property>
  <property value="-25.0">fcs/fbw/param/elevator-min-deg</property>
  <property value="15.0">fcs/fbw/param/elevator-max-deg</property>
- <property value="0.2">fcs/fbw/param/trim-gain-1_s</property>
+ <property value="0.1">fcs/fbw/param/trim-gain-1_s</property>
  <property value="-12.0">fcs/fbw/param/stabilizer-min-deg</property>
  <property value="3.0">fcs/fbw/param/stabilizer-max-deg</property>
  <property value="0.3">fcs/fbw/param/trim-freeze-dnz-g</property>
@@ -159,14 +159,9 @@
  <!-- ==================================================================== envelope protection -->
  <channel name="envelope protection">
   <fcs_function name="fcs/fbw/alpha-stall-clean-deg">
-   <description>stall AOA of the clean aircraft at the current flap and Mach (deg): the aircraft's
-    stall AOA with the documented linear ice loss added back, so the law ignores the ice</description>
-   <function>
-    <sum>
-     <property>aero/alpha-stall-deg</property>
-     <product><property>icing/k-alpha-stall-deg</property><property>icing/eta</property></product>
-    </sum>
-   </function>
+   <description>stall AOA of the ice-free aircraft at the current flap and Mach (deg), from the
+    aircraft's aero/alpha-stall-clean-deg: the law does not know the icing severity</description>
+   <function><property>aero/alpha-stall-clean-deg</property></function>
   </fcs_function>
   <summer name="fcs/fbw/alpha-prot-deg">
    <description>alpha_prot: neutral column holds it (deg)</description>

@@ -153,15 +153,15 @@ HOLD_LEFT_DEG, HOLD_RIGHT_DEG, HOLD_STAB_DEG = -1.5, -1.2, -2.0
 ENGAGE_FRAME = 10
 
 #: Input sets of the envelope-protection algebra (the stub defaults hold the rest:
-#: theta 0, phi 0, nz 1, q 0, CAS 103.4 m/s, Mach 0.365, TAS 120 m/s, alpha 2 deg, stall 15 deg).
+#: theta 0, phi 0, nz 1, q 0, CAS 103.4 m/s, Mach 0.365, TAS 120 m/s, alpha 2 deg, clean stall
+#: alpha 15 deg).
 PROTECTION_CASES = {
     "neutral": {},
     "alpha_above_prot_neutral": {"sensors/alpha-deg": 12.0},
     "alpha_above_prot_full_aft": {"sensors/alpha-deg": 12.0, "pilot/column-norm": 1.0},
     "alpha_above_prot_full_forward": {"sensors/alpha-deg": 12.0, "pilot/column-norm": -1.0},
     "alpha_rate_advance": {"sensors/alpha-deg": 10.0, "sensors/q-deg_sec": 4.0},
-    "iced_stall_ignored": {"sensors/alpha-deg": 12.0, "aero/alpha-stall-deg": 13.0,
-                           "icing/k-alpha-stall-deg": 10.0, "icing/eta": 0.2},
+    "lower_stall_alpha": {"sensors/alpha-deg": 9.0, "aero/alpha-stall-clean-deg": 12.0},
     "theta_above_max": {"sensors/theta-deg": 35.0},
     "theta_below_min": {"sensors/theta-deg": -20.0},
     "theta_below_min_full_forward": {"sensors/theta-deg": -20.0, "pilot/column-norm": -1.0},
@@ -325,10 +325,11 @@ def test_law_elevator_limit_and_anti_windup(law):
 
 
 def test_law_stabilizer_trim_closed_form(law):
-    """Elevator held at -1 deg: the stabilizer runs at trim-gain * (-1) deg/s (0.2 deg/s is
-    below the 0.41 deg/s limit at 103.4 m/s CAS), then freezes when |dnz| exceeds 0.3 g."""
+    """Elevator held at -1 deg: the stabilizer runs at trim-gain * (-1 deg) per second (below
+    the 0.41 deg/s limit at 103.4 m/s CAS), then freezes when |dnz| exceeds 0.3 g."""
     params, flight = law["params"], law["flights"]["trim_linear"]
     rate = params["trim-gain-1_s"] * -1.0
+    assert abs(rate) < 0.41, "the case must stay below the rate limit"
     stab = flight["fcs/fbw/stabilizer-cmd-deg"]
     n = np.arange(1, 200 - ENGAGE_FRAME + 1)
     np.testing.assert_allclose(stab[ENGAGE_FRAME:200], HOLD_STAB_DEG + rate * n * DT_S,
@@ -352,7 +353,7 @@ def _expected_dnz_cmd(params, inputs):
     x = {"pilot/column-norm": 0.0, "sensors/theta-deg": 0.0, "sensors/phi-deg": 0.0,
          "sensors/nz-g": 1.0, "sensors/q-deg_sec": 0.0, "sensors/cas-mps": 103.4,
          "sensors/mach": 0.365, "sensors/airspeed-mps": 120.0, "sensors/alpha-deg": 2.0,
-         "aero/alpha-stall-deg": 15.0, "icing/k-alpha-stall-deg": 0.0, "icing/eta": 0.0,
+         "aero/alpha-stall-clean-deg": 15.0,
          "fcs/flap-pos-deg": 0.0, "fcs/ap/engaged": 0.0, "fcs/ap/column-cmd-norm": 0.0}
     x.update(inputs)
     column = x["fcs/ap/column-cmd-norm"] if x["fcs/ap/engaged"] >= 0.5 else x["pilot/column-norm"]
@@ -361,7 +362,7 @@ def _expected_dnz_cmd(params, inputs):
     nz_ref = math.cos(math.radians(x["sensors/theta-deg"])) / math.cos(
         math.radians(min(max(x["sensors/phi-deg"], -33.0), 33.0)))
     dnz = x["sensors/nz-g"] - nz_ref
-    stall = x["aero/alpha-stall-deg"] + x["icing/k-alpha-stall-deg"] * x["icing/eta"]
+    stall = x["aero/alpha-stall-clean-deg"]
     prot, amax = stall - params["alpha-prot-margin-deg"], stall - params["alpha-max-margin-deg"]
     alpha_cmd = prot + min(max(column, 0.0), 1.0) * (amax - prot)
     alpha_lead = x["sensors/alpha-deg"] + params["alpha-phase-advance-s"] * (
@@ -395,6 +396,7 @@ def test_law_protection_cases_exercise_every_path(law):
     assert out["alpha_above_prot_neutral"]["fcs/fbw/dnz-cmd-g"] < -0.1  # holds alpha_prot
     assert out["alpha_above_prot_full_aft"]["fcs/fbw/dnz-cmd-g"] < 0.5  # pilot asked 1.5
     assert out["alpha_rate_advance"]["fcs/fbw/alpha-protection-active"] == 1.0
+    assert out["lower_stall_alpha"]["fcs/fbw/alpha-protection-active"] == 1.0
     assert out["theta_above_max"]["fcs/fbw/dnz-cmd-g"] < -0.3
     assert out["theta_below_min_full_forward"]["fcs/fbw/dnz-cmd-g"] > 0.3
     assert out["alpha_above_prot_full_forward"]["fcs/fbw/dnz-cmd-g"] == pytest.approx(-2.0)
