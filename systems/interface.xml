@@ -1,0 +1,71 @@
+<?xml version="1.0"?>
+<!--
+  Declares every property that crosses a file boundary (docs/interfaces.md), with its default.
+  Loaded first, so every later system and the aerodynamics find the names at load time; the
+  harness checks names with the property manager, so a misspelt one fails instead of creating
+  a new silent property. A reset restores these defaults: the harness writes every run
+  parameter after each reset. JSBSim-native names (fcs/throttle-cmd-norm[i],
+  fcs/pitch-trim-cmd-norm, gear/gear-cmd-norm, fcs/throttle-pos-norm[i]) are not redeclared.
+-->
+<system name="interface">
+  <!-- pilot inceptors (Python): +1 column aft (nose-up), +1 wheel right, +1 pedal right -->
+  <property value="0.0"> pilot/column-norm </property>
+  <property value="0.0"> pilot/wheel-norm </property>
+  <property value="0.0"> pilot/pedal-norm </property>
+  <!-- configuration (Python) -->
+  <property value="0.0"> fcs/flap-cmd-deg </property>  <!-- 0/1/5/10/20/25/30 -->
+  <!-- icing (Python writes the ramp and the shape; icing.xml writes eta and the K factors) -->
+  <property value="0.0"> icing/eta-final </property>  <!-- icing severity held after tmax -->
+  <property value="0.0"> icing/t0-s </property>  <!-- start of the ramp (s) -->
+  <property value="300.0"> icing/tmax-s </property>  <!-- end of the ramp (s) -->
+  <property value="0"> icing/shape </property>  <!-- 0 all iced, 1 tail iced, 2 wing iced -->
+  <property value="0.0"> icing/eta </property>  <!-- written by icing.xml -->
+  <property value="10.0"> icing/k-alpha-stall-deg </property>  <!-- stall AOA loss per unit eta (deg); see docs/aircraft.md -->
+  <!-- sensed values (sensors.xml) -->
+  <property value="0.0"> sensors/alpha-deg </property>
+  <property value="0.0"> sensors/theta-deg </property>
+  <property value="0.0"> sensors/q-deg_sec </property>
+  <property value="0.0"> sensors/nz-g </property>
+  <property value="0.0"> sensors/airspeed-mps </property>
+  <!-- AOA sensor fault (Python): mode 0 none, 1 stuck, 2 scale, 3 bias -->
+  <property value="0"> fault/aoa/mode </property>
+  <property value="0.0"> fault/aoa/stuck-deg </property>
+  <property value="1.0"> fault/aoa/scale </property>
+  <property value="0.0"> fault/aoa/bias-deg </property>
+  <property value="0.0"> fault/aoa/onset-s </property>
+  <!-- surface faults (Python): mode 0 none, 1 stuck at stuck-deg, 2 loss of effectiveness -->
+  <property value="0"> fault/elevator-left/mode </property>
+  <property value="0.0"> fault/elevator-left/stuck-deg </property>
+  <property value="1.0"> fault/elevator-left/effectiveness </property>
+  <property value="0.0"> fault/elevator-left/onset-s </property>
+  <property value="0"> fault/elevator-right/mode </property>
+  <property value="0.0"> fault/elevator-right/stuck-deg </property>
+  <property value="1.0"> fault/elevator-right/effectiveness </property>
+  <property value="0.0"> fault/elevator-right/onset-s </property>
+  <property value="0"> fault/aileron-left/mode </property>
+  <property value="0.0"> fault/aileron-left/stuck-deg </property>
+  <property value="1.0"> fault/aileron-left/effectiveness </property>
+  <property value="0.0"> fault/aileron-left/onset-s </property>
+  <property value="0"> fault/aileron-right/mode </property>
+  <property value="0.0"> fault/aileron-right/stuck-deg </property>
+  <property value="1.0"> fault/aileron-right/effectiveness </property>
+  <property value="0.0"> fault/aileron-right/onset-s </property>
+  <property value="0"> fault/rudder/mode </property>
+  <property value="0.0"> fault/rudder/stuck-deg </property>
+  <property value="1.0"> fault/rudder/effectiveness </property>
+  <property value="0.0"> fault/rudder/onset-s </property>
+  <!-- fly-by-wire pitch law (engage flag: Python; commands: fbw-pitch.xml) -->
+  <property value="0"> fcs/fbw/engaged </property>  <!-- 0 direct law, 1 normal law -->
+  <property value="0.0"> fcs/fbw/elevator-left-cmd-deg </property>
+  <property value="0.0"> fcs/fbw/elevator-right-cmd-deg </property>
+  <property value="0.0"> fcs/fbw/stabilizer-cmd-deg </property>
+  <!-- baseline autopilot (engage flag and targets: Python; outputs: autopilot.xml) -->
+  <property value="0"> fcs/ap/engaged </property>
+  <property value="0.0"> fcs/ap/airspeed-cmd-mps </property>
+  <property value="0.0"> fcs/ap/theta-cmd-deg </property>
+  <property value="0.0"> fcs/ap/phi-cmd-deg </property>
+  <property value="0.0"> fcs/ap/column-cmd-norm </property>
+  <property value="0.0"> fcs/ap/aileron-cmd-norm </property>
+  <property value="0.0"> fcs/ap/rudder-cmd-norm </property>
+  <property value="0.0"> fcs/ap/throttle-cmd-norm </property>
+</system>
