@@ -60,9 +60,6 @@ DETAIL_CHANNELS = (
     ("column", "pilot/column-norm", 1.0),
     ("gamma_deg", "flight-path/gamma-deg", 1.0),
 )
-_ALTITUDE_AGL = [name for name, _, _ in CORE_CHANNELS].index("altitude_agl_m")
-_THETA_SENSED = [name for name, _, _ in CORE_CHANNELS].index("theta_sensed_deg")
-_ALTITUDE = [name for name, _, _ in CORE_CHANNELS].index("altitude_m")
 
 
 def run_properties(scenario: ResolvedScenario) -> dict[str, float]:
@@ -139,6 +136,9 @@ class JSBSimBackend:
         fdm.set_properties(engage_properties(scenario))
         channels = CORE_CHANNELS + (DETAIL_CHANNELS if timeseries else ())
         frames, status, reason = self._fly_frames(scenario, trim.theta_deg, channels)
+        if frames.shape[0] == 0:
+            return FlightResult(failed_record(scenario, "non_finite", reason,
+                                              time.perf_counter() - start), trim=trim.as_dict())
         data = self._series(frames, channels, scenario.dt_s)
         found = extremes(data, init.altitude_m)
         found.update(stall_limits(found, init.weight_lbf, init.flaps_deg,
@@ -152,28 +152,44 @@ class JSBSimBackend:
                       "non_finite": status == "non_finite"})
         return FlightResult(record, timeseries=data if timeseries else None, trim=trim.as_dict())
 
+    def _fast_getter(self, name: str):
+        """Bound ``get_double_value`` of an existing property (no wrapper: called every frame)."""
+        self.fdm.handle(name)  # raises KeyError naming the property if it does not exist
+        return self.fdm.exec.get_property_manager().get_node(name).get_double_value
+
     def _fly_frames(self, scenario: ResolvedScenario, theta_trim_deg: float, channels):
-        """Fly the frames; return the recorded rows (array ``(n, channels)``), status, reason."""
-        fdm = self.fdm
+        """Fly the frames; return the recorded rows (array ``(n, channels)``), status, reason.
+
+        The core channels are read by explicit calls and kept as tuples in a preallocated list
+        (the cheapest per-frame path in CPython); the detail channels only for ``icerisk fly``.
+        """
         n_frames = int(round(scenario.duration_s / scenario.dt_s)) + 1
-        getters = [fdm.handle(prop).get for _, prop, _ in channels]
-        rows = np.full((n_frames, len(channels)), np.nan)
-        set_column = fdm.handle("pilot/column-norm").set
-        step = fdm.step
+        (g_vt, g_alpha, g_theta, g_q, g_nz, g_phi, g_h, g_agl, g_mach, g_eta,
+         g_theta_sensed) = (self._fast_getter(prop) for _, prop, _ in CORE_CHANNELS)
+        details = [self._fast_getter(prop) for _, prop, _ in channels[len(CORE_CHANNELS):]]
+        rows: list = [None] * n_frames
+        set_column = self.fdm.exec.get_property_manager().get_node(
+            "pilot/column-norm").set_double_value
+        step = self.fdm.step
         p = scenario.pilot
         flying = p.task != "none"
-        pilot = ScalarPilot(p.kp_norm_per_deg, p.tau_s, p.tn_s, scenario.dt_s)
+        pilot_step = ScalarPilot(p.kp_norm_per_deg, p.tau_s, p.tn_s, scenario.dt_s).step
         target = theta_trim_deg
         altitude_task = p.task == "altitude"
-        h0 = scenario.initial.altitude_m
-        status, reason = "ok", ""
+        h0_ft = scenario.initial.altitude_m * FT_PER_M
+        status, reason, k = "ok", "", 0
         for k in range(n_frames):
-            row = tuple(get() for get in getters)
+            vt, alpha, theta, h, agl = g_vt(), g_alpha(), g_theta(), g_h(), g_agl()
+            theta_sensed = g_theta_sensed()
+            row = (vt, alpha, theta, g_q(), g_nz(), g_phi(), h, agl, g_mach(), g_eta(),
+                   theta_sensed)
+            if details:
+                row += tuple(get() for get in details)
             rows[k] = row
-            if not math.isfinite(sum(row)):
+            if not math.isfinite(vt + alpha + theta + h + theta_sensed):
                 status, reason = "non_finite", f"non-finite state at t = {k * scenario.dt_s:.2f} s"
-                return rows[:k], status, reason
-            if row[_ALTITUDE_AGL] * M_PER_FT <= 0.0:
+                return np.array(rows[:k], dtype=float).reshape(k, len(channels)), status, reason
+            if agl <= 0.0:
                 status, reason = "ground_impact", f"ground impact at t = {k * scenario.dt_s:.2f} s"
                 break
             if k == n_frames - 1:
@@ -181,11 +197,11 @@ class JSBSimBackend:
             if flying:
                 if altitude_task:
                     target = attitude_target_deg("altitude", theta_trim_deg,
-                                                 h0 - row[_ALTITUDE] * M_PER_FT,
+                                                 (h0_ft - h) * M_PER_FT,
                                                  p.altitude_gain_deg_per_m, p.theta_limit_deg)
-                set_column(pilot.step(target - row[_THETA_SENSED]))
+                set_column(pilot_step(target - theta_sensed))
             step()
-        return rows[:k + 1], status, reason
+        return np.array(rows[:k + 1], dtype=float), status, reason
 
     @staticmethod
     def _series(rows: np.ndarray, channels, dt_s: float) -> dict[str, np.ndarray]:
