@@ -31,7 +31,7 @@ from harness.backend import FlightResult, RunRecord, failed_record
 from harness.extremes import extremes, stall_limits
 from harness.fdm import FT_PER_M, FDMSession, session
 from harness.pilot import ScalarPilot, attitude_target_deg
-from harness.scenario import ResolvedScenario
+from harness.scenario import SENSOR_CHANNELS, ResolvedScenario
 
 M_PER_FT = 1.0 / FT_PER_M
 
@@ -64,9 +64,10 @@ DETAIL_CHANNELS = (
 
 def run_properties(scenario: ResolvedScenario) -> dict[str, float]:
     """Return every property written after the reset, for this run (docs/interfaces.md names)."""
+    init = scenario.initial
     props = {
-        "fcs/flap-cmd-deg": scenario.initial.flaps_deg,
-        "gear/gear-cmd-norm": 1.0 if scenario.initial.gear_down else 0.0,
+        **aircraft.configuration_properties(init.weight_lbf, init.cg_mac, init.flaps_deg,
+                                            init.gear_down),
         "icing/t0-s": scenario.icing.t0_s,
         "icing/tmax-s": scenario.icing.tmax_s,
         "icing/eta-final": scenario.icing.eta_final,
@@ -77,13 +78,12 @@ def run_properties(scenario: ResolvedScenario) -> dict[str, float]:
         "pilot/wheel-norm": 0.0,
         "pilot/pedal-norm": 0.0,
         "propulsion/fuel_freeze": 1.0,
-        **aircraft.weight_properties(scenario.initial.weight_lbf),
     }
     for fault in scenario.faults:
         prefix = f"fault/{fault.jsbsim_channel}"
         props[f"{prefix}/mode"] = float(fault.mode_code())
         props[f"{prefix}/onset-s"] = fault.onset_s
-        if fault.channel == "aoa":
+        if fault.channel in SENSOR_CHANNELS:
             props[f"{prefix}/stuck-deg"] = fault.value_deg if fault.mode == "stuck" else 0.0
             props[f"{prefix}/bias-deg"] = fault.value_deg if fault.mode == "bias" else 0.0
             props[f"{prefix}/scale"] = fault.factor if fault.mode == "scale" else 1.0

@@ -29,7 +29,7 @@ from scipy import stats as sps
 from harness import aircraft
 
 #: Faulted channels (TOML name -> JSBSim name in ``fault/<name>/...``) and the modes of each.
-SENSOR_CHANNELS = {"aoa": "aoa"}
+SENSOR_CHANNELS = {"aoa": "aoa", "theta": "theta"}
 SURFACE_CHANNELS = {
     "elevator_left": "elevator-left",
     "elevator_right": "elevator-right",
@@ -39,7 +39,7 @@ SURFACE_CHANNELS = {
 }
 SENSOR_MODES = ("none", "stuck", "scale", "bias")
 SURFACE_MODES = ("none", "stuck", "loss")
-FLAP_SETTINGS_DEG = (0.0, 1.0, 5.0, 10.0, 20.0, 25.0, 30.0)
+FLAP_SETTINGS_DEG = aircraft.FLAP_SETTINGS_DEG
 ICE_SHAPES = ("all", "tail", "wing")
 SAMPLING_METHODS = ("mc", "lhs", "sobol")
 
@@ -90,7 +90,9 @@ def _fields() -> dict[str, FieldSpec]:
         "initial.weight_lbf": FieldSpec("float", study.weight_lbf, *aircraft.weight_range_lbf(),
                                         unit="lbf"),
         "initial.flaps_deg": FieldSpec("float", float(study.flaps_deg), choices=FLAP_SETTINGS_DEG),
-        "initial.gear_down": FieldSpec("bool", False),
+        "initial.cg_mac": FieldSpec("float", study.cg_mac, *aircraft.CG_RANGE_MAC,
+                                    unit="(fraction of MAC)"),
+        "initial.gear_down": FieldSpec("bool", study.gear_down),
         "initial.heading_deg": FieldSpec("float", 0.0, 0.0, 360.0, unit="deg"),
         "icing.t0_s": FieldSpec("float", 0.0, 0.0, 3600.0, unit="s"),
         "icing.tmax_s": FieldSpec("float", 300.0, 0.0, 3600.0, unit="s"),
@@ -178,11 +180,12 @@ class Distribution:
 
 @dataclass(frozen=True)
 class InitialCondition:
-    """Trim point and configuration (m, m/s true airspeed, lbf, deg)."""
+    """Trim point and configuration (m, m/s true airspeed, lbf, fraction of MAC, deg)."""
 
     altitude_m: float
     airspeed_mps: float
     weight_lbf: float
+    cg_mac: float
     flaps_deg: float
     gear_down: bool
     heading_deg: float
