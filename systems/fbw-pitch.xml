@@ -10,8 +10,8 @@
       -> load-factor increment demand dnz (g), limited to the load-factor envelope
       -> envelope protection: min/max selection with the alpha, pitch-attitude and high-speed paths
       -> C* demand = dnz_cmd (1 + V_co / V), so that a steady pull-up reaches exactly dnz_cmd
-      -> PI on the C* error (C* = dnz + (V_co/g) q, V_co = 122 m/s) plus a feed-forward of dnz_cmd,
-         gains scheduled with the sensed dynamic pressure
+      -> PI on the C* error (C* = dnz + (V_co/g) q, V_co = 122 m/s), gains scheduled with the
+         sensed dynamic pressure
       -> the same elevator increment to the left and right elevator commands, each added to the
          value its side held when the law was engaged; automatic stabilizer trim unloads the
          elevator slowly.
@@ -44,7 +44,6 @@
  <property value="6547.0">fcs/fbw/param/design-qbar-pa</property>
  <property value="12.0">fcs/fbw/param/kp-deg_g</property>
  <property value="8.0">fcs/fbw/param/ki-deg_g_s</property>
- <property value="6.0">fcs/fbw/param/kff-deg_g</property>
  <property value="-25.0">fcs/fbw/param/elevator-min-deg</property>
  <property value="15.0">fcs/fbw/param/elevator-max-deg</property>
  <property value="0.1">fcs/fbw/param/trim-gain-1_s</property>
@@ -359,7 +358,7 @@
  <channel name="forward channel">
   <fcs_function name="fcs/fbw/elevator-delta-cmd-deg">
    <description>elevator increment over the engagement value (deg, positive nose-down):
-    -(schedule (kp e + kff dnz_cmd) + integral), zero while the law is disengaged</description>
+    -(schedule kp e + integral), zero while the law is disengaged</description>
    <function>
     <ifthen>
      <lt><property>fcs/fbw/engaged</property><value>0.5</value></lt>
@@ -369,10 +368,8 @@
       <sum>
        <product>
         <property>fcs/fbw/gain-schedule</property>
-        <sum>
-         <product><property>fcs/fbw/param/kp-deg_g</property><property>fcs/fbw/cstar-error-g</property></product>
-         <product><property>fcs/fbw/param/kff-deg_g</property><property>fcs/fbw/dnz-cmd-g</property></product>
-        </sum>
+        <property>fcs/fbw/param/kp-deg_g</property>
+        <property>fcs/fbw/cstar-error-g</property>
        </product>
        <property>fcs/fbw/cstar-integral-deg</property>
       </sum>

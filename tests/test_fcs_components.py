@@ -139,7 +139,7 @@ def test_healthy_aoa_sensor_is_ideal(sensor_flights):
 # ----------------------------------------------------------------------- fly-by-wire law
 LAW_PARAMS = {  # design constants of systems/fbw-pitch.xml, read back from the stub
     name: f"fcs/fbw/param/{name}" for name in [
-        "kp-deg_g", "ki-deg_g_s", "kff-deg_g", "design-qbar-pa", "trim-gain-1_s",
+        "kp-deg_g", "ki-deg_g_s", "design-qbar-pa", "trim-gain-1_s",
         "alpha-prot-margin-deg", "alpha-max-margin-deg",
         "alpha-limit-gain-g_deg", "alpha-phase-advance-s", "theta-limit-gain-g_deg",
         "overspeed-gain-g_mps", "overspeed-gain-g_mach", "vmo-cas-mps", "mmo"]
@@ -284,7 +284,7 @@ def test_law_pi_step_response_closed_form(law, case):
 
     With nz 1, q 0, theta 0 the sensed C* is 0, so the error is the demand
     e = 1.5 g * column * (1 + V_co / V) and, n frames after engagement (n = 1 at the engagement
-    frame), delta = hold - s (kp e + kff dnz) - s ki e n dt (rectangular integration of a
+    frame), delta = hold - s kp e - s ki e n dt (rectangular integration of a
     constant is exact at the frame times), until the travel limit -25 deg.
     """
     params, flight = law["params"], law["flights"][case]
@@ -294,8 +294,7 @@ def test_law_pi_step_response_closed_form(law, case):
     e = dnz * (1 + V_CO_MPS / 120.0)
     n = np.arange(1, len(flight["t"]) - ENGAGE_FRAME + 1)
     hold_left = HOLD_LEFT_DEG + (0.01 * (ENGAGE_FRAME - 1) if case == "engage_step" else 0.0)
-    expected = hold_left - s * (params["kp-deg_g"] * e + params["kff-deg_g"] * dnz) \
-        - s * params["ki-deg_g_s"] * e * n * DT_S
+    expected = hold_left - s * params["kp-deg_g"] * e - s * params["ki-deg_g_s"] * e * n * DT_S
     actual = flight["fcs/fbw/elevator-left-cmd-deg"][ENGAGE_FRAME:]
     unlimited = expected > -25.0
     n_check = min(int(unlimited.sum()), 380)
