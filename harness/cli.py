@@ -12,7 +12,7 @@ import os
 import sys
 
 #: Sub-command modules, in the order ``icerisk --help`` lists them.
-COMMAND_MODULES: tuple[str, ...] = ()
+COMMAND_MODULES: tuple[str, ...] = ("fly", "campaign", "export")
 
 
 def build_parser() -> argparse.ArgumentParser:
