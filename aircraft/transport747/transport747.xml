@@ -75,23 +75,23 @@
          holds) gives the CR-2144 cruise inertias at 636,636 lbf (Ixx 18.2e6, Iyy 33.1e6,
          Izz 49.7e6, Ixz 0.97e6 slug ft^2, body axes) [V]; tests/test_aircraft_mass.py checks it.
          ixz follows the usual body-axis convention (positive nose-down principal axis). -->
-    <ixx unit="SLUG*FT2"> 9000000.0 </ixx>
-    <iyy unit="SLUG*FT2"> 18500000.0 </iyy>
-    <izz unit="SLUG*FT2"> 32000000.0 </izz>
-    <ixz unit="SLUG*FT2"> 970000.0 </ixz>
+    <ixx unit="SLUG*FT2"> 11.322e6 </ixx>
+    <iyy unit="SLUG*FT2"> 28.323e6 </iyy>
+    <izz unit="SLUG*FT2"> 38.045e6 </izz>
+    <ixz unit="SLUG*FT2"> 0.97e6 </ixz>
     <emptywt unit="LBS"> 360000.0 </emptywt>
     <location name="CG" unit="IN">
       <x> 1339.93 </x>
       <y> 0.0 </y>
       <z> 0.0 </z>
     </location>
-    <!-- Payload: two point masses 700 in (58.3 ft) ahead of and behind 0.25 MAC (forward and aft
+    <!-- Payload: two point masses 400 in (33.3 ft) ahead of and behind 0.25 MAC (forward and aft
          cabin/holds). harness/aircraft.py sets their weights for any gross weight 450,000-775,000
          lbf and CG 0.15-0.35 MAC. Defaults: the study configuration (564,032 lbf, 0.25 MAC). -->
     <pointmass name="payload-forward">
       <weight unit="LBS"> 51008.0 </weight>
       <location unit="IN">
-        <x> 639.93 </x>
+        <x> 939.93 </x>
         <y> 0.0 </y>
         <z> 0.0 </z>
       </location>
@@ -99,7 +99,7 @@
     <pointmass name="payload-aft">
       <weight unit="LBS"> 51008.0 </weight>
       <location unit="IN">
-        <x> 2039.93 </x>
+        <x> 1739.93 </x>
         <y> 0.0 </y>
         <z> 0.0 </z>
       </location>
@@ -243,15 +243,15 @@
         <orient unit="DEG"> <roll> 0.0 </roll> <pitch> 2.5 </pitch> <yaw> 0.0 </yaw> </orient>
       </thruster>
     </engine>
-    <!-- Wing fuel tanks [I]: centred on 0.25 MAC, 300 in outboard; 160,000 lbf each (the -100 holds
+    <!-- Wing fuel tanks [I]: centred on 0.25 MAC, 480 in (40 ft) outboard; 160,000 lbf each (the -100 holds
          about 47,000 US gal, 315,000 lbf). Default contents: the study configuration. -->
     <tank type="FUEL" number="0">
-      <location unit="IN"> <x> 1339.93 </x> <y> -300.0 </y> <z> 0.0 </z> </location>
+      <location unit="IN"> <x> 1339.93 </x> <y> -480.0 </y> <z> 0.0 </z> </location>
       <capacity unit="LBS"> 160000.0 </capacity>
       <contents unit="LBS"> 51008.0 </contents>
     </tank>
     <tank type="FUEL" number="1">
-      <location unit="IN"> <x> 1339.93 </x> <y> 300.0 </y> <z> 0.0 </z> </location>
+      <location unit="IN"> <x> 1339.93 </x> <y> 480.0 </y> <z> 0.0 </z> </location>
       <capacity unit="LBS"> 160000.0 </capacity>
       <contents unit="LBS"> 51008.0 </contents>
     </tank>
