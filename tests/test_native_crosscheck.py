@@ -1,10 +1,11 @@
 """Cross-model tests: the native model's mass, flight condition, aerodynamic and thrust loads
-against JSBSim on a grid of states.
+against JSBSim on a grid of states, for a stub airframe and for the project aircraft.
 
 JSBSim runs in a child process (one FGFDMExec per process) through ``harness.fdm.FDMSession``:
 each state is written as initial conditions and ``run_ic`` evaluates every model once at it.
 The stub airframe ``tests/jsbsim/aircraft/native_stub`` exercises every path (offset CG and
-reference point, product of inertia, point mass, fuel, tilted and toed engines, six axes).
+reference point, product of inertia, point mass, fuel, tilted and toed engines, six axes);
+the transport747 grid adds icing, surface deflections, flaps, gear and stability-axis moments.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from harness import paths, xmlfunc
 from harness.native import dynamics, eom
 from harness.native.airframe import load_airframe
 
@@ -63,10 +65,12 @@ MASS = ["inertia/weight-lbs", "inertia/cg-x-in", "inertia/cg-y-in", "inertia/cg-
 ]
 
 
-def run_jsbsim(states: list[dict[str, float]], names: list[str]) -> np.ndarray:
+def run_jsbsim(
+    states: list[dict[str, float]], names: list[str], root: Path = STUB_ROOT, model: str = STUB
+) -> np.ndarray:
     env = {**os.environ, "JSBSIM_DEBUG": "0"}
     completed = subprocess.run(
-        [sys.executable, "-c", PROBE, str(STUB_ROOT), STUB, json.dumps(names)],
+        [sys.executable, "-c", PROBE, str(root), model, json.dumps(names)],
         input=json.dumps(states), capture_output=True, text=True, env=env, check=True,
         timeout=300,
     )  # fmt: skip
@@ -205,6 +209,108 @@ def test_thrust_loads_equal_jsbsim(airframe, reference):
         per_engine.append(thrust)
     force, moment = dynamics.thrust_loads(airframe, np.array(per_engine))
     for name, value in zip(PROP_LOADS, [*force, *moment], strict=True):
+        scale = np.max(np.abs(jsb[name])) + 1.0
+        error = np.max(np.abs(value - jsb[name])) / scale
+        assert error < 1e-10, f"{name}: error {error:.2e} of the largest value"
+
+
+# --------------------------------------------------------------------------------------------
+# The project aircraft
+# --------------------------------------------------------------------------------------------
+
+AIRCRAFT_FILE = (
+    paths.jsbsim_root() / "aircraft" / paths.AIRCRAFT_NAME / f"{paths.AIRCRAFT_NAME}.xml"
+)
+
+
+def test_aircraft_and_system_files_are_inside_the_native_subset():
+    """Every aerodynamic, engine and system function parses with harness.xmlfunc, so a new
+    element in the XML fails here before the two models can drift apart."""
+    airframe = load_airframe(AIRCRAFT_FILE)
+    assert len(airframe.aero.functions) > 20 and airframe.engines
+    for system in sorted((paths.jsbsim_root() / "systems").glob("*.xml")):
+        for element in xmlfunc.parse_xml_file(system).iter("function"):
+            xmlfunc.parse_function(element)
+
+
+def aircraft_states(n: int) -> list[dict[str, float]]:
+    rng = np.random.default_rng(np.random.SeedSequence(747))
+    states = []
+    for _ in range(n):
+        u = rng.uniform(250.0, 800.0)
+        states.append(
+            {
+                "ic/h-sl-ft": rng.uniform(500.0, 35000.0),
+                "ic/u-fps": u,
+                "ic/v-fps": rng.uniform(-0.1, 0.1) * u,  # beta within about +-6 deg
+                "ic/w-fps": np.tan(np.radians(rng.uniform(-6.0, 32.0))) * u,  # into the stall
+                "ic/p-rad_sec": rng.uniform(-0.2, 0.2),
+                "ic/q-rad_sec": rng.uniform(-0.1, 0.1),
+                "ic/r-rad_sec": rng.uniform(-0.1, 0.1),
+                "ic/phi-rad": rng.uniform(-0.6, 0.6),
+                "ic/theta-rad": rng.uniform(-0.2, 0.4),
+                "pilot/column-norm": rng.uniform(-1.0, 1.0),
+                "pilot/wheel-norm": rng.uniform(-1.0, 1.0),
+                "pilot/pedal-norm": rng.uniform(-1.0, 1.0),
+                "fcs/pitch-trim-cmd-norm": rng.uniform(-1.0, 1.0),
+                "fcs/flap-cmd-deg": float(rng.choice([0.0, 1.0, 5.0, 10.0, 20.0, 25.0, 30.0])),
+                "gear/gear-cmd-norm": float(rng.integers(0, 2)),
+                "icing/eta-final": rng.uniform(0.0, 0.4),
+                "icing/t0-s": 0.0,
+                "icing/tmax-s": 0.0,  # a step: eta = eta-final from t = 0
+                "icing/shape": float(rng.integers(0, 3)),
+            }
+        )
+    return states
+
+
+@pytest.fixture(scope="module")
+def aircraft():
+    return load_airframe(AIRCRAFT_FILE)
+
+
+@pytest.fixture(scope="module")
+def aircraft_reference(aircraft):
+    states = aircraft_states(80)
+    inputs = sorted(aircraft.aero.inputs)
+    functions = list(aircraft.aero.functions)
+    names = [*AERO_LOADS, *MASS, *inputs, *functions]
+    table = run_jsbsim(states, names, paths.jsbsim_root(), paths.AIRCRAFT_NAME)
+    return {name: table[:, i] for i, name in enumerate(names)}, inputs, functions
+
+
+def test_aircraft_mass_properties_equal_jsbsim(aircraft, aircraft_reference):
+    jsb, _, _ = aircraft_reference
+    ours = {
+        "inertia/weight-lbs": aircraft.weight_lbs,
+        "inertia/cg-x-in": aircraft.cg_in[0],
+        "inertia/cg-z-in": aircraft.cg_in[2],
+        "inertia/ixx-slugs_ft2": aircraft.inertia_slugft2[0, 0],
+        "inertia/iyy-slugs_ft2": aircraft.inertia_slugft2[1, 1],
+        "inertia/izz-slugs_ft2": aircraft.inertia_slugft2[2, 2],
+        "inertia/ixz-slugs_ft2": aircraft.inertia_slugft2[0, 2],
+    }
+    for name, value in ours.items():
+        error = relative(value, jsb[name][0], 1.0)  # round-off of a few products
+        assert error < 1e-12, f"{name}: rel. error {error:.2e}"
+
+
+def test_aircraft_coefficients_and_loads_equal_jsbsim(aircraft, aircraft_reference):
+    """Every aero/coefficient/... and the body forces and moments, with icing, deflections,
+    flaps and gear, given JSBSim's inputs (surface positions, eta, K factors, condition)."""
+    jsb, inputs, functions = aircraft_reference
+    # the actuators are rate limited, so the deflections spread over about 7 deg only
+    assert np.ptp(jsb["icing/eta"]) > 0.2 and np.ptp(jsb["fcs/elevator-left-pos-rad"]) > 0.05
+    assert np.max(jsb["aero/alpha-deg"]) > 25.0  # the grid reaches the post-stall tables
+    loads = dynamics.aerodynamic_loads(aircraft, {name: jsb[name] for name in inputs})
+    for name in functions:
+        # the same tables and products in double precision: round-off (1e-11 relative to
+        # max(|value|, 1), i.e. far below 1 lbf on terms of up to 1e6 lbf)
+        error = relative(loads.values[name], jsb[name], 1.0)
+        assert error < 1e-11, f"{name}: rel. error {error:.2e}"
+    for name, value in zip(
+        AERO_LOADS, [*loads.force_body_lbf, *loads.moment_body_lbft], strict=True
+    ):
         scale = np.max(np.abs(jsb[name])) + 1.0
         error = np.max(np.abs(value - jsb[name])) / scale
         assert error < 1e-10, f"{name}: error {error:.2e} of the largest value"

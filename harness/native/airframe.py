@@ -6,6 +6,8 @@ What is read (JSBSim 1.3 semantics):
 * ``<mass_balance>``: empty weight, its CG, the base inertia (about the empty CG, in the
   ``negated_crossproduct_inertia`` convention, default true: the tensor's xz element is the
   ``ixz`` given), ``<pointmass>`` weights and locations;
+* the roll and yaw axes may be given in the STABILITY frame (``<axis frame="STABILITY">``,
+  rotated to body axes by alpha, as FGAerodynamics does; pitch is the same in both);
 * ``<propulsion>``: each ``<engine file=...>`` (a turbine, :mod:`harness.native.engine`) with
   its ``<thruster>`` ``<location>`` and ``<orient>`` (JSBSim's FGThruster reads ``orient``;
   an ``<orientation>`` there is silently ignored by JSBSim, so it is rejected here), and
@@ -127,6 +129,7 @@ class Airframe:
     inertia_slugft2: np.ndarray
     engines: tuple[Engine, ...]
     aero: xmlfunc.FunctionSet
+    moments_in_stability_axes: bool = False
 
     @property
     def mass_slug(self) -> float:
@@ -198,7 +201,7 @@ def _engines(root, aircraft_dir: Path) -> tuple[Engine, ...]:
     return tuple(engines)
 
 
-def _aerodynamics(root) -> xmlfunc.FunctionSet:
+def _aerodynamics(root) -> tuple[xmlfunc.FunctionSet, bool]:
     aero = root.find("aerodynamics")
     if aero is None:
         raise AircraftFileError(f"{_where(root)}: no <aerodynamics>")
@@ -208,14 +211,28 @@ def _aerodynamics(root) -> xmlfunc.FunctionSet:
                 f"{_where(child)}: <aerodynamics><{child.tag}> is outside the native model "
                 "(allowed: function, axis)"
             )
+    moment_frames = set()
     for axis in aero.findall("axis"):
         name = (axis.get("name") or "").upper()
-        if name not in (*FORCE_AXES, *MOMENT_AXES) or axis.get("frame") not in (None, "BODY"):
+        frame = (axis.get("frame") or "BODY").upper()
+        allowed = (
+            name in FORCE_AXES
+            and frame == "BODY"
+            or (name in MOMENT_AXES and frame in ("BODY", "STABILITY"))
+        )
+        if not allowed:
             raise AircraftFileError(
                 f"{_where(axis)}: <axis name={axis.get('name')!r} frame={axis.get('frame')!r}>: "
-                "the native model applies LIFT/DRAG/SIDE (wind) and ROLL/PITCH/YAW (body)"
+                "the native model applies LIFT/DRAG/SIDE (wind) and ROLL/PITCH/YAW (body or "
+                "STABILITY frame)"
             )
-    return xmlfunc.collect_functions(aero)
+        if name in ("ROLL", "YAW"):
+            moment_frames.add(frame)
+    if len(moment_frames) > 1:
+        raise AircraftFileError(
+            f"{_where(aero)}: ROLL and YAW must use the same frame, got {sorted(moment_frames)}"
+        )
+    return xmlfunc.collect_functions(aero), "STABILITY" in moment_frames
 
 
 def load_airframe(path: str | Path) -> Airframe:
@@ -232,6 +249,7 @@ def load_airframe(path: str | Path) -> Airframe:
     if metrics is None:
         raise AircraftFileError(f"{path}: no <metrics>")
     weight, cg, inertia = _mass_properties(root, root.find("propulsion"))
+    aero, stability_moments = _aerodynamics(root)
     return Airframe(
         source=str(path),
         wing_area_ft2=_value(metrics, "wingarea", FT2_PER_UNIT, "FT2"),
@@ -242,5 +260,6 @@ def load_airframe(path: str | Path) -> Airframe:
         cg_in=cg,
         inertia_slugft2=inertia,
         engines=_engines(root, path.parent),
-        aero=_aerodynamics(root),
+        aero=aero,
+        moments_in_stability_axes=stability_moments,
     )

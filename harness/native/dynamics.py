@@ -6,7 +6,8 @@ JSBSim's property names, the aircraft's aerodynamic functions are evaluated on i
 as FGAerodynamics does:
 
 * wind-axis forces ``(-D, S, -L)`` rotated to body axes by ``Tw2b(alpha, beta)``;
-* moments = axis moments + ``r_AERORP x F_aero`` (the arm from the CG to the reference point);
+* moments = axis moments (rotated from stability to body axes when the file says so)
+  + ``r_AERORP x F_aero`` (the arm from the CG to the reference point);
 * thrust of each engine along its thruster axis at its location.
 
 Still air, a flat non-rotating Earth and gravity ``g(h) = g0 (R / (R + h))^2`` (R the WGS84
@@ -161,6 +162,9 @@ def aerodynamic_loads(airframe: Airframe, props: Mapping[str, np.ndarray]) -> Ae
             for axis in ("ROLL", "PITCH", "YAW")
         ]
     )
+    if airframe.moments_in_stability_axes:  # Ts2b: rotate by alpha about the y axis
+        roll, pitch, yaw = moment
+        moment = np.array([ca * roll - sa * yaw, pitch, sa * roll + ca * yaw])
     arm = airframe.body_arm_ft(airframe.aero_rp_in)
     moment = moment + eom.cross(arm[:, None] if force.ndim == 2 else arm, force)
     return AeroResult(force, moment, values)
