@@ -12,7 +12,7 @@ import os
 import sys
 
 #: Sub-command modules, in the order ``icerisk --help`` lists them.
-COMMAND_MODULES: tuple[str, ...] = ("fly", "campaign", "export", "analyze")
+COMMAND_MODULES: tuple[str, ...] = ("trim", "modes", "fly", "campaign", "export", "analyze")
 
 
 def build_parser() -> argparse.ArgumentParser:

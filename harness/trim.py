@@ -1,5 +1,11 @@
 """Trim and modal analysis of the aircraft: ``harness.trim(...)`` and ``harness.modes(...)``.
 
+Both fly the process's JSBSim session (:func:`harness.fdm.session`): initial conditions,
+reset with the configuration of :mod:`harness.aircraft` (gross weight, CG, flaps, gear; any
+option left out takes the study configuration there), a constant icing severity ``eta``,
+then JSBSim's longitudinal trim (alpha, throttles, stabilizer via ``fcs/pitch-trim-cmd-norm``;
+elevators at zero column).
+
 How the modes are identified
 ----------------------------
 JSBSim's linearisation (:meth:`harness.fdm.FDMSession.linearize`) gives the state matrix over
@@ -31,12 +37,21 @@ import math
 
 import numpy as np
 
+from harness import aircraft
+from harness.fdm import session
+
 LONGITUDINAL_STATES = ("Vt", "Alpha", "Theta", "Q")
 LATERAL_STATES = ("Beta", "Phi", "P", "R")
 #: Minimum ratio |short period| / |phugoid| of the eigenvalue moduli for the split by size.
 MIN_TIME_SCALE_RATIO = 3.0
 #: Imaginary parts below this (rad/s) count as a real root.
 REAL_ROOT_TOLERANCE_RAD_S = 1e-9
+
+
+#: Allowed icing severity (the reference model warns against values above about 0.4).
+ETA_RANGE = (0.0, 0.4)
+#: Icing shapes of ``icing/shape`` (docs/interfaces.md).
+ICING_SHAPES = {"all": 0, "tail": 1, "wing": 2}
 
 
 class ModeIdentificationError(ValueError):
@@ -148,3 +163,129 @@ def identify_modes(A: np.ndarray, state_names: tuple[str, ...]) -> dict:
     block_roots = np.concatenate([lon_roots, lat_roots])
     coupling = float(max(np.abs(block_roots - root).min() for root in coupled_roots))
     return {**longitudinal_modes(lon_roots), **lateral_modes(lat_roots), "coupling": coupling}
+
+
+def _run_properties(flaps_deg, weight_lbf, cg_mac, gear_down, eta, icing_shape) -> dict:
+    """Return the property values of a configuration with a constant icing severity."""
+    study = aircraft.study_configuration()
+    eta = float(eta)
+    if not ETA_RANGE[0] <= eta <= ETA_RANGE[1]:
+        raise ValueError(f"trim: eta = {eta!r} is outside the allowed range {list(ETA_RANGE)}")
+    if icing_shape not in ICING_SHAPES:
+        raise ValueError(f"trim: icing_shape = {icing_shape!r} is not one of "
+                         f"{sorted(ICING_SHAPES)}")
+    values = aircraft.configuration_properties(
+        weight_lbf=study.weight_lbf if weight_lbf is None else weight_lbf,
+        cg_mac=study.cg_mac if cg_mac is None else cg_mac,
+        flaps_deg=study.flaps_deg if flaps_deg is None else flaps_deg,
+        gear_down=study.gear_down if gear_down is None else bool(gear_down))
+    # t0 = tmax = 0: eta equals eta_final from the first frame on (systems/icing.xml)
+    values.update({"icing/eta-final": eta, "icing/t0-s": 0.0, "icing/tmax-s": 0.0,
+                   "icing/shape": float(ICING_SHAPES[icing_shape])})
+    return values
+
+
+def _trim_session(altitude_m, speed_mps, altitude_ft, mach, flaps_deg, weight_lbf, cg_mac,
+                  gear_down, eta, icing_shape, strict):
+    study = aircraft.study_configuration()
+    if altitude_m is None and altitude_ft is None:
+        altitude_m = study.altitude_m
+    if speed_mps is None and mach is None:
+        speed_mps = study.airspeed_mps
+    properties = _run_properties(flaps_deg, weight_lbf, cg_mac, gear_down, eta, icing_shape)
+    fdm = session()
+    fdm.set_initial_conditions(altitude_m, speed_mps, altitude_ft=altitude_ft, mach=mach)
+    fdm.reset(properties)
+    result = fdm.trim("longitudinal", strict=strict)
+    summary = {
+        "converged": result.converged, "reason": result.reason,
+        "alpha_deg": result.alpha_deg, "theta_deg": result.theta_deg,
+        "gamma_deg": result.gamma_deg, "elevator_deg": result.elevator_deg,
+        "elevator_left_deg": result.elevator_left_deg,
+        "elevator_right_deg": result.elevator_right_deg,
+        "stabilizer_deg": result.stabilizer_deg, "throttle": result.throttle,
+        "CL": result.cl, "CD": result.cd, "mach": result.mach, "qbar_pa": result.qbar_pa,
+        "true_airspeed_mps": result.true_airspeed_mps, "altitude_m": result.altitude_m,
+        "weight_lbf": result.weight_lbf,
+        "cg_mac": study.cg_mac if cg_mac is None else float(cg_mac),
+        "flaps_deg": properties[aircraft.FLAP_COMMAND],
+        "gear_down": properties[aircraft.GEAR_COMMAND] > 0.5,
+        "eta": float(eta), "icing_shape": icing_shape,
+        "residuals": result.residuals,
+    }
+    return fdm, summary
+
+
+def trim(altitude_m: float | None = None, speed_mps: float | None = None, *,
+         altitude_ft: float | None = None, mach: float | None = None,
+         flaps_deg: float | None = None, weight_lbf: float | None = None,
+         cg_mac: float | None = None, gear_down: bool | None = None, eta: float = 0.0,
+         icing_shape: str = "all", strict: bool = True) -> dict:
+    """Trim the aircraft in steady wings-level level flight.
+
+    Parameters
+    ----------
+    altitude_m, altitude_ft : float, optional
+        Altitude above sea level (m or ft; at most one). Default: the study altitude.
+    speed_mps, mach : float, optional
+        True airspeed (m/s) or Mach number (at most one). Default: the study airspeed.
+    flaps_deg, weight_lbf, cg_mac, gear_down : optional
+        Flap setting (deg), gross weight (lbf), CG (fraction of MAC), gear extended; each
+        defaults to the study configuration of :mod:`harness.aircraft`.
+    eta : float
+        Constant icing severity factor, 0..0.4 (0: clean).
+    icing_shape : {"all", "tail", "wing"}
+        Published set of icing factors K.
+    strict : bool
+        Raise :class:`harness.fdm.TrimError` when the trim fails (default); if False return
+        the state with ``converged`` False and the ``reason``.
+
+    Returns
+    -------
+    dict
+        ``converged``, ``reason``, ``alpha_deg``, ``theta_deg``, ``gamma_deg``,
+        ``elevator_deg`` (mean of both sides) and each side, ``stabilizer_deg``, ``throttle``
+        (0..1, mean lever), ``CL``, ``CD`` (wind axes), ``mach``, ``qbar_pa``,
+        ``true_airspeed_mps``, ``altitude_m``, ``weight_lbf``, the configuration
+        (``cg_mac``, ``flaps_deg``, ``gear_down``, ``eta``, ``icing_shape``) and the trim
+        ``residuals`` (ft/s^2, rad/s^2).
+
+    Raises
+    ------
+    ValueError
+        If an argument is outside its range (message names the field and the range).
+    harness.fdm.TrimError
+        If the aircraft cannot be trimmed there (e.g. below the stall speed).
+    """
+    return _trim_session(altitude_m, speed_mps, altitude_ft, mach, flaps_deg, weight_lbf,
+                         cg_mac, gear_down, eta, icing_shape, strict)[1]
+
+
+def modes(altitude_m: float | None = None, speed_mps: float | None = None, *,
+          altitude_ft: float | None = None, mach: float | None = None,
+          flaps_deg: float | None = None, weight_lbf: float | None = None,
+          cg_mac: float | None = None, gear_down: bool | None = None, eta: float = 0.0,
+          icing_shape: str = "all") -> dict:
+    """Trim the aircraft, linearise it and return its classical modes.
+
+    Parameters are those of :func:`trim` (the trim must converge).
+
+    Returns
+    -------
+    dict
+        ``trim`` (the :func:`trim` result), ``short_period``, ``phugoid``, ``dutch_roll``
+        (``eigenvalue`` [re, im] in 1/s, ``eigenvalues``, ``wn_rad_s``, ``zeta``,
+        ``period_s``), ``roll``, ``spiral`` (``eigenvalue``, ``time_constant_s``) and
+        ``coupling`` (1/s); see the module docstring for how the modes are identified.
+
+    Raises
+    ------
+    harness.fdm.TrimError
+        If the trim fails.
+    ModeIdentificationError
+        If the eigenvalues do not show the expected modes.
+    """
+    fdm, summary = _trim_session(altitude_m, speed_mps, altitude_ft, mach, flaps_deg,
+                                 weight_lbf, cg_mac, gear_down, eta, icing_shape, strict=True)
+    model = fdm.linearize()
+    return {"trim": summary, **identify_modes(model.A, model.state_names)}
