@@ -1,0 +1,122 @@
+"""The analysis pipeline on arrays (stats.analysis): orientation, record layout, bad input."""
+
+import json
+
+import numpy as np
+import pytest
+
+from stats import analysis, copulas, marginals
+from stats.describe import SampleError, describe
+
+GEV_V, GEV_A = (-0.1, 0.85, 0.06), (0.05, 0.72, 0.11)
+V_C, ALPHA_C = 80.0, 14.0
+
+
+def known_sample(n, seed, theta=2.0):
+    """(v_min_mps, alpha_max_deg) whose oriented pair has GEV margins and a Clayton copula."""
+    uv = copulas.Copula("clayton", 0, theta).sample(n, np.random.default_rng(seed))
+    y_v, y_a = marginals.ppf("gev", GEV_V, uv[:, 0]), marginals.ppf("gev", GEV_A, uv[:, 1])
+    return V_C / y_v, ALPHA_C * y_a
+
+
+@pytest.fixture(scope="module")
+def small_result():
+    v, a = known_sample(300, 1)
+    return analysis.analyze(v, a, V_C, ALPHA_C, n_boot_gof=19, n_boot_risk=20, seed=3)
+
+
+def test_record_has_the_documented_names(small_result):
+    s = small_result.summary
+    assert set(s["marginals"]) == {"v_min_mps", "alpha_max_deg"}
+    for var in ("v_min_mps", "alpha_max_deg"):
+        assert list(s["marginals"][var]) == list(marginals.FAMILIES)
+        gev = s["marginals"][var]["gev"]
+        assert set(gev["params"]) == {"xi", "mu", "sigma"}
+        for key in ("loglik", "aic", "bic", "ks", "ks_p", "ad", "ad_p", "chi2", "chi2_p", "rank"):
+            assert np.isfinite(gev[key]), key
+        assert "orientation" in s["variables"][var]
+    assert {c["family"] for c in s["copulas"]} == set(copulas.FAMILIES)
+    assert sorted(c["rank"] for c in s["copulas"]) == list(range(1, 21))
+    for key in ("v_min", "alpha_max", "joint", "empirical"):
+        r = s["risk"][key]
+        assert 0.0 <= r["ci_low"] < r["ci_high"] <= 1.0, key
+        assert r["level"] in "ABCDE"
+    emp = s["risk"]["empirical"]
+    assert emp["ci_low"] <= emp["p"] <= emp["ci_high"]
+    # Table 1 is of the raw samples, in their own units
+    assert s["describe"]["v_min_mps"] == describe(small_result.raw["v_min_mps"])
+
+
+def test_write_outputs_tables_figures_json(small_result, tmp_path):
+    files = analysis.write_outputs(small_result, tmp_path / "out", tmp_path / "r.json")
+    names = {f.name for f in files}
+    for stem in ("table1_describe", "table2_parameters", "table3_gof_v_min",
+                 "table4_gof_alpha_max", "table5_copulas", "table_risk"):
+        assert {stem + ".csv", stem + ".md"} <= names
+    for fig in ("fig7_credibility", "fig8_marginals", "fig9_joint_histogram",
+                "fig10_copula_densities"):
+        assert (tmp_path / "out" / f"{fig}.png").stat().st_size > 10_000
+    data = json.loads((tmp_path / "r.json").read_text())
+    assert data["risk"]["joint"]["p"] == small_result.summary["risk"]["joint"]["p"]
+    md = (tmp_path / "out" / "table5_copulas.md").read_text().splitlines()
+    assert len(md) == 2 + 20  # header, rule, one row per family and rotation
+
+
+def test_fits_are_invariant_to_the_reference_speed():
+    """V_ref only rescales V_ref / V_min; all six families are scale families."""
+    v, a = known_sample(200, 2)
+    r1 = analysis.analyze(v, a, V_C, ALPHA_C, n_boot_gof=9, n_boot_risk=5, seed=1).summary
+    r2 = analysis.analyze(v, a, 1.5 * V_C, 2.0 * ALPHA_C, n_boot_gof=9, n_boot_risk=5,
+                          seed=1).summary
+    for var in ("v_min_mps", "alpha_max_deg"):
+        for fam in marginals.FAMILIES:
+            a1, a2 = r1["marginals"][var][fam], r2["marginals"][var][fam]
+            # the same uniforms drive both bootstraps, so statistics and p-values agree up to
+            # the optimisers' tolerances (1e-6 on a K-S distance of order 0.05)
+            assert abs(a1["ks"] - a2["ks"]) < 1e-6 and a1["ks_p"] == a2["ks_p"], (var, fam)
+            assert a1["rank"] == a2["rank"]
+    assert r1["copulas"][0]["theta"] == pytest.approx(r2["copulas"][0]["theta"], rel=1e-9)
+
+
+@pytest.mark.slow
+def test_pipeline_joint_risk_matches_the_exact_probability():
+    """On 3000 runs of a known model the estimated joint risk is within 4 bootstrap SEs."""
+    theta = 2.0
+    v, a = known_sample(3000, 7, theta)
+    f_v = marginals.cdf("gev", GEV_V, [1.0])[0]
+    f_a = marginals.cdf("gev", GEV_A, [1.0])[0]
+    exact_joint = float(1.0 - copulas.Copula("clayton", 0, theta).cdf(f_v, f_a))
+    exact = {"v_min": 1.0 - f_v, "alpha_max": 1.0 - f_a, "joint": exact_joint}
+    s = analysis.analyze(v, a, V_C, ALPHA_C, n_boot_gof=19, n_boot_risk=100, seed=5).summary
+    for key, p_true in exact.items():
+        r = s["risk"][key]
+        se = (r["ci_high"] - r["ci_low"]) / (2 * 1.96)
+        err = abs(r["p"] - p_true)
+        assert err < 4 * se, f"{key}: estimate {r['p']:.4f}, exact {p_true:.4f}, error {err:.4f}"
+    assert s["copulas"][0]["family"] in ("clayton", "gaussian", "frank", "gumbel", "joe")
+
+
+@pytest.mark.parametrize("mutate,message", [
+    (lambda v, a: (np.where(np.arange(v.size) == 5, np.nan, v), a),
+     "column 'v_min_mps' has 1 non-finite value"),
+    (lambda v, a: (v[:29], a[:29]), "column 'v_min_mps' has 29 value"),
+    (lambda v, a: (v, np.full(v.size, 9.0)), "column 'alpha_max_deg' is constant"),
+    (lambda v, a: (None, a), "column 'v_min_mps' is missing"),
+    (lambda v, a: (v, a[:-1]), "they must pair run by run"),
+    (lambda v, a: (-v, a), "'v_min_mps' must be > 0"),
+])
+def test_bad_input_is_rejected_before_any_fit(mutate, message):
+    v, a = known_sample(60, 4)
+    v, a = mutate(v, a)
+    with pytest.raises(SampleError, match=message):
+        analysis.analyze(v, a, V_C, ALPHA_C, source="runs.csv")
+
+
+def test_bad_limits_and_options():
+    v, a = known_sample(60, 4)
+    with pytest.raises(SampleError, match="'alpha_c_deg' must be finite and > 0"):
+        analysis.analyze(v, a, V_C, np.zeros(60))
+    with pytest.raises(SampleError, match="'v_c_mps' must be one value or one per run"):
+        analysis.analyze(v, a, np.ones(7), ALPHA_C)
+    with pytest.raises(ValueError, match="n_boot_gof must be >= 1"):
+        analysis.analyze(v, a, V_C, ALPHA_C, n_boot_gof=0)
