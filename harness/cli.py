@@ -12,7 +12,9 @@ import os
 import sys
 
 #: Sub-command modules, in the order ``icerisk --help`` lists them.
-COMMAND_MODULES: tuple[str, ...] = ("trim", "modes", "fly", "campaign", "export", "analyze")
+COMMAND_MODULES: tuple[str, ...] = (
+    "trim", "modes", "fly", "campaign", "export", "analyze", "window",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:
