@@ -6,8 +6,9 @@ dangerous colour over all parameters at that instant (paper Eq. 28); the fractio
 P_r, P_b of the four colours over the forecast interval, weighted by the risk gains, give the
 risk value R = P_b V_b + P_r V_r + P_y V_y + P_g V_g of one flight condition.
 
-All functions here are pure functions on arrays; the envelope references that resolve the
-break points come from :mod:`harness.window_refs`.
+The colouring functions are pure functions on arrays; :func:`envelope_references` evaluates
+the reference quantities that resolve the break points (stall AOA, stall speed, maximum
+operating speed, structural load limits) at every instant of a flight.
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from harness import aircraft
+from harness.native.atmosphere import GAMMA_AIR, standard_atmosphere
 from harness.palette import (
     BLACK_DEEP,
     BLACK_LIGHT,
@@ -197,3 +200,108 @@ def assess(
         fractions=fractions,
         risk=risk_value(fractions, palette.gains),
     )
+
+
+#: Maximum operating Mach number MMO of the 747-100/200 class.
+MMO = 0.92
+#: Sea-level standard pressure (Pa) and speed of sound (m/s), for the CAS conversion.
+_P0_PA = 101_325.0
+_A0_MPS = 340.294
+_MPS_PER_KT = 1852.0 / 3600.0
+#: Limit manoeuvring load factors (g) of CS/FAR 25.337 (flaps up: +2.5 for a transport of this
+#: weight, -1.0) and 25.345 (flaps extended: +2.0, 0.0).
+NZ_LIMITS_FLAPS_UP_G = (-1.0, 2.5)
+NZ_LIMITS_FLAPS_DOWN_G = (0.0, 2.0)
+
+
+def cas_to_tas_mps(cas_mps: np.ndarray, altitude_m: np.ndarray) -> np.ndarray:
+    """True airspeed (m/s) of a calibrated airspeed (m/s) at an altitude (m), ISA, subsonic.
+
+    Uses the compressible pitot relations: impact pressure from CAS at sea level, then the Mach
+    number at the local static pressure, times the local speed of sound.
+    """
+    air = standard_atmosphere(altitude_m)
+    k = (GAMMA_AIR - 1.0) / 2.0
+    e = GAMMA_AIR / (GAMMA_AIR - 1.0)
+    qc = _P0_PA * ((1.0 + k * (np.asarray(cas_mps) / _A0_MPS) ** 2) ** e - 1.0)
+    mach = np.sqrt(((qc / air.pressure_pa + 1.0) ** (1.0 / e) - 1.0) / k)
+    return mach * air.speed_of_sound_mps
+
+
+def max_operating_speed_mps(flaps_deg: float, altitude_m: np.ndarray) -> np.ndarray:
+    """Maximum operating true airspeed (m/s): the least of VMO (or the flap placard) and MMO.
+
+    Parameters
+    ----------
+    flaps_deg : float
+        Flap setting (deg); the placard speeds (CAS) are :data:`harness.aircraft.FLAP_PLACARD_KT`
+        (flaps 0: VMO = 365 KCAS).
+    altitude_m : numpy.ndarray
+        Altitude (m) at each instant.
+    """
+    if flaps_deg not in aircraft.FLAP_PLACARD_KT:
+        raise ValueError(
+            f"flaps_deg = {flaps_deg}: allowed: {sorted(aircraft.FLAP_PLACARD_KT)} deg"
+        )
+    altitude_m = np.asarray(altitude_m, dtype=float)
+    placard = cas_to_tas_mps(aircraft.FLAP_PLACARD_KT[flaps_deg] * _MPS_PER_KT, altitude_m)
+    return np.minimum(placard, MMO * standard_atmosphere(altitude_m).speed_of_sound_mps)
+
+
+def envelope_references(
+    history: Mapping[str, np.ndarray], weight_lbf: float, flaps_deg: float
+) -> dict[str, np.ndarray]:
+    """Reference quantities of the palette at every instant of a flight.
+
+    Parameters
+    ----------
+    history : mapping of str to numpy.ndarray
+        Channels ``mach``, ``eta`` and ``altitude_m``, each ``(T,)``.
+    weight_lbf : float
+        Gross weight (lbf).
+    flaps_deg : float
+        Flap setting (deg).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``alpha_stall_deg`` (:func:`harness.envelope.stall_alpha_deg` at the flap setting, Mach
+        and eta of each instant), ``stall_speed_mps`` (:func:`harness.envelope.stall_speed_mps`,
+        true airspeed), ``max_operating_speed_mps``, ``nz_limit_max_g``, ``nz_limit_min_g``.
+        Non-finite samples (a flight that diverged) take the last finite value.
+    """
+    from harness import envelope
+
+    mach, eta, altitude = (_hold_finite(np.asarray(history[k], dtype=float), k)
+                           for k in ("mach", "eta", "altitude_m"))
+    altitude = np.clip(altitude, 0.0, 20_000.0)
+    low, high = NZ_LIMITS_FLAPS_UP_G if flaps_deg == 0.0 else NZ_LIMITS_FLAPS_DOWN_G
+    n = mach.size
+    return {
+        "alpha_stall_deg": np.broadcast_to(
+            envelope.stall_alpha_deg(flaps_deg, mach, eta), (n,)).astype(float),
+        "stall_speed_mps": np.broadcast_to(
+            envelope.stall_speed_mps(weight_lbf, flaps_deg, mach, eta, altitude), (n,)
+        ).astype(float),
+        "max_operating_speed_mps": max_operating_speed_mps(flaps_deg, altitude),
+        "nz_limit_max_g": np.full(n, high),
+        "nz_limit_min_g": np.full(n, low),
+    }
+
+
+def climb_rate_mps(time_s: np.ndarray, altitude_m: np.ndarray) -> np.ndarray:
+    """Rate of climb (m/s, positive up) from an altitude history (second-order differences)."""
+    time_s, altitude_m = np.asarray(time_s, dtype=float), np.asarray(altitude_m, dtype=float)
+    if time_s.size < 2:
+        return np.zeros_like(altitude_m)
+    return np.gradient(altitude_m, time_s)
+
+
+def _hold_finite(values: np.ndarray, name: str) -> np.ndarray:
+    finite = np.isfinite(values)
+    if not finite.any():
+        raise ValueError(f"channel {name!r} has no finite sample")
+    index = np.maximum.accumulate(np.where(finite, np.arange(values.size), 0))
+    first = int(np.argmax(finite))
+    index[:first] = first
+    return values[index]
