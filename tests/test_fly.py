@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -83,3 +85,135 @@ def test_extremes_refuse_incomplete_series():
     del series["mach"]
     with pytest.raises(ValueError, match="mach"):
         extremes(series, 3000.0)
+
+
+# ---------------------------------------------------------------- flights through JSBSim
+SHORT = ["scenario.duration_s=40", "icing.eta_final=0.0", "faults.aoa.mode=none",
+         "faults.elevator_left.mode=none"]
+
+
+@pytest.fixture(scope="module")
+def backend():
+    from harness.flight import JSBSimBackend
+
+    return JSBSimBackend()
+
+
+def fly(backend, sets, **kwargs):
+    from harness import scenario as sc
+
+    return backend.fly([sc.load("paper-case", sets).resolve()], timeseries=True, **kwargs)[0]
+
+
+def test_undisturbed_flight_holds_the_trim(backend):
+    result = fly(backend, SHORT)
+    ts, rec = result.timeseries, result.record
+    assert rec.status == "ok" and rec.reason == ""
+    # Trimmed at 3000 m / 120 m/s: the first frame is the trim point (JSBSim's own trim
+    # result, to its residual tolerance).
+    assert ts["airspeed_mps"][0] == pytest.approx(120.0, rel=1e-6)
+    assert ts["altitude_m"][0] == pytest.approx(3000.0, abs=1e-6)
+    assert ts["alpha_deg"][0] == pytest.approx(result.trim["alpha_deg"], abs=1e-9)
+    # No disturbance: the pilot and the normal law keep the attitude within 0.05 deg of trim
+    # (a drifting trim or a wrongly signed loop moves it by degrees within 40 s).
+    assert np.max(np.abs(ts["theta_deg"] - result.trim["theta_deg"])) < 0.05
+    assert len(ts["time_s"]) == 40 / 0.02 + 1
+
+
+def test_run_parameters_reach_jsbsim(backend):
+    result = fly(backend, ["scenario.duration_s=30", "icing.eta_final=0.2", "icing.tmax_s=20",
+                           "faults.elevator_left.onset_s=5", "faults.elevator_left.value_deg=-6",
+                           "faults.aoa.onset_s=10", "faults.aoa.value_deg=3"])
+    ts = result.timeseries
+    t = ts["time_s"]
+    # icing.xml's ramp against the closed form eta_final * (t - t0) / (tmax - t0) (round-off).
+    assert np.max(np.abs(ts["eta"] - np.clip(t / 20.0, 0, 1) * 0.2)) < 1e-12
+    after = t > 6.0  # the jam: the left elevator sits at the stuck angle after its onset
+    assert np.max(np.abs(ts["elevator_left_deg"][after] + 6.0)) < 1e-9
+    # The sensors run in the FCS, before the equations of motion, so a frame's sensed alpha
+    # is the true alpha at the start of the frame (the previous record) plus the bias, exactly.
+    bias = ts["alpha_sensed_deg"][1:] - ts["alpha_deg"][:-1]
+    late, early = t[1:] > 10.1, t[1:] < 9.9
+    assert np.max(np.abs(bias[late] - 3.0)) < 1e-9 and np.max(np.abs(bias[early])) < 1e-9
+
+
+def test_pilot_holds_the_displayed_attitude(backend):
+    # A +2 deg bias on the pitch-attitude sensor from 5 s: the pilot holds the *displayed*
+    # attitude at trim, so in the steady state (zero C* demand, zero column) the true attitude
+    # settles 2 deg below trim. 0.2 deg allows for the phugoid left after 60 s.
+    result = fly(backend, [*SHORT, "scenario.duration_s=90", "faults.theta.mode=bias",
+                           "faults.theta.value_deg=2", "faults.theta.onset_s=5"])
+    ts = result.timeseries
+    late = ts["time_s"] > 70.0
+    shift = np.mean(ts["theta_deg"][late]) - result.trim["theta_deg"]
+    assert shift == pytest.approx(-2.0, abs=0.2), f"true attitude shift {shift:.3f} deg"
+    assert np.mean(ts["theta_sensed_deg"][late]) == pytest.approx(result.trim["theta_deg"],
+                                                                  abs=0.1)
+
+
+def test_sampled_pilot_gain_range_is_stable_at_the_slowest_pilot(backend):
+    from harness import scenario as sc
+
+    kp_max = sc.load("paper-case").distributions["pilot.kp_norm_per_deg"].params["high"]
+    result = fly(backend, ["scenario.duration_s=80", "icing.eta_final=0.3", "icing.tmax_s=5",
+                           "faults.aoa.onset_s=10", "faults.elevator_left.onset_s=10",
+                           "faults.elevator_left.value_deg=-15", f"pilot.kp_norm_per_deg={kp_max}",
+                           "pilot.tau_s=0.3", "pilot.tn_s=0.2"])
+    ts = result.timeseries
+    late = ts["time_s"] > 50.0
+    # A pilot-law loop near its stability limit keeps a limit cycle of several degrees (it does
+    # at twice this gain); a stable one is down to hundredths of a degree 40 s after the jam.
+    assert np.std(ts["theta_deg"][late]) < 0.05
+    assert np.std(ts["column"][late]) < 0.01
+
+
+def test_same_run_twice_on_one_session_is_identical(backend):
+    first = fly(backend, ["scenario.duration_s=20", "faults.aoa.onset_s=5",
+                          "faults.elevator_left.onset_s=5"]).record
+    fly(backend, ["scenario.duration_s=20", "icing.eta_final=0.1",
+                  "faults.elevator_left.value_deg=12", "faults.elevator_left.onset_s=2"])
+    again = fly(backend, ["scenario.duration_s=20", "faults.aoa.onset_s=5",
+                          "faults.elevator_left.onset_s=5"]).record
+    assert first.extremes == again.extremes  # the reset leaves nothing of the other run
+
+
+def test_ground_impact_ends_the_run(backend):
+    result = fly(backend, ["scenario.duration_s=120", "initial.altitude_m=300",
+                           "faults.elevator_left.value_deg=15", "faults.elevator_left.onset_s=1",
+                           "faults.elevator_right.mode=stuck",
+                           "faults.elevator_right.value_deg=15",
+                           "faults.elevator_right.onset_s=1", "pilot.task=none"])
+    rec, ts = result.record, result.timeseries
+    assert rec.status == "ground_impact" and rec.extremes["ground_impact"]
+    assert ts["altitude_agl_m"][-1] <= 0.0 < ts["altitude_agl_m"][-2]
+    assert rec.extremes["altitude_loss_m"] >= 300.0 - 1.0  # terrain at sea level here
+    assert ts["time_s"][-1] < 120.0
+
+
+def test_non_finite_state_ends_the_run(backend, monkeypatch):
+    # JSBSim keeps integrating NaN; the harness must stop at the first non-finite frame. The
+    # airspeed reading turns NaN after 100 frames, as a diverged state would.
+    from harness import flight
+
+    real = flight.JSBSimBackend._fast_getter
+
+    def getter(self, name):
+        get = real(self, name)
+        if name != "velocities/vt-fps":
+            return get
+        calls = iter(range(10**9))
+        return lambda: math.nan if next(calls) >= 100 else get()
+
+    monkeypatch.setattr(flight.JSBSimBackend, "_fast_getter", getter)
+    result = fly(backend, ["scenario.duration_s=20"])
+    assert result.record.status == "non_finite" and result.record.extremes["non_finite"]
+    assert "t = 2.00 s" in result.record.reason
+    assert len(result.timeseries["time_s"]) == 100  # frames 0..99, the NaN frame left out
+    assert np.all(np.isfinite(result.timeseries["airspeed_mps"]))
+
+
+def test_trim_failure_is_recorded(backend):
+    result = fly(backend, ["initial.airspeed_mps=60", "initial.flaps_deg=0",
+                           "initial.weight_lbf=775000"])
+    assert result.record.status == "trim_failed" and result.record.reason
+    assert result.timeseries is None and math.isnan(result.record.to_row()["v_min_mps"])
