@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Sequence
+from functools import partial
 
 import numpy as np
 
@@ -141,8 +142,14 @@ class JSBSimBackend:
                                               time.perf_counter() - start), trim=trim.as_dict())
         data = self._series(frames, channels, scenario.dt_s)
         found = extremes(data, init.altitude_m)
-        found.update(stall_limits(found, init.weight_lbf, init.flaps_deg,
-                                  envelope.stall_alpha_deg, envelope.stall_speed_mps))
+        shape = scenario.icing.shape
+        try:
+            found.update(stall_limits(found, init.weight_lbf, init.flaps_deg,
+                                      partial(envelope.stall_alpha_deg, shape=shape),
+                                      partial(envelope.stall_speed_mps, shape=shape)))
+        except ValueError as error:  # an extreme outside the envelope model's range
+            found.update(alpha_c_deg=math.nan, v_c_mps=math.nan, stall_exceeded=False)
+            reason = "; ".join(filter(None, [reason, f"stall limits not evaluated: {error}"]))
         record = RunRecord(
             run_index=scenario.run_index, seed=scenario.seed, draws=dict(scenario.draws),
             status=status, reason=reason, wall_time_s=time.perf_counter() - start,
