@@ -18,9 +18,9 @@
  <property value="0.06">fcs/ap/param/theta-kd-s_deg</property>
  <property value="0.05">fcs/ap/param/speed-kp-1_mps</property>
  <property value="0.01">fcs/ap/param/speed-ki-1_mps_s</property>
- <property value="0.05">fcs/ap/param/phi-kp-1_deg</property>
- <property value="0.005">fcs/ap/param/phi-ki-1_deg_s</property>
- <property value="0.05">fcs/ap/param/roll-rate-kd-s_deg</property>
+ <property value="0.08">fcs/ap/param/phi-kp-1_deg</property>
+ <property value="0.001">fcs/ap/param/phi-ki-1_deg_s</property>
+ <property value="0.1">fcs/ap/param/roll-rate-kd-s_deg</property>
  <property value="0.2">fcs/ap/param/yaw-damper-k-s_deg</property>
  <property value="0.1">fcs/ap/param/sideslip-k-1_deg</property>
 

@@ -36,7 +36,7 @@
  <property value="4.0">fcs/fbw/param/alpha-prot-margin-deg</property>
  <property value="2.0">fcs/fbw/param/alpha-max-margin-deg</property>
  <property value="0.5">fcs/fbw/param/alpha-phase-advance-s</property>
- <property value="0.15">fcs/fbw/param/alpha-limit-gain-g_deg</property>
+ <property value="0.25">fcs/fbw/param/alpha-limit-gain-g_deg</property>
  <property value="188.0">fcs/fbw/param/vmo-cas-mps</property>
  <property value="0.92">fcs/fbw/param/mmo</property>
  <property value="0.05">fcs/fbw/param/overspeed-gain-g_mps</property>
@@ -206,8 +206,10 @@
     </sum>
    </function>
   </fcs_function>
-  <fcs_function name="fcs/fbw/dnz-alpha-limit-g">
-   <description>load-factor increment that steers the sensed alpha to the commanded alpha (g)</description>
+  <fcs_function name="fcs/fbw/alpha-error-g">
+   <description>alpha-protection error (g of C*): gain * (alpha_cmd - alpha_lead). It competes
+    with the C* error for the PI input (control augmentation): where it is the smaller, the
+    integrator servoes the sensed alpha (with phase advance) to the commanded alpha</description>
    <function>
     <product>
      <property>fcs/fbw/param/alpha-limit-gain-g_deg</property>
@@ -259,37 +261,16 @@
    </function>
   </fcs_function>
   <fcs_function name="fcs/fbw/dnz-cmd-g">
-   <description>protected load-factor increment demand (g): the alpha path has priority, the
-    load-factor envelope bounds everything</description>
+   <description>protected load-factor increment demand (g): the attitude-limited demand bounded
+    by the load-factor envelope</description>
    <function>
     <max>
      <min>
       <property>fcs/fbw/dnz-attitude-limited-g</property>
-      <property>fcs/fbw/dnz-alpha-limit-g</property>
       <difference><property>fcs/fbw/nz-max-g</property><property>fcs/fbw/nz-ref-g</property></difference>
      </min>
      <difference><property>fcs/fbw/nz-min-g</property><property>fcs/fbw/nz-ref-g</property></difference>
     </max>
-   </function>
-  </fcs_function>
-  <switch name="fcs/fbw/alpha-protection-active">
-   <description>1 while the alpha path is the selected demand</description>
-   <default value="0"/>
-   <test value="1">
-    fcs/fbw/dnz-alpha-limit-g LT fcs/fbw/dnz-attitude-limited-g
-   </test>
-  </switch>
-  <fcs_function name="fcs/fbw/protection-active">
-   <description>1 while any protection modifies the pilot demand (freezes the stabilizer trim)</description>
-   <function>
-    <ifthen>
-     <lt>
-      <abs><difference><property>fcs/fbw/dnz-cmd-g</property><property>fcs/fbw/dnz-pilot-cmd-g</property></difference></abs>
-      <value>1e-9</value>
-     </lt>
-     <value>0</value>
-     <value>1</value>
-    </ifthen>
    </function>
   </fcs_function>
  </channel>
@@ -316,6 +297,38 @@
    <input>fcs/fbw/cstar-cmd-g</input>
    <input>-fcs/fbw/cstar-g</input>
   </summer>
+  <fcs_function name="fcs/fbw/control-error-g">
+   <description>error into the PI (g): the smaller of the C* error and the alpha-protection error,
+    so the alpha protection overrides any nose-up demand (a forward column, which lowers the C*
+    error, always gets through)</description>
+   <function>
+    <min><property>fcs/fbw/cstar-error-g</property><property>fcs/fbw/alpha-error-g</property></min>
+   </function>
+  </fcs_function>
+  <switch name="fcs/fbw/alpha-protection-active">
+   <description>1 while the alpha-protection error drives the PI</description>
+   <default value="0"/>
+   <test value="1">
+    fcs/fbw/alpha-error-g LT fcs/fbw/cstar-error-g
+   </test>
+  </switch>
+  <fcs_function name="fcs/fbw/protection-active">
+   <description>1 while any protection modifies the pilot demand or drives the PI (freezes the
+    stabilizer trim)</description>
+   <function>
+    <ifthen>
+     <or>
+      <gt><property>fcs/fbw/alpha-protection-active</property><value>0.5</value></gt>
+      <gt>
+       <abs><difference><property>fcs/fbw/dnz-cmd-g</property><property>fcs/fbw/dnz-pilot-cmd-g</property></difference></abs>
+       <value>1e-9</value>
+      </gt>
+     </or>
+     <value>1</value>
+     <value>0</value>
+    </ifthen>
+   </function>
+  </fcs_function>
   <fcs_function name="fcs/fbw/pi-trigger">
    <description>integrator control of the PI: -1 reset (law disengaged), 1 hold (the elevator
     command is at a travel limit and the error drives it further), 0 integrate</description>
@@ -327,11 +340,11 @@
       <or>
        <and>
         <le><property>fcs/fbw/elevator-unlimited-cmd-deg</property><property>fcs/fbw/param/elevator-min-deg</property></le>
-        <gt><property>fcs/fbw/cstar-error-g</property><value>0</value></gt>
+        <gt><property>fcs/fbw/control-error-g</property><value>0</value></gt>
        </and>
        <and>
         <ge><property>fcs/fbw/elevator-unlimited-cmd-deg</property><property>fcs/fbw/param/elevator-max-deg</property></ge>
-        <lt><property>fcs/fbw/cstar-error-g</property><value>0</value></lt>
+        <lt><property>fcs/fbw/control-error-g</property><value>0</value></lt>
        </and>
       </or>
       <value>1</value>
@@ -344,9 +357,9 @@
    <function><product><property>fcs/fbw/param/ki-deg_g_s</property><property>fcs/fbw/gain-schedule</property></product></function>
   </fcs_function>
   <pid name="fcs/fbw/cstar-integral-deg">
-   <description>integral of the C* error (deg of nose-up elevator); holds the steady elevator
+   <description>integral of the control error (deg of nose-up elevator); holds the steady elevator
     offset and trims out persistent moments such as a jammed elevator half</description>
-   <input>fcs/fbw/cstar-error-g</input>
+   <input>fcs/fbw/control-error-g</input>
    <kp>0</kp>
    <ki type="rect">fcs/fbw/ki-scheduled</ki>
    <kd>0</kd>
@@ -369,7 +382,7 @@
        <product>
         <property>fcs/fbw/gain-schedule</property>
         <property>fcs/fbw/param/kp-deg_g</property>
-        <property>fcs/fbw/cstar-error-g</property>
+        <property>fcs/fbw/control-error-g</property>
        </product>
        <property>fcs/fbw/cstar-integral-deg</property>
       </sum>

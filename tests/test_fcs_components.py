@@ -147,6 +147,7 @@ LAW_PARAMS = {  # design constants of systems/fbw-pitch.xml, read back from the 
 LAW_OUTPUTS = ["fcs/fbw/elevator-left-cmd-deg", "fcs/fbw/elevator-right-cmd-deg",
                "fcs/fbw/stabilizer-cmd-deg", "fcs/fbw/cstar-integral-deg",
                "fcs/fbw/elevator-unlimited-cmd-deg", "fcs/fbw/dnz-cmd-g",
+               "fcs/fbw/cstar-error-g", "fcs/fbw/alpha-error-g", "fcs/fbw/control-error-g",
                "fcs/fbw/protection-active", "fcs/fbw/alpha-protection-active",
                "fcs/fbw/trim-trigger"]
 HOLD_LEFT_DEG, HOLD_RIGHT_DEG, HOLD_STAB_DEG = -1.5, -1.2, -2.0
@@ -160,7 +161,10 @@ PROTECTION_CASES = {
     "alpha_above_prot_neutral": {"sensors/alpha-deg": 12.0},
     "alpha_above_prot_full_aft": {"sensors/alpha-deg": 12.0, "pilot/column-norm": 1.0},
     "alpha_above_prot_full_forward": {"sensors/alpha-deg": 12.0, "pilot/column-norm": -1.0},
-    "alpha_rate_advance": {"sensors/alpha-deg": 10.0, "sensors/q-deg_sec": 4.0},
+    # active only through the phase advance: without it the alpha error (0.75 g) would exceed
+    # the C* error (0.64 g)
+    "alpha_rate_advance": {"sensors/alpha-deg": 9.0, "sensors/q-deg_sec": 4.0,
+                           "pilot/column-norm": 0.5},
     "lower_stall_alpha": {"sensors/alpha-deg": 9.0, "aero/alpha-stall-clean-deg": 12.0},
     "theta_above_max": {"sensors/theta-deg": 35.0},
     "theta_below_min": {"sensors/theta-deg": -20.0},
@@ -347,8 +351,12 @@ def test_law_stabilizer_trim_rate_limit(law):
     np.testing.assert_allclose(stab, HOLD_STAB_DEG - limit * n * DT_S, rtol=0, atol=1e-9)
 
 
-def _expected_dnz_cmd(params, inputs):
-    """Second implementation of the documented protection algebra (docs/fbw-law.md)."""
+def _expected_protection(params, inputs):
+    """Second implementation of the documented protection algebra (docs/fbw-law.md).
+
+    Returns the protected load-factor demand, the C* error, the alpha-protection error, the
+    pilot's demand and whether the alpha protection drives the PI.
+    """
     x = {"pilot/column-norm": 0.0, "sensors/theta-deg": 0.0, "sensors/phi-deg": 0.0,
          "sensors/nz-g": 1.0, "sensors/q-deg_sec": 0.0, "sensors/cas-mps": 103.4,
          "sensors/mach": 0.365, "sensors/airspeed-mps": 120.0, "sensors/alpha-deg": 2.0,
@@ -366,7 +374,7 @@ def _expected_dnz_cmd(params, inputs):
     alpha_cmd = prot + min(max(column, 0.0), 1.0) * (amax - prot)
     alpha_lead = x["sensors/alpha-deg"] + params["alpha-phase-advance-s"] * (
         x["sensors/q-deg_sec"] - math.degrees(G_MPS2 * dnz / x["sensors/airspeed-mps"]))
-    alpha_path = params["alpha-limit-gain-g_deg"] * (alpha_cmd - alpha_lead)
+    alpha_error = params["alpha-limit-gain-g_deg"] * (alpha_cmd - alpha_lead)
     k_theta = params["theta-limit-gain-g_deg"]
     over_cas = max(x["sensors/cas-mps"] - params["vmo-cas-mps"], 0.0)
     over_mach = max(x["sensors/mach"] - params["mmo"], 0.0)
@@ -374,34 +382,44 @@ def _expected_dnz_cmd(params, inputs):
                  + params["overspeed-gain-g_mach"] * over_mach)
     attitude = max(min(pilot, k_theta * (30 - x["sensors/theta-deg"])),
                    k_theta * (-15 - x["sensors/theta-deg"])) + overspeed
-    command = max(min(attitude, alpha_path, nz_max - nz_ref), nz_min - nz_ref)
-    return command, pilot, alpha_path < attitude
+    command = max(min(attitude, nz_max - nz_ref), nz_min - nz_ref)
+    cstar = dnz + V_CO_MPS / G_MPS2 * math.radians(x["sensors/q-deg_sec"])
+    cstar_error = command * (1 + V_CO_MPS / max(x["sensors/airspeed-mps"], 50.0)) - cstar
+    return command, cstar_error, alpha_error, pilot, alpha_error < cstar_error
 
 
 @pytest.mark.parametrize("case", sorted(PROTECTION_CASES))
 def test_law_protection_algebra(law, case):
-    """The protected load-factor demand equals the second implementation for each input set."""
-    command, pilot, alpha_active = _expected_dnz_cmd(law["params"], PROTECTION_CASES[case])
+    """Demand, errors and flags equal the second implementation for each input set."""
+    command, cstar_error, alpha_error, pilot, alpha_active = _expected_protection(
+        law["params"], PROTECTION_CASES[case])
     out = law["protection"][case]
     # the XML and the Python evaluate the same few operations in double precision
-    assert out["fcs/fbw/dnz-cmd-g"] == pytest.approx(command, rel=1e-12, abs=1e-12)
+    close = {"rel": 1e-12, "abs": 1e-12}
+    assert out["fcs/fbw/dnz-cmd-g"] == pytest.approx(command, **close)
+    assert out["fcs/fbw/cstar-error-g"] == pytest.approx(cstar_error, **close)
+    assert out["fcs/fbw/alpha-error-g"] == pytest.approx(alpha_error, **close)
+    assert out["fcs/fbw/control-error-g"] == pytest.approx(min(cstar_error, alpha_error), **close)
     assert out["fcs/fbw/alpha-protection-active"] == float(alpha_active)
-    assert out["fcs/fbw/protection-active"] == float(abs(command - pilot) > 1e-9)
+    assert out["fcs/fbw/protection-active"] == float(alpha_active or abs(command - pilot) > 1e-9)
 
 
 def test_law_protection_cases_exercise_every_path(law):
-    """The input sets above are not vacuous: each protection changes the demand."""
+    """The input sets above are not vacuous: each protection changes what drives the PI."""
     out = law["protection"]
-    assert out["alpha_above_prot_neutral"]["fcs/fbw/dnz-cmd-g"] < -0.1  # holds alpha_prot
-    assert out["alpha_above_prot_full_aft"]["fcs/fbw/dnz-cmd-g"] < 0.5  # pilot asked 1.5
-    assert out["alpha_rate_advance"]["fcs/fbw/alpha-protection-active"] == 1.0
-    assert out["lower_stall_alpha"]["fcs/fbw/alpha-protection-active"] == 1.0
+    for case in ["alpha_above_prot_neutral", "alpha_above_prot_full_aft", "alpha_rate_advance",
+                 "lower_stall_alpha"]:
+        assert out[case]["fcs/fbw/alpha-protection-active"] == 1.0, case
+    assert out["alpha_above_prot_neutral"]["fcs/fbw/control-error-g"] < -0.2  # back to alpha_prot
+    # a forward column overrides the alpha protection (pushes out of it)
+    assert out["alpha_above_prot_full_forward"]["fcs/fbw/alpha-protection-active"] == 0.0
+    assert out["neutral"]["fcs/fbw/protection-active"] == 0.0
     assert out["theta_above_max"]["fcs/fbw/dnz-cmd-g"] < -0.3
     assert out["theta_below_min_full_forward"]["fcs/fbw/dnz-cmd-g"] > 0.3
-    assert out["alpha_above_prot_full_forward"]["fcs/fbw/dnz-cmd-g"] == pytest.approx(-2.0)
     assert out["overspeed_cas"]["fcs/fbw/dnz-cmd-g"] > 0.3
     assert out["full_aft_flaps_down"]["fcs/fbw/dnz-cmd-g"] == pytest.approx(1.0)
     assert out["full_forward_flaps_up"]["fcs/fbw/dnz-cmd-g"] == pytest.approx(-2.0)
+    assert out["full_forward_flaps_down"]["fcs/fbw/dnz-cmd-g"] == pytest.approx(-1.0)
     assert out["full_aft_banked_45"]["fcs/fbw/dnz-cmd-g"] < 1.5
 
 
