@@ -49,10 +49,16 @@ def main(argv=None) -> int:
     s = result.summary
     print(f"runs: {args.n}; GOF bootstrap: {s['n_boot_gof']} per family and variable; "
           f"risk bootstrap: {s['n_boot_risk']} resamples")
+    f_v = marginals.cdf("gev", GEV_V, [1.0])[0]
+    f_a = marginals.cdf("gev", GEV_ALPHA, [1.0])[0]
+    exact = {"v_min": 1.0 - f_v, "alpha_max": 1.0 - f_a,
+             "joint": float(1.0 - COPULA.cdf(f_v, f_a))}
+    exact["empirical"] = exact["joint"]
     for key in ("v_min", "alpha_max", "joint", "empirical"):
         r = s["risk"][key]
         print(f"risk {key:9s} p = {r['p']:.4f}  [{r['ci_low']:.4f}, {r['ci_high']:.4f}]  "
-              f"level {r['level']}  ({r.get('model', 'exceedance fraction')})")
+              f"level {r['level']}  exact {exact[key]:.4f}  "
+              f"({r.get('model', 'exceedance fraction')})")
     best = {k: gof.best(s["marginals"][k].values())["family"] for k in analysis.VARIABLES}
     print(f"best marginals: {best}; best copula: {s['copulas'][0]['family']} "
           f"{s['copulas'][0]['rotation']} deg")

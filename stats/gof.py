@@ -15,8 +15,8 @@ from scipy import stats as sps
 
 from stats import marginals
 
-#: Bootstrap size of the GOF p-values when the caller gives none (p resolution 1/200).
-DEFAULT_N_BOOT = 199
+#: Bootstrap size of the GOF p-values when the caller gives none (p resolution 1/500).
+DEFAULT_N_BOOT = 499
 
 
 def ks_statistic(u) -> np.ndarray:

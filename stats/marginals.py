@@ -149,7 +149,9 @@ def _curvature(theta, x, g, opg):
     neg_h = 0.5 * (neg_h + np.swapaxes(neg_h, 1, 2))
     finite = np.all(np.isfinite(neg_h), axis=(1, 2))
     safe = np.where(finite[:, None, None], neg_h, opg)
-    definite = finite & (np.linalg.eigvalsh(safe)[:, 0] > 0)
+    # Sylvester's criterion: positive definite iff the leading principal minors are > 0
+    minor2 = safe[:, 0, 0] * safe[:, 1, 1] - safe[:, 0, 1] * safe[:, 1, 0]
+    definite = finite & (safe[:, 0, 0] > 0) & (minor2 > 0) & (np.linalg.det(safe) > 0)
     return np.where(definite[:, None, None], safe, opg)
 
 
