@@ -1,0 +1,114 @@
+"""Benchmark of the harness on this machine (prints figures; asserts nothing about time).
+
+1. bare JSBSim stepping rate of the aircraft (normal law engaged, after a trim);
+2. the harness's per-frame cost (pilot + property reads/writes + recording + checks) over the
+   same frames, as a ratio over bare stepping (goal: at most 1.25);
+3. campaign throughput of the paper case with 1 and 2 worker processes: runs/min and
+   simulated seconds per wall second, and the scaling from 1 to 2 workers (goal: >= 1.8);
+4. the projected wall time of a paper-size campaign (3000 runs) with 2 workers.
+
+Usage: ``python scripts/bench_campaign.py [--runs N] [--frames F]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+import time
+from pathlib import Path
+
+os.environ.setdefault("JSBSIM_DEBUG", "0")
+
+from harness import sampling  # noqa: E402
+from harness import scenario as scenario_mod  # noqa: E402
+from harness.campaign import PoolExecutor, run_campaign  # noqa: E402
+from harness.flight import CORE_CHANNELS, JSBSimBackend, engage_properties, run_properties  # noqa: E402
+
+
+def trimmed(backend: JSBSimBackend, resolved) -> float:
+    """Reset and trim for ``resolved``, engage the law; return the trim pitch attitude (deg)."""
+    fdm = backend.fdm
+    fdm.set_initial_conditions(altitude_m=resolved.initial.altitude_m,
+                               speed_mps=resolved.initial.airspeed_mps)
+    fdm.reset(run_properties(resolved))
+    theta = fdm.trim().theta_deg
+    fdm.set_properties(engage_properties(resolved))
+    return theta
+
+
+def frame_costs(frames: int, repeats: int = 5) -> tuple[float, float]:
+    """Return the best-of-``repeats`` wall time per frame (s): bare stepping, harness loop."""
+    backend = JSBSimBackend()
+    resolved = scenario_mod.load("paper-case", [f"scenario.duration_s={frames * 0.02}"]).resolve()
+    bare, harness = [], []
+    for _ in range(repeats):
+        trimmed(backend, resolved)
+        start = time.perf_counter()
+        backend.fdm.run(frames)
+        bare.append((time.perf_counter() - start) / frames)
+        theta = trimmed(backend, resolved)
+        start = time.perf_counter()
+        backend._fly_frames(resolved, theta, CORE_CHANNELS)
+        harness.append((time.perf_counter() - start) / (frames + 1))
+    return min(bare), min(harness)
+
+
+def cpu_per_run(repeats: int = 3) -> float:
+    """Return the CPU time (s) of one full paper-case flight in this process (best of a few)."""
+    backend = JSBSimBackend()
+    resolved = sampling.resolved_runs(scenario_mod.load("paper-case"), 1, 1)[0]
+    times = []
+    for _ in range(repeats):
+        start = time.process_time()
+        backend.fly([resolved])
+        times.append(time.process_time() - start)
+    return min(times)
+
+
+def campaign_rate(workers: int, runs: int, folder: Path) -> tuple[float, float]:
+    """Fly ``runs`` paper-case runs on ``workers`` processes; return (wall s, simulated s)."""
+    scenario = scenario_mod.load("paper-case")
+    start = time.perf_counter()
+    summary = run_campaign(scenario, runs, 1, folder, PoolExecutor("jsbsim", workers), "jsbsim",
+                           stream=open(os.devnull, "w"))
+    wall = time.perf_counter() - start
+    if summary.counts.get("ok", 0) + summary.counts.get("ground_impact", 0) < runs:
+        print(f"  note: statuses {summary.counts}")
+    simulated = sum(r.duration_s for r in sampling.resolved_runs(scenario, 1, runs))
+    return wall, simulated
+
+
+def main() -> None:
+    """Run the benchmark and print the figures."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=16, help="runs per campaign (default 16)")
+    parser.add_argument("--frames", type=int, default=10_000,
+                        help="frames for the per-frame timing (default 10000)")
+    args = parser.parse_args()
+    print(f"machine: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at start "
+          "(other processes share the cores: figures below are then pessimistic)")
+    cpu = cpu_per_run()
+    print(f"one paper-case run (420 s simulated) in this process: {cpu:.2f} CPU s -> "
+          f"3000 runs on 2 idle cores would take {3000 * cpu / 2 / 60:.1f} min")
+    bare, harness = frame_costs(args.frames)
+    print(f"bare JSBSim stepping: {1 / bare:,.0f} frames/s ({bare * 1e6:.1f} us/frame, "
+          f"{0.02 / bare:,.0f}x real time at 50 Hz)")
+    print(f"harness per frame: {harness * 1e6:.1f} us/frame = {harness / bare:.3f} x bare "
+          f"(+{(harness / bare - 1) * 100:.1f} %; goal <= +25 %)")
+    rates = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for workers in (1, 2):
+            wall, simulated = campaign_rate(workers, args.runs, Path(tmp) / f"w{workers}")
+            rates[workers] = args.runs / wall
+            print(f"campaign, {workers} worker(s): {args.runs} runs in {wall:.1f} s = "
+                  f"{60 * args.runs / wall:.1f} runs/min, {simulated / wall:,.0f} simulated s "
+                  "per wall s (includes pool start-up)")
+    print(f"scaling 1 -> 2 workers: {rates[2] / rates[1]:.2f}x (goal >= 1.8x)")
+    print(f"projected paper-size campaign (3000 runs of 420 s) with 2 workers at the measured "
+          f"rate: {3000 / rates[2] / 60:.1f} min")
+    print(f"load average at the end: {os.getloadavg()[0]:.2f}")
+
+
+if __name__ == "__main__":
+    main()
