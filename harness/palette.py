@@ -207,8 +207,15 @@ class Palette:
         Raises
         ------
         PaletteError
-            If a reference is missing or non-finite, or the resolved points are not strictly
-            increasing, or the low side's ``d`` exceeds the high side's ``a`` (no normal range).
+            If a reference is missing or non-finite, or the resolved points of a side are not
+            strictly increasing.
+
+        Notes
+        -----
+        The two sides of a parameter may overlap at an instant (the low side's ``d`` above the
+        high side's ``a``): the envelope then has no normal range left there, as when ice
+        raises the stall speed towards the maximum operating speed. A value is then coloured
+        by the more severe of its two sides.
         """
         missing = sorted(self.references_needed - set(references))
         if missing:
@@ -233,12 +240,6 @@ class Palette:
                         f"{rule.reference!r} = {np.atleast_1d(references[rule.reference])[0]})"
                     )
                 sides[side_name] = points
-            if sides["low"] is not None and sides["high"] is not None:
-                if np.any(sides["low"][:, 3] > sides["high"][:, 0]):
-                    raise PaletteError(
-                        f"{self.source}: [parameters.{param.name}]: low-side d exceeds high-side "
-                        "a, so there is no normal (green) range"
-                    )
             resolved[param.name] = Breaks(low=sides["low"], high=sides["high"])
         return resolved
 

@@ -249,7 +249,7 @@ def max_operating_speed_mps(flaps_deg: float, altitude_m: np.ndarray) -> np.ndar
 
 
 def envelope_references(
-    history: Mapping[str, np.ndarray], weight_lbf: float, flaps_deg: float
+    history: Mapping[str, np.ndarray], weight_lbf: float, flaps_deg: float, ice_shape: str = "all"
 ) -> dict[str, np.ndarray]:
     """Reference quantities of the palette at every instant of a flight.
 
@@ -261,6 +261,8 @@ def envelope_references(
         Gross weight (lbf).
     flaps_deg : float
         Flap setting (deg).
+    ice_shape : {"all", "tail", "wing"}
+        Ice shape whose lift-slope factor sets the iced stall speed.
 
     Returns
     -------
@@ -274,14 +276,19 @@ def envelope_references(
 
     mach, eta, altitude = (_hold_finite(np.asarray(history[k], dtype=float), k)
                            for k in ("mach", "eta", "altitude_m"))
-    altitude = np.clip(altitude, 0.0, 20_000.0)
+    # A diverging flight may leave the envelope's input ranges; its later samples are lost
+    # (deep black) anyway, so the references are evaluated at the nearest valid input.
+    mach = np.clip(mach, 0.0, 0.95)
+    eta = np.clip(eta, 0.0, 0.4)
+    altitude = np.clip(altitude, -300.0, 15_000.0)
     low, high = NZ_LIMITS_FLAPS_UP_G if flaps_deg == 0.0 else NZ_LIMITS_FLAPS_DOWN_G
     n = mach.size
     return {
         "alpha_stall_deg": np.broadcast_to(
-            envelope.stall_alpha_deg(flaps_deg, mach, eta), (n,)).astype(float),
+            envelope.stall_alpha_deg(flaps_deg, mach, eta, shape=ice_shape), (n,)).astype(float),
         "stall_speed_mps": np.broadcast_to(
-            envelope.stall_speed_mps(weight_lbf, flaps_deg, mach, eta, altitude), (n,)
+            envelope.stall_speed_mps(weight_lbf, flaps_deg, mach, eta, altitude, shape=ice_shape),
+            (n,),
         ).astype(float),
         "max_operating_speed_mps": max_operating_speed_mps(flaps_deg, altitude),
         "nz_limit_max_g": np.full(n, high),

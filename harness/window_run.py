@@ -494,7 +494,7 @@ def assess_cell(
     padded = {k: _pad(np.asarray(v, dtype=float), n_full) for k, v in channels.items()}
     padded["time_s"] = np.arange(n_full) * scenario.dt_s
     references = envelope_references(
-        padded, scenario.initial.weight_lbf, scenario.initial.flaps_deg
+        padded, scenario.initial.weight_lbf, scenario.initial.flaps_deg, scenario.icing.shape
     )
     spectrum = assess(padded, palette, references)
     return CellResult(cell.index, record_status, spectrum.risk, spectrum.fractions), spectrum
@@ -596,7 +596,9 @@ def check_palette_at_start(spec: WindowSpec, cell_list: Sequence[Cell]) -> None:
             "eta": np.array([cell.scenario.icing.eta_final]),
             "altitude_m": np.array([init.altitude_m]),
         }
-        refs = envelope_references(start, init.weight_lbf, init.flaps_deg)
+        refs = envelope_references(
+            start, init.weight_lbf, init.flaps_deg, cell.scenario.icing.shape
+        )
         spec.palette.break_points(refs, 1)
 
 
@@ -659,7 +661,13 @@ def run_window(
             for record in executor.run(todo):
                 history = record.extremes.pop(HISTORY_KEY, None)
                 cell = by_index[record.run_index]
-                result, spectrum = assess_cell(cell, record.status, history, spec.palette)
+                try:
+                    result, spectrum = assess_cell(cell, record.status, history, spec.palette)
+                except (PaletteError, KeyError, ValueError) as exc:
+                    raise WindowSpecError(
+                        f"{spec.source}: cell {cell.index} ({dict(cell.scenario.draws)}) cannot "
+                        f"be coloured: {exc}"
+                    ) from exc
                 table.put(result)
                 if record.run_index not in stored:
                     store.add(record)

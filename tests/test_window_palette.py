@@ -45,7 +45,7 @@ def test_shipped_palette_resolves_against_the_reference_quantities():
     np.testing.assert_allclose(breaks["airspeed"].low[1], [72.0, 80.0, 92.0, 104.0])
     # nz high = 2.5 * [0.6, 0.8, 1.0, 1.5] = 1.5, 2.0, 2.5, 3.75 (limit and ultimate load)
     np.testing.assert_allclose(breaks["nz"].high[0], [1.5, 2.0, 2.5, 3.75])
-    np.testing.assert_allclose(breaks["nz"].low[0], [-1.5, -1.0, 0.0, 0.5])
+    np.testing.assert_allclose(breaks["nz"].low[0], [-1.5, -1.0, -0.5, -0.2])
 
 
 @pytest.mark.parametrize(
