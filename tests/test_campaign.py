@@ -187,3 +187,41 @@ def test_failed_record_has_no_extremes():
     assert row["ground_impact"] is False
     with pytest.raises(ValueError, match="status"):
         RunRecord(run_index=0, seed=0, draws={}, status="exploded")
+
+
+def test_unknown_or_missing_backend_is_a_clear_error():
+    from harness.backend import make_backend
+
+    with pytest.raises(ValueError, match="allowed: jsbsim, native"):
+        make_backend("fortran")
+    with pytest.raises(ValueError, match="'no_such_module:factory' is not available"):
+        make_backend("no_such_module:factory")
+
+
+class FakeTerminal:
+    def __init__(self, tty):
+        self.tty, self.text = tty, ""
+
+    def isatty(self):
+        return self.tty
+
+    def write(self, text):
+        self.text += text
+
+    def flush(self):
+        pass
+
+
+def test_progress_bar_on_a_terminal_and_quiet_otherwise(tmp_path):
+    from harness.progress import Progress
+
+    terminal = FakeTerminal(True)
+    bar = Progress(total=4, done=1, stream=terminal, min_interval_s=0.0)
+    for status in ("ok", "error", "ok"):
+        bar.update(status)
+    bar.close()
+    last = terminal.text.strip().split("\r")[-1]
+    assert "4/4 runs" in last and "runs/s" in last and "ETA" in last and "not ok 1" in last
+    quiet = FakeTerminal(False)
+    run_campaign(toy_scenario(), 3, 1, tmp_path / "c", SerialExecutor(TOY), TOY, stream=quiet)
+    assert quiet.text == ""
