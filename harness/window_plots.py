@@ -71,7 +71,7 @@ def plot_spectrum(
     cmap = ListedColormap(SHADE_HEX)
     norm = BoundaryNorm(np.arange(len(SHADE_HEX) + 1) - 0.5, cmap.N)
     time_s = np.asarray(time_s, dtype=float)
-    fig, axes = plt.subplots(len(rows), 1, figsize=(9, 0.55 * len(rows) + 2.2), sharex=True)
+    fig, axes = plt.subplots(len(rows), 1, figsize=(9, 0.55 * len(rows) + 1.8), sharex=True)
     for ax, (label, shades) in zip(axes, rows, strict=True):
         ax.pcolormesh(
             _edges(time_s), [0.0, 1.0], np.asarray(shades)[None, :], cmap=cmap, norm=norm
@@ -91,7 +91,7 @@ def plot_spectrum(
         for c, n in zip(SHADE_HEX, SHADE_NAMES, strict=True)
     ]
     fig.legend(handles=handles, loc="lower center", ncol=7, fontsize=8, frameon=False)
-    fig.subplots_adjust(left=0.3, right=0.97, top=0.86, bottom=0.2, hspace=0.25)
+    fig.subplots_adjust(left=0.3, right=0.97, top=0.86, bottom=0.17, hspace=0.25)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
@@ -140,7 +140,8 @@ def plot_risk_maps(
     n_columns = n_columns or min(len(panels), 4)
     n_rows = int(np.ceil(len(panels) / n_columns))
     fig, axes = plt.subplots(
-        n_rows, n_columns, figsize=(3.6 * n_columns + 1.6, 3.3 * n_rows + 1.2), squeeze=False
+        n_rows, n_columns, figsize=(3.8 * n_columns + 2.2, 3.4 * n_rows + 1.0), squeeze=False,
+        layout="constrained",
     )
     cmap = risk_colormap(gains)
     cmap.set_bad("white")
@@ -169,14 +170,14 @@ def plot_risk_maps(
         ax.set_ylabel(y_label)
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
-    bar = fig.colorbar(mesh, ax=axes, shrink=0.85, pad=0.02)
+    bar = fig.colorbar(mesh, ax=axes, shrink=min(0.9, 0.45 + 0.15 * n_rows), pad=0.02)
     bar.set_label("risk value R (outlined lines: borders between colour regions)")
     bar.set_ticks([gains[k] for k in GAIN_KEYS])
     bar.set_ticklabels(
         [f"{gains[k]:.2f} {m}" for k, m in zip(CLASS_NAMES, CLASS_MEANINGS, strict=True)]
     )
-    fig.suptitle(title, fontsize=11, y=1.0 + 0.02 / n_rows)
-    fig.savefig(path, dpi=110, bbox_inches="tight")
+    fig.suptitle(title, fontsize=11)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
 
