@@ -1,0 +1,94 @@
+"""``icerisk analyze`` as a user types it: CSV and campaign-folder sources, errors."""
+
+import csv
+import json
+import sqlite3
+
+import numpy as np
+import pytest
+
+from harness.cli import main
+from stats import copulas, marginals
+
+V_C, ALPHA_C = 80.0, 14.0
+
+
+def _sample(n, seed):
+    uv = copulas.Copula("gumbel", 0, 1.5).sample(n, np.random.default_rng(seed))
+    v = V_C / marginals.ppf("gev", (-0.1, 0.85, 0.06), uv[:, 0])
+    a = ALPHA_C * marginals.ppf("gev", (0.05, 0.72, 0.11), uv[:, 1])
+    return v, a
+
+
+def _write_csv(path, columns):
+    names = list(columns)
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(names)
+        w.writerows(zip(*(columns[k] for k in names), strict=True))
+    return path
+
+
+FAST = ["--n-boot-gof", "9", "--n-boot-risk", "10"]
+
+
+@pytest.mark.slow
+def test_analyze_csv_with_per_run_limits_and_comparison(tmp_path, capsys):
+    v, a = _sample(200, 1)
+    src = _write_csv(tmp_path / "runs.csv", {"v_min_mps": v, "alpha_max_deg": a,
+                                             "v_c_mps": np.full(200, V_C),
+                                             "alpha_c_deg": np.full(200, ALPHA_C)})
+    v2, a2 = _sample(60, 2)
+    cmp_ = _write_csv(tmp_path / "tests.csv", {"v_min_mps": v2, "alpha_max_deg": a2})
+    out = tmp_path / "out"
+    rc = main(["analyze", str(src), "--out", str(out), "--json", str(tmp_path / "a.json"),
+               "--compare", str(cmp_), *FAST])
+    assert rc == 0
+    text = capsys.readouterr().out
+    assert "risk joint" in text and "MIL-STD-882 level" in text
+    data = json.loads((tmp_path / "a.json").read_text())
+    assert data["n"] == 200 and data["risk"]["joint"]["level"] in "ABCDE"
+    assert set(data["twosample"]) == {"v_min_mps", "alpha_max_deg"}
+    # the same data from the options instead of the columns gives the same numbers
+    src2 = _write_csv(tmp_path / "bare.csv", {"v_min_mps": v, "alpha_max_deg": a})
+    rc = main(["analyze", str(src2), "--out", str(tmp_path / "o2"), "--v-c-mps", str(V_C),
+               "--alpha-c-deg", str(ALPHA_C), *FAST])
+    assert rc == 0
+    data2 = json.loads((tmp_path / "o2" / "analysis.json").read_text())
+    assert data2["risk"]["joint"]["p"] == data["risk"]["joint"]["p"]
+
+
+@pytest.mark.slow
+def test_analyze_campaign_folder_reads_only_ok_runs(tmp_path, capsys):
+    v, a = _sample(80, 3)
+    folder = tmp_path / "campaign"
+    folder.mkdir()
+    db = sqlite3.connect(folder / "results.sqlite")
+    db.execute("CREATE TABLE runs (run_index INTEGER PRIMARY KEY, status TEXT, "
+               "v_min_mps REAL, alpha_max_deg REAL, v_c_mps REAL, alpha_c_deg REAL)")
+    rows = [(i, "ok", float(v[i]), float(a[i]), V_C, ALPHA_C) for i in range(80)]
+    rows.append((80, "trim_failed", None, None, None, None))
+    rows.append((81, "non_finite", float("nan"), 3.0, V_C, ALPHA_C))
+    db.executemany("INSERT INTO runs VALUES (?, ?, ?, ?, ?, ?)", rows)
+    db.commit()
+    db.close()
+    rc = main(["analyze", str(folder), "--out", str(tmp_path / "out"), *FAST])
+    assert rc == 0
+    data = json.loads((tmp_path / "out" / "analysis.json").read_text())
+    assert data["n"] == 80  # the two failed runs are left out
+
+
+@pytest.mark.parametrize("columns,message", [
+    ({"v_min_mps": [90.0] * 40}, "column 'alpha_max_deg' is missing"),
+    ({"v_min_mps": [90.0] * 40, "alpha_max_deg": ["x"] * 40},
+     "column 'alpha_max_deg', row 2: 'x' is not a number"),
+    ({"v_min_mps": list(range(80, 100)), "alpha_max_deg": list(range(20))},
+     "column 'v_min_mps' has 20 value"),
+])
+def test_analyze_reports_bad_files_clearly(tmp_path, capsys, columns, message):
+    src = _write_csv(tmp_path / "bad.csv", columns)
+    rc = main(["analyze", str(src), "--out", str(tmp_path / "out")])
+    assert rc == 2
+    err = capsys.readouterr().err
+    assert message in err and "bad.csv" in err
+    assert not (tmp_path / "out").exists()  # nothing written before the checks pass
