@@ -85,8 +85,9 @@ def toy_scenario(**changes):
     return build(table, "toy.toml")
 
 
-def rows_without_wall_time(folder):
-    with ResultStore(folder / DATABASE, toy_scenario().random_keys()) as store:
+def rows_without_wall_time(folder, draw_keys=None):
+    keys = toy_scenario().random_keys() if draw_keys is None else draw_keys
+    with ResultStore(folder / DATABASE, keys) as store:
         return [{k: v for k, v in row.items() if k != "wall_time_s"} for row in store.rows()]
 
 

@@ -22,3 +22,23 @@ def test_dask_local_cluster_equals_process_pool(tmp_path):
                                DaskExecutor(TOY, cluster.scheduler_address), TOY)
     assert summary.counts == {"ok": 24}
     assert rows_without_wall_time(tmp_path / "dask") == rows_without_wall_time(tmp_path / "pool")
+
+
+@pytest.mark.slow
+@pytest.mark.dask
+def test_dask_jsbsim_campaign_equals_process_pool(tmp_path):
+    # Each Dask worker process loads its own FDMSession on first use; the rows (except the
+    # wall times) must equal those of the process pool to the last digit.
+    from harness import scenario as sc
+
+    scenario = sc.load("paper-case", ["scenario.duration_s=8", "faults.aoa.onset_s=3",
+                                      "faults.elevator_left.onset_s=3"])
+    run_campaign(scenario, 4, 21, tmp_path / "pool", PoolExecutor("jsbsim", 2), "jsbsim")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        summary = run_campaign(scenario, 4, 21, tmp_path / "dask",
+                               DaskExecutor("jsbsim", cluster.scheduler_address), "jsbsim")
+    assert summary.counts == {"ok": 4}
+    keys = scenario.random_keys()
+    assert rows_without_wall_time(tmp_path / "dask", keys) == \
+        rows_without_wall_time(tmp_path / "pool", keys)
