@@ -214,8 +214,10 @@ def analyze(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *,
     summary["copula_variables"] = ["v_min_mps (oriented)", "alpha_max_deg (oriented)"]
 
     summary["risk"] = None
+    summary["risk_note"] = "no risk computed: v_c_mps and alpha_c_deg are both needed"
     if "v_c_mps" in raw and "alpha_c_deg" in raw:
         summary["risk"] = _risks(oriented, summary, fits, n_boot_risk, ss_risk, confidence)
+        summary["risk_note"] = ""
     summary["twosample"] = None
     if compare_raw is not None:
         summary["twosample"] = {

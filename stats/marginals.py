@@ -44,7 +44,6 @@ POSITIVE_SUPPORT: frozenset[str] = frozenset({"lognormal", "weibull", "exponenti
 _XI_SMALL = 1e-6  # below this |xi| the GEV uses its series expansion about the Gumbel limit
 _XI_MIN = -1.0  # the GEV likelihood is unbounded for xi <= -1
 _BHHH_STEPS = 8  # GEV fit steps with the BHHH curvature before switching to the Hessian
-_EULER = 0.5772156649015329
 
 
 def check_family(family: str) -> str:
@@ -442,24 +441,3 @@ def loglik(family: str, params, x) -> np.ndarray:
 def params_dict(family: str, params) -> dict[str, float]:
     """Name the parameters of a single fit: ``{"xi": ..., "mu": ..., "sigma": ...}``."""
     return {k: float(v) for k, v in zip(PARAM_NAMES[check_family(family)], params, strict=True)}
-
-
-def mean_of(family: str, params) -> float:
-    """Mean of the fitted law (``inf`` if it does not exist); used for reporting only."""
-    p = [float(v) for v in params]
-    if family == "gev":
-        xi, mu, sigma = p
-        if xi >= 1:
-            return float("inf")
-        if abs(xi) < _XI_SMALL:
-            return mu + sigma * _EULER
-        return mu + sigma * (special.gamma(1.0 - xi) - 1.0) / xi
-    if family == "normal":
-        return p[0]
-    if family == "gumbel":
-        return p[0] + _EULER * p[1]
-    if family == "lognormal":
-        return float(np.exp(p[0] + 0.5 * p[1] ** 2))
-    if family == "weibull":
-        return p[1] * special.gamma(1.0 + 1.0 / p[0])
-    return p[0]

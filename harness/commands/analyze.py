@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 from harness import store
-from stats import analysis
+from stats import analysis, gof
 from stats.describe import SampleError
 
 REQUIRED = ("v_min_mps", "alpha_max_deg")
@@ -40,9 +40,9 @@ def register(subparsers) -> None:
                         "alpha_c_deg column")
     p.add_argument("--compare", type=Path, metavar="SOURCE2",
                    help="second sample (campaign folder or CSV) for the two-sample tests")
-    p.add_argument("--n-boot-gof", type=int, default=analysis.gof.DEFAULT_N_BOOT, metavar="B",
+    p.add_argument("--n-boot-gof", type=int, default=gof.DEFAULT_N_BOOT, metavar="B",
                    help="parametric-bootstrap size of each K-S / A-D p-value "
-                        f"(default {analysis.gof.DEFAULT_N_BOOT})")
+                        f"(default {gof.DEFAULT_N_BOOT})")
     p.add_argument("--n-boot-risk", type=int, default=analysis.DEFAULT_N_BOOT_RISK,
                    metavar="B", help="resamples behind each risk interval "
                                      f"(default {analysis.DEFAULT_N_BOOT_RISK})")
