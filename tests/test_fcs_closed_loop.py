@@ -66,13 +66,16 @@ def test_engagement_is_bumpless():
     assert np.degrees(np.abs(run["velocities/q-rad_sec"])).max() < 0.05
 
 
-@pytest.mark.parametrize("column", [0.1, 0.4, -0.2])
-def test_column_step_is_well_damped(column):
-    """C* response to a column step at the study point.
+STEP_COLUMNS = (0.1, 0.4, -0.2)
+#: overshoot of a second-order step response with damping ratio 0.5
+ZETA_05_OVERSHOOT = math.exp(-math.pi * 0.5 / math.sqrt(1 - 0.5**2))
 
-    Measure (docs/fbw-law.md): with y = (C* - C*_0) / C*_cmd, overshoot max(y) - 1 <= 0.16
-    (the overshoot of a second-order response of damping ratio 0.5, so the dominant closed-loop
-    pair has zeta >= 0.5), 90 % rise time <= 1.5 s, and |y - 1| <= 0.1 from 3 s to 10 s.
+
+def column_step_response(column: float) -> dict:
+    """Fly a column step at 1 s and return the normalised C* response and its measures.
+
+    ``y = (C* - C*_0) / C*_cmd`` over the 10 s after the step; ``overshoot = max(y) - 1``,
+    ``rise_s`` the first time y reaches 0.9, ``late_error`` = max |y - 1| from 3 s to 10 s.
     """
     fdm, _ = _trimmed()
     run = _fly(fdm, 11.0, {1.0: {"pilot/column-norm": column}})
@@ -80,25 +83,39 @@ def test_column_step_is_well_damped(column):
     t = run["t"][start:] - run["t"][start - 1]
     command = run["fcs/fbw/cstar-cmd-g"][start + 5]
     y = (run["fcs/fbw/cstar-g"][start:] - run["fcs/fbw/cstar-g"][start - 1]) / command
-    overshoot = y.max() - 1.0
-    zeta_limit_overshoot = math.exp(-math.pi * 0.5 / math.sqrt(1 - 0.5**2))
-    assert overshoot <= zeta_limit_overshoot, f"C* overshoot {overshoot:.3f}"
-    rise = t[np.argmax(y >= 0.9)]
-    assert y.max() >= 0.9 and rise <= 1.5, f"C* 90 % rise time {rise:.2f} s"
     late = (t >= 3.0) & (t <= 10.0)
-    assert np.abs(y[late] - 1).max() <= 0.1, f"C* off by {np.abs(y[late] - 1).max():.3f} after 3 s"
+    return {"t": t, "y": y, "command_g": command, "overshoot": y.max() - 1.0,
+            "rise_s": t[np.argmax(y >= 0.9)] if y.max() >= 0.9 else math.inf,
+            "late_error": np.abs(y[late] - 1).max()}
 
 
-def _full_back_column(bias_deg: float) -> dict:
+@pytest.mark.parametrize("column", STEP_COLUMNS)
+def test_column_step_is_well_damped(column):
+    """C* response to a column step at the study point.
+
+    Measure (docs/fbw-law.md): with y = (C* - C*_0) / C*_cmd, overshoot max(y) - 1 <= 0.163
+    (the overshoot of a second-order response of damping ratio 0.5, so the dominant closed-loop
+    pair has zeta >= 0.5), 90 % rise time <= 1.5 s, and |y - 1| <= 0.1 from 3 s to 10 s.
+    """
+    step = column_step_response(column)
+    assert step["overshoot"] <= ZETA_05_OVERSHOOT, f"C* overshoot {step['overshoot']:.3f}"
+    assert step["rise_s"] <= 1.5, f"C* 90 % rise time {step['rise_s']:.2f} s"
+    assert step["late_error"] <= 0.1, f"C* off by {step['late_error']:.3f} after 3 s"
+
+
+def full_back_column_flight(bias_deg: float) -> dict:
     fdm, _ = _trimmed({"fault/aoa/mode": 3.0, "fault/aoa/bias-deg": bias_deg,
                        "fault/aoa/onset-s": 2.0})
     return _fly(fdm, 60.0, {5.0: {"pilot/column-norm": 1.0}})
 
 
+AOA_BIASES_DEG = (0.0, 5.0, -5.0)
+
+
 @pytest.fixture(scope="module")
 def full_back_column():
     """Full aft column from 5 s on, AOA bias 0, +5 and -5 deg from 2 s on (throttles fixed)."""
-    return {bias: _full_back_column(bias) for bias in (0.0, 5.0, -5.0)}
+    return {bias: full_back_column_flight(bias) for bias in AOA_BIASES_DEG}
 
 
 def test_alpha_protection_holds_alpha_healthy(full_back_column):
@@ -130,6 +147,17 @@ def test_alpha_protection_with_aoa_bias_acts_early_or_late(full_back_column):
     assert (late["aero/alpha-deg"] - late["aero/alpha-stall-deg"]).max() > 1.0
 
 
+JAM_CASE = {"icing/eta-final": 0.3, "icing/t0-s": 0.0, "icing/tmax-s": 300.0, "icing/shape": 0.0,
+            "fault/elevator-left/mode": 1.0, "fault/elevator-left/stuck-deg": -10.0,
+            "fault/elevator-left/onset-s": 300.0}
+
+
+def jam_flight() -> dict:
+    """The paper's Fig. 6 case without pilot: icing ramp, left elevator jam, then a push."""
+    fdm, _ = _trimmed(JAM_CASE)
+    return _fly(fdm, 360.0, {330.0: {"pilot/column-norm": -0.2}, 340.0: {"pilot/column-norm": 0.0}})
+
+
 def test_left_elevator_jam_under_icing_is_compensated():
     """Icing ramp eta 0 -> 0.3 over 0-300 s (all iced), left elevator stuck at -10 deg (nose-up)
     from 300 s, hands off the column, then a 0.2 forward column step at 330-340 s.
@@ -140,11 +168,7 @@ def test_left_elevator_jam_under_icing_is_compensated():
     (d) the aircraft stays in a controllable envelope to 360 s: |theta| < 20 deg,
         0.5 < nz < 1.5, and the true alpha below the (iced) stall AOA plus 0.5 deg.
     """
-    fdm, _ = _trimmed({"icing/eta-final": 0.3, "icing/t0-s": 0.0, "icing/tmax-s": 300.0,
-                       "icing/shape": 0.0, "fault/elevator-left/mode": 1.0,
-                       "fault/elevator-left/stuck-deg": -10.0,
-                       "fault/elevator-left/onset-s": 300.0})
-    run = _fly(fdm, 360.0, {330.0: {"pilot/column-norm": -0.2}, 340.0: {"pilot/column-norm": 0.0}})
+    run = jam_flight()
     t = run["t"]
     before = np.flatnonzero(t < 300.0)[-1]
     assert run["fcs/elevator-left-pos-deg"][t >= 300.0].max() == pytest.approx(-10.0)
@@ -164,19 +188,123 @@ def test_left_elevator_jam_under_icing_is_compensated():
     assert excess.max() < 0.5, f"alpha exceeded the iced stall AOA by {excess.max():.2f} deg"
 
 
-def test_autopilot_holds_speed_attitude_and_bank():
-    """Baseline PID autopilot at the study point (no ice): V_c = 125 m/s, theta_c = trim + 2 deg,
-    phi_c = 20 deg from the trim; over 90-120 s |V - V_c| < 2 m/s, |theta - theta_c| < 1 deg,
-    |phi - phi_c| < 2 deg (the paper's tracking task, section 5.2 case 1)."""
+AUTOPILOT_STEADY_FROM_S = 90.0
+
+
+def autopilot_flight() -> tuple[dict, dict]:
+    """Autopilot engaged at the trim: V_c = 125 m/s, theta_c = trim + 2 deg, phi_c = 20 deg."""
     fdm, trim = _trimmed()
     targets = {"fcs/ap/airspeed-cmd-mps": 125.0, "fcs/ap/theta-cmd-deg": trim.theta_deg + 2.0,
                "fcs/ap/phi-cmd-deg": 20.0}
     fdm.set_properties({**targets, "fcs/ap/engaged": 1.0})
-    run = _fly(fdm, 120.0)
-    steady = run["t"] >= 90.0
-    errors = {
-        "airspeed": np.abs(run["V_mps"][steady] - targets["fcs/ap/airspeed-cmd-mps"]).max(),
-        "theta": np.abs(run["attitude/theta-deg"][steady] - targets["fcs/ap/theta-cmd-deg"]).max(),
-        "phi": np.abs(run["attitude/phi-deg"][steady] - targets["fcs/ap/phi-cmd-deg"]).max(),
+    return _fly(fdm, 120.0), targets
+
+
+def autopilot_errors(run: dict, targets: dict) -> dict:
+    """Largest tracking errors over the steady part (from AUTOPILOT_STEADY_FROM_S on)."""
+    steady = run["t"] >= AUTOPILOT_STEADY_FROM_S
+    return {
+        "airspeed_mps": np.abs(run["V_mps"][steady] - targets["fcs/ap/airspeed-cmd-mps"]).max(),
+        "theta_deg": np.abs(run["attitude/theta-deg"][steady]
+                            - targets["fcs/ap/theta-cmd-deg"]).max(),
+        "phi_deg": np.abs(run["attitude/phi-deg"][steady] - targets["fcs/ap/phi-cmd-deg"]).max(),
     }
-    assert errors["airspeed"] < 2.0 and errors["theta"] < 1.0 and errors["phi"] < 2.0, errors
+
+
+def test_autopilot_holds_speed_attitude_and_bank():
+    """Baseline PID autopilot at the study point (no ice): V_c = 125 m/s, theta_c = trim + 2 deg,
+    phi_c = 20 deg from the trim; over 90-120 s |V - V_c| < 2 m/s, |theta - theta_c| < 1 deg,
+    |phi - phi_c| < 2 deg (the paper's tracking task, section 5.2 case 1)."""
+    errors = autopilot_errors(*autopilot_flight())
+    assert (errors["airspeed_mps"] < 2.0 and errors["theta_deg"] < 1.0
+            and errors["phi_deg"] < 2.0), errors
+
+
+def _measure_and_plot(figure_path: str) -> None:
+    """Print the measured figures of docs/fbw-law.md and draw them into ``figure_path``."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(12, 8.5), constrained_layout=True)
+    ax = axes[0, 0]
+    for column, style in zip(STEP_COLUMNS, ("-", "--", ":"), strict=True):
+        step = column_step_response(column)
+        print(f"column step {column:+.1f}: C*_cmd {step['command_g']:+.3f} g, overshoot "
+              f"{step['overshoot']:.3f}, 90 % rise {step['rise_s']:.2f} s, max |y-1| after 3 s "
+              f"{step['late_error']:.3f}")
+        ax.plot(step["t"], step["y"], style, color="black", label=f"column {column:+.1f}")
+    ax.axhline(1 + ZETA_05_OVERSHOOT, color="tab:red", lw=0.8, label="overshoot limit (zeta 0.5)")
+    ax.fill_between([3, 10], 0.9, 1.1, color="tab:blue", alpha=0.15, label="+-10 % band from 3 s")
+    ax.set(xlabel="time after the column step (s)", ylabel="C* / C*_cmd (-)",
+           title="C* step response at 3000 m, 120 m/s, flaps 10")
+    ax.legend(loc="lower right")
+
+    ax = axes[0, 1]
+    for bias, style in zip(AOA_BIASES_DEG, ("-", "--", ":"), strict=True):
+        run = full_back_column_flight(bias)
+        last = run["t"] >= run["t"][-1] - 10.0
+        alpha = run["aero/alpha-deg"]
+        print(f"full aft column, AOA bias {bias:+.0f} deg: true alpha max {alpha.max():.2f} deg, "
+              f"steady {alpha[last].mean():.2f} deg, alpha_max "
+              f"{run['fcs/fbw/alpha-max-deg'][-1]:.2f}, stall "
+              f"{run['aero/alpha-stall-deg'][-1]:.2f} deg, V min {run['V_mps'].min():.1f} m/s")
+        ax.plot(run["t"], run["aero/alpha-deg"], style, color="black",
+                label=f"true alpha, AOA bias {bias:+.0f} deg")
+    ax.plot(run["t"], run["fcs/fbw/alpha-max-deg"], color="tab:blue", lw=0.8, label="alpha_max")
+    ax.plot(run["t"], run["aero/alpha-stall-deg"], color="tab:red", lw=0.8, label="stall AOA")
+    ax.set(xlabel="time (s); full aft column from 5 s", ylabel="alpha (deg)",
+           title="Alpha protection on the sensed AOA")
+    ax.legend(loc="lower right")
+
+    run = jam_flight()
+    t = run["t"]
+    after = t >= 300.0
+    before = np.flatnonzero(t < 300.0)[-1]
+    right = run["fcs/elevator-right-pos-deg"]
+    at_330 = np.flatnonzero(t < 330.0)[-1]
+    excess = run["aero/alpha-deg"][after] - run["aero/alpha-stall-deg"][after]
+    nz = run["accelerations/Nz"][after]
+    print(f"jam: right elevator {right[before]:+.2f} -> max "
+          f"{right[(t >= 300) & (t <= 303)].max():+.2f} deg within 3 s, "
+          f"{right[at_330]:+.2f} deg at 330 s; stabilizer "
+          f"{run['fcs/stabilizer-pos-deg'][before]:+.2f} -> "
+          f"{run['fcs/stabilizer-pos-deg'][at_330]:+.2f} deg; alpha max after the jam "
+          f"{run['aero/alpha-deg'][after].max():.2f} deg, closest to the iced stall AOA "
+          f"{-excess.max():.2f} deg below it; nz {nz.min():.2f}..{nz.max():.2f}")
+    ax = axes[1, 0]
+    window = t >= 290.0
+    ax.plot(t[window], run["fcs/elevator-left-pos-deg"][window], color="tab:red",
+            label="left elevator (stuck at -10 deg from 300 s)")
+    ax.plot(t[window], right[window], color="black", label="right elevator")
+    ax.plot(t[window], run["fcs/stabilizer-pos-deg"][window], "--", color="tab:blue",
+            label="stabilizer (auto trim)")
+    ax.plot(t[window], run["aero/alpha-deg"][window], ":", color="black", label="true alpha")
+    ax.plot(t[window], run["aero/alpha-stall-deg"][window], ":", color="tab:red",
+            label="iced stall AOA")
+    ax.set(xlabel="time (s); eta 0 -> 0.3 over 0-300 s, 0.2 push at 330-340 s",
+           ylabel="surface position, alpha (deg; elevator + nose-down)",
+           title="Left elevator jam under icing, hands off")
+    ax.legend(loc="lower left", fontsize=8)
+
+    run, targets = autopilot_flight()
+    errors = autopilot_errors(run, targets)
+    print("autopilot: largest errors over 90-120 s: " + ", ".join(
+        f"{name} {value:.3f}" for name, value in errors.items()))
+    ax = axes[1, 1]
+    ax.plot(run["t"], run["V_mps"] - targets["fcs/ap/airspeed-cmd-mps"], color="black",
+            label="V - V_c (m/s)")
+    ax.plot(run["t"], run["attitude/theta-deg"] - targets["fcs/ap/theta-cmd-deg"], "--",
+            color="tab:blue", label="theta - theta_c (deg)")
+    ax.plot(run["t"], run["attitude/phi-deg"] - targets["fcs/ap/phi-cmd-deg"], ":",
+            color="tab:red", label="phi - phi_c (deg)")
+    ax.axvspan(AUTOPILOT_STEADY_FROM_S, run["t"][-1], color="0.9", label="steady window")
+    ax.set(xlabel="time (s)", ylabel="tracking error (m/s, deg)", ylim=(-22, 8),
+           title="Autopilot: V_c 125 m/s, theta_c trim + 2 deg, phi_c 20 deg")
+    ax.legend(loc="lower right")
+    fig.savefig(figure_path, dpi=110)
+    print(f"figure written to {figure_path}")
+
+
+if __name__ == "__main__":
+    import sys
+
+    _measure_and_plot(sys.argv[1] if len(sys.argv) > 1 else "fbw-law-responses.png")
