@@ -7,14 +7,16 @@
 
   Signal flow (units in the property names):
     column (pilot/column-norm or, autopilot engaged, fcs/ap/column-cmd-norm)
-      -> load-factor increment demand dnz (g), limited to the load-factor envelope
-      -> envelope protection: min/max selection with the alpha, pitch-attitude and high-speed paths
+      -> load-factor increment demand dnz (g)
+      -> envelope protection: pitch-attitude limits (min/max selection), overspeed nose-up demand,
+         load-factor envelope (clip); alpha protection as a competing error (below)
       -> C* demand = dnz_cmd (1 + V_co / V), so that a steady pull-up reaches exactly dnz_cmd
-      -> PI on the C* error (C* = dnz + (V_co/g) q, V_co = 122 m/s), gains scheduled with the
-         sensed dynamic pressure
-      -> the same elevator increment to the left and right elevator commands, each added to the
-         value its side held when the law was engaged; automatic stabilizer trim unloads the
-         elevator slowly.
+      -> control augmentation: PI on the smaller of the C* error (C* = dnz + (V_co/g) q,
+         V_co = 122 m/s) and the alpha-protection error gain (alpha_cmd - alpha_sensed_lead);
+         gains scheduled with the sensed dynamic pressure
+      -> forward channel and actuator command generation: the same elevator increment to the
+         left and right elevator commands, each added to the value its side held when the law
+         was engaged; automatic stabilizer trim unloads the elevator slowly.
   Engagement: fcs/fbw/engaged = 0 (trim, direct law in actuators.xml): the integrators are reset and
   the hold values follow the direct-law commands, so the outputs equal the direct-law surface
   commands. When it becomes 1 the holds freeze and the law starts from the trimmed surfaces.
