@@ -143,8 +143,7 @@ def plot_risk_maps(
         n_rows, n_columns, figsize=(3.8 * n_columns + 2.2, 3.4 * n_rows + 1.0), squeeze=False,
         layout="constrained",
     )
-    cmap = risk_colormap(gains)
-    cmap.set_bad("white")
+    cmap = risk_colormap(gains).with_extremes(bad="white")
     levels = class_thresholds(gains)
     mesh = None
     for ax, panel in zip(axes.flat, panels, strict=False):
