@@ -120,14 +120,9 @@ def canonical_name(name: str) -> str:
     return _INDEX_ZERO.sub("", name.strip())
 
 
-def _lookup(props: Mapping[str, Value], name: str, element: ET.Element) -> Value:
-    try:
-        return props[name]
-    except KeyError:
-        for key, value in props.items():
-            if canonical_name(key) == name:
-                return value
-        raise KeyError(f"{_location(element)}: property '{name}' has no value") from None
+def _canonical_props(props: Mapping[str, Value]) -> dict[str, Value]:
+    """``props`` with canonical keys (the slow path when a key is written ``a[0]/b``)."""
+    return {canonical_name(key): value for key, value in props.items()}
 
 
 # ----------------------------------------------------------------------------------------
@@ -143,8 +138,8 @@ def _property_expression(element: ET.Element, text: str | None = None) -> tuple[
     if not name or any(ch.isspace() for ch in name):
         raise _fail(element, f"invalid property name '{raw}'")
     if negate:
-        return (lambda props: -_lookup(props, name, element)), name
-    return (lambda props: _lookup(props, name, element)), name
+        return (lambda props: -props[name]), name
+    return (lambda props: props[name]), name
 
 
 def _parse_float(element: ET.Element, text: str | None) -> float:
@@ -166,20 +161,62 @@ def _strictly_increasing(element: ET.Element, keys: np.ndarray, what: str) -> No
         raise _fail(element, f"{what} must be strictly increasing, got {keys.tolist()}")
 
 
-def _bracket(keys: np.ndarray, x: Value) -> tuple[np.ndarray, np.ndarray]:
-    """Return the lower index and the clamped fraction of ``x`` in ``keys`` (len >= 2)."""
-    x = np.asarray(x, dtype=float)
-    low = np.clip(np.searchsorted(keys, x, side="right") - 1, 0, keys.size - 2)
-    x0 = keys[low]
-    fraction = np.clip((x - x0) / (keys[low + 1] - x0), 0.0, 1.0)
-    return low, fraction
+#: Evaluation counter: an axis reuses its last bracketing only within one evaluation.
+_generation = [0]
 
 
-@dataclass(frozen=True)
+def _next_generation() -> None:
+    _generation[0] += 1
+
+
+class _Axis:
+    """Breakpoints of one table axis, prepared for vectorised bracketing.
+
+    A single breakpoint is widened to two (the table is constant along that axis, as in
+    FGTable), so every axis brackets into an interval. Axes with the same breakpoints are
+    shared between tables (:func:`_axis`), and an axis remembers its last bracketing for the
+    same key object within one evaluation (many tables share Mach or flap breakpoints).
+    """
+
+    def __init__(self, keys: np.ndarray):
+        keys = np.asarray(keys, dtype=float)
+        self.single = keys.size == 1
+        if self.single:
+            keys = np.array([keys[0], keys[0] + 1.0])
+        self.keys = keys
+        self.size = keys.size
+        self.low_key, self.high_key = float(keys[0]), float(keys[-1])
+        self.interior = keys[1:-1]
+        self.spans = np.diff(keys)
+        self._memo: tuple | None = None
+
+    def bracket(self, x: Value) -> tuple[np.ndarray, np.ndarray]:
+        """Lower index (0..n-2) and fraction in [0, 1] of ``x`` clamped to the breakpoints."""
+        memo = self._memo
+        if memo is not None and memo[0] == _generation[0] and memo[1] is x:
+            return memo[2]
+        clamped = np.minimum(np.maximum(x, self.low_key), self.high_key)
+        low = self.interior.searchsorted(clamped, side="right")
+        result = low, (clamped - self.keys[low]) / self.spans[low]
+        self._memo = (_generation[0], x, result)
+        return result
+
+
+_AXES: dict[tuple[float, ...], _Axis] = {}
+
+
+def _axis(keys: np.ndarray) -> _Axis:
+    """The shared :class:`_Axis` of a breakpoint vector."""
+    key = tuple(np.asarray(keys, dtype=float).tolist())
+    if key not in _AXES:
+        _AXES[key] = _Axis(np.asarray(keys, dtype=float))
+    return _AXES[key]
+
+
 class Table:
     """A JSBSim lookup table in 1, 2 or 3 variables, clamped at the ends like ``FGTable``.
 
-    Attributes
+    Parameters
     ----------
     row_keys : numpy.ndarray
         Row breakpoints, shape (R,).
@@ -191,15 +228,23 @@ class Table:
         Values, shape (R,), (R, C) or (K, R, C).
     """
 
-    row_keys: np.ndarray
-    column_keys: np.ndarray | None = None
-    table_keys: np.ndarray | None = None
-    data: np.ndarray = field(default_factory=lambda: np.zeros(0))
-
-    @property
-    def dimension(self) -> int:
-        """Number of independent variables (1, 2 or 3)."""
-        return self.data.ndim
+    def __init__(self, row_keys, column_keys=None, table_keys=None, data=None):
+        self.row_keys = np.asarray(row_keys, dtype=float)
+        self.column_keys = None if column_keys is None else np.asarray(column_keys, dtype=float)
+        self.table_keys = None if table_keys is None else np.asarray(table_keys, dtype=float)
+        self.data = np.asarray(data, dtype=float)
+        self.dimension = self.data.ndim
+        grid = self.data.reshape((1,) * (3 - self.dimension) + self.data.shape)
+        # widen single-breakpoint axes by repeating their values (constant along the axis)
+        for axis, keys in enumerate((self.table_keys, self.row_keys, self.column_keys)):
+            if keys is not None and keys.size == 1:
+                grid = np.repeat(grid, 2, axis=axis)
+        self._rows = _axis(self.row_keys)
+        self._columns = _axis(self.column_keys) if self.column_keys is not None else None
+        self._tables = _axis(self.table_keys) if self.table_keys is not None else None
+        self._flat = np.ascontiguousarray(grid).ravel()
+        self._row_stride = grid.shape[2]
+        self._table_stride = grid.shape[1] * grid.shape[2]
 
     def lookup(self, row: Value, column: Value | None = None, table: Value | None = None) -> Value:
         """Interpolate the table at the given keys (floats or arrays that broadcast).
@@ -214,44 +259,27 @@ class Table:
         float or numpy.ndarray
             The linearly interpolated, end-clamped value.
         """
+        r, rf = self._rows.bracket(row)
         if self.dimension == 1:
-            return self._lookup_1d(self.row_keys, self.data, row)
+            y0 = self._flat[r]
+            return rf * (self._flat[r + 1] - y0) + y0
+        c, cf = self._columns.bracket(column)
+        index = r * self._row_stride + c
         if self.dimension == 2:
-            return self._lookup_2d(self.data, row, column)
-        if self.table_keys.size == 1:
-            return self._lookup_2d(self.data[0], row, column)
-        low, fraction = _bracket(self.table_keys, table)
-        lower = self._lookup_2d(self.data, row, column, low)
-        upper = self._lookup_2d(self.data, row, column, low + 1)
-        return fraction * (upper - lower) + lower
+            return self._interpolate_2d(index, rf, cf)
+        k, kf = self._tables.bracket(table)
+        index = index + k * self._table_stride
+        lower = self._interpolate_2d(index, rf, cf)
+        upper = self._interpolate_2d(index + self._table_stride, rf, cf)
+        return kf * (upper - lower) + lower
 
-    @staticmethod
-    def _lookup_1d(keys: np.ndarray, values: np.ndarray, x: Value) -> Value:
-        if keys.size == 1:
-            return values[0] + 0.0 * np.asarray(x, dtype=float)
-        low, fraction = _bracket(keys, x)
-        y0 = values[low]
-        return fraction * (values[low + 1] - y0) + y0
-
-    def _lookup_2d(
-        self, data: np.ndarray, row: Value, column: Value, sub: np.ndarray | None = None
-    ) -> Value:
-        select = (lambda r, c: data[r, c]) if sub is None else (lambda r, c: data[sub, r, c])
-        rows, columns = self.row_keys, self.column_keys
-        if columns.size == 1:
-            c0 = np.zeros_like(np.asarray(row, dtype=int))
-            if rows.size == 1:
-                return select(0, c0) + 0.0 * np.asarray(row, dtype=float)
-            r, rf = _bracket(rows, row)
-            y0 = select(r, c0)
-            return rf * (select(r + 1, c0) - y0) + y0
-        c, cf = _bracket(columns, column)
-        if rows.size == 1:
-            y0 = select(0, c)
-            return cf * (select(0, c + 1) - y0) + y0
-        r, rf = _bracket(rows, row)
-        lower_column = rf * (select(r + 1, c) - select(r, c)) + select(r, c)
-        upper_column = rf * (select(r + 1, c + 1) - select(r, c + 1)) + select(r, c + 1)
+    def _interpolate_2d(self, index: np.ndarray, rf: np.ndarray, cf: np.ndarray) -> np.ndarray:
+        # rows first, then columns, in FGTable's order of operations
+        flat, stride = self._flat, self._row_stride
+        y00, y01 = flat[index], flat[index + 1]
+        y10, y11 = flat[index + stride], flat[index + stride + 1]
+        lower_column = rf * (y10 - y00) + y00
+        upper_column = rf * (y11 - y01) + y01
         return cf * (upper_column - lower_column) + lower_column
 
 
@@ -610,8 +638,19 @@ class XmlFunction:
     expression: Expression
 
     def __call__(self, props: Mapping[str, Value]) -> Value:
-        """Evaluate the function; a missing property raises ``KeyError`` naming it."""
-        return self.expression(props)
+        """Evaluate the function; a missing property raises ``KeyError`` naming it.
+
+        Keys written with ``[0]`` indices are accepted (canonicalised on a first miss).
+        """
+        _next_generation()
+        try:
+            return self.expression(props)
+        except KeyError:
+            canonical = _canonical_props(props)
+            missing = sorted(self.required_properties - set(canonical))
+            if missing:
+                raise KeyError(f"{self.source}: property '{missing[0]}' has no value") from None
+            return self.expression(canonical)
 
 
 def parse_function(element: ET.Element) -> XmlFunction:
@@ -741,8 +780,13 @@ class FunctionSet:
             Input values and one entry per function name.
         """
         values = dict(props)
+        _next_generation()
+        functions = self.functions
         for name in self.evaluation_order():
-            values[name] = self.functions[name](values)
+            try:
+                values[name] = functions[name].expression(values)
+            except KeyError:
+                values[name] = functions[name](values)  # canonical keys or a clear message
         return values
 
     def axis_sum(self, axis: str, values: Mapping[str, Value]) -> Value:

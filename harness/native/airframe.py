@@ -22,7 +22,8 @@ does: parallel-axis terms of the empty mass, point masses and tank contents abou
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -130,11 +131,40 @@ class Airframe:
     engines: tuple[Engine, ...]
     aero: xmlfunc.FunctionSet
     moments_in_stability_axes: bool = False
+    base_inertia_slugft2: np.ndarray | None = None
+    mass_items: tuple[MassItem, ...] = ()
 
     @property
     def mass_slug(self) -> float:
         """Total mass (slug)."""
         return self.weight_lbs * SLUG_PER_LBM
+
+    def loaded(self, weights: Mapping[str, float]) -> Airframe:
+        """A copy with point-mass weights and tank contents set by their JSBSim properties.
+
+        Parameters
+        ----------
+        weights : mapping
+            ``{"inertia/pointmass-weight-lbs[i]" or "propulsion/tank[i]/contents-lbs": lbs}``;
+            other keys are ignored (a configuration also carries flap and gear commands).
+
+        Raises
+        ------
+        ValueError
+            If a weight is negative or not finite.
+        """
+        items = []
+        for item in self.mass_items:
+            weight = (
+                weights.get(item.property, item.weight_lbs) if item.property else item.weight_lbs
+            )
+            if not np.isfinite(weight) or weight < 0.0:
+                raise ValueError(f"Airframe.loaded: {item.property} = {weight!r} lbs is not >= 0")
+            items.append(replace(item, weight_lbs=float(weight)))
+        weight, cg, inertia = _mass_properties(self.base_inertia_slugft2, tuple(items))
+        return replace(
+            self, weight_lbs=weight, cg_in=cg, inertia_slugft2=inertia, mass_items=tuple(items)
+        )
 
     def body_arm_ft(self, location_in: np.ndarray) -> np.ndarray:
         """Body-axis vector (ft) from the CG to a structural location (in)."""
@@ -150,7 +180,20 @@ def _to_body(location_in: np.ndarray, cg_in: np.ndarray) -> np.ndarray:
     return np.array([-d[0], d[1], -d[2]])
 
 
-def _mass_properties(root, propulsion) -> tuple[float, np.ndarray, np.ndarray]:
+@dataclass(frozen=True)
+class MassItem:
+    """A mass of the loading: the empty aircraft, a point mass or a tank's contents.
+
+    ``property`` is the JSBSim property that sets its weight at run time (None for the empty
+    aircraft): ``inertia/pointmass-weight-lbs[i]`` or ``propulsion/tank[i]/contents-lbs``.
+    """
+
+    property: str | None
+    weight_lbs: float
+    location_in: np.ndarray
+
+
+def _mass_items(root, propulsion) -> tuple[np.ndarray, tuple[MassItem, ...]]:
     balance = root.find("mass_balance")
     if balance is None:
         raise AircraftFileError(f"{_where(root)}: no <mass_balance>")
@@ -161,25 +204,40 @@ def _mass_properties(root, propulsion) -> tuple[float, np.ndarray, np.ndarray]:
     if balance.get("negated_crossproduct_inertia", "true") == "false":
         ixy, ixz, iyz = -ixy, -ixz, -iyz
     base = np.array([[ixx, -ixy, ixz], [-ixy, iyy, -iyz], [ixz, -iyz, izz]])
-    masses = [(_value(balance, "emptywt", LBS_PER_UNIT, "LBS"), _named_location(balance, "CG"))]
-    for point in balance.findall("pointmass"):
-        if point.find("form") is not None or any(point.find(t) is not None for t in ("ixx",)):
-            raise AircraftFileError(f"{_where(point)}: point masses with own inertia unsupported")
-        masses.append(
-            (_value(point, "weight", LBS_PER_UNIT, "LBS"), _location_in(point.find("location")))
+    items = [
+        MassItem(
+            None, _value(balance, "emptywt", LBS_PER_UNIT, "LBS"), _named_location(balance, "CG")
         )
-    for tank in propulsion.findall("tank") if propulsion is not None else []:
-        masses.append(
-            (
+    ]
+    for i, point in enumerate(balance.findall("pointmass")):
+        if point.find("form") is not None or point.find("ixx") is not None:
+            raise AircraftFileError(f"{_where(point)}: point masses with own inertia unsupported")
+        items.append(
+            MassItem(
+                f"inertia/pointmass-weight-lbs[{i}]",
+                _value(point, "weight", LBS_PER_UNIT, "LBS"),
+                _location_in(point.find("location")),
+            )
+        )
+    for i, tank in enumerate(propulsion.findall("tank") if propulsion is not None else []):
+        items.append(
+            MassItem(
+                f"propulsion/tank[{i}]/contents-lbs",
                 _value(tank, "contents", LBS_PER_UNIT, "LBS", False),
                 _location_in(tank.find("location")),
             )
         )
-    weight = sum(w for w, _ in masses)
-    cg = sum(w * loc for w, loc in masses) / weight
+    return base, tuple(items)
+
+
+def _mass_properties(
+    base: np.ndarray, items: tuple[MassItem, ...]
+) -> tuple[float, np.ndarray, np.ndarray]:
+    weight = sum(item.weight_lbs for item in items)
+    cg = sum(item.weight_lbs * item.location_in for item in items) / weight
     inertia = base.copy()
-    for w, location in masses:
-        inertia += _parallel_axis(w * SLUG_PER_LBM, _to_body(location, cg))
+    for item in items:
+        inertia += _parallel_axis(item.weight_lbs * SLUG_PER_LBM, _to_body(item.location_in, cg))
     return weight, cg, inertia
 
 
@@ -248,7 +306,8 @@ def load_airframe(path: str | Path) -> Airframe:
     metrics = root.find("metrics")
     if metrics is None:
         raise AircraftFileError(f"{path}: no <metrics>")
-    weight, cg, inertia = _mass_properties(root, root.find("propulsion"))
+    base, items = _mass_items(root, root.find("propulsion"))
+    weight, cg, inertia = _mass_properties(base, items)
     aero, stability_moments = _aerodynamics(root)
     return Airframe(
         source=str(path),
@@ -262,4 +321,6 @@ def load_airframe(path: str | Path) -> Airframe:
         engines=_engines(root, path.parent),
         aero=aero,
         moments_in_stability_axes=stability_moments,
+        base_inertia_slugft2=base,
+        mass_items=items,
     )
