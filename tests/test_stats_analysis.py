@@ -47,6 +47,17 @@ def test_record_has_the_documented_names(small_result):
     assert s["describe"]["v_min_mps"] == describe(small_result.raw["v_min_mps"])
 
 
+def test_same_seed_same_record_other_seed_other_bootstrap():
+    v, a = known_sample(100, 6)
+    kw = {"n_boot_gof": 9, "n_boot_risk": 8}
+    r1 = analysis.analyze(v, a, V_C, ALPHA_C, seed=11, **kw).summary
+    r2 = analysis.analyze(v, a, V_C, ALPHA_C, seed=11, **kw).summary
+    r3 = analysis.analyze(v, a, V_C, ALPHA_C, seed=12, **kw).summary
+    assert json.dumps(r1) == json.dumps(r2)
+    assert r1["risk"]["joint"]["p"] == r3["risk"]["joint"]["p"]  # no randomness in the fit
+    assert r1["risk"]["joint"]["ci_low"] != r3["risk"]["joint"]["ci_low"]
+
+
 def test_write_outputs_tables_figures_json(small_result, tmp_path):
     files = analysis.write_outputs(small_result, tmp_path / "out", tmp_path / "r.json")
     names = {f.name for f in files}
