@@ -62,3 +62,28 @@ def test_sigkill_midway_then_resume_equals_uninterrupted_run(tmp_path, monkeypat
     assert summary.skipped == killed_at and summary.flown == RUNS - killed_at
     run_campaign(toy_scenario(), RUNS, SEED, tmp_path / "whole", PoolExecutor(TOY, 2), TOY)
     assert rows_without_wall_time(folder) == rows_without_wall_time(tmp_path / "whole")
+
+
+@pytest.mark.slow
+def test_cli_jsbsim_campaign_killed_and_rerun_equals_uninterrupted(tmp_path):
+    from harness import scenario as sc
+
+    sets = ["scenario.duration_s=100", "faults.aoa.onset_s=60", "faults.elevator_left.onset_s=60"]
+    command = [sys.executable, "-m", "harness.cli", "campaign", "paper-case", "--runs", "8",
+               "--seed", "8", "--workers", "2", *(f"--set={s}" for s in sets)]
+    killed, whole = tmp_path / "killed", tmp_path / "whole"
+    child = subprocess.Popen([*command, "--out", str(killed)], start_new_session=True,
+                             stdout=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120.0
+    while count_rows(killed / DATABASE) < 3:
+        assert child.poll() is None, "the campaign ended before it could be killed"
+        assert time.monotonic() < deadline, "the campaign made no progress"
+        time.sleep(0.02)
+    os.killpg(child.pid, signal.SIGKILL)
+    child.wait()
+    assert count_rows(killed / DATABASE) < 8
+    for folder in (killed, whole):
+        subprocess.run([*command, "--out", str(folder)], check=True, stdout=subprocess.DEVNULL)
+    keys = sc.load("paper-case", sets).random_keys()
+    assert rows_without_wall_time(killed, keys) == rows_without_wall_time(whole, keys)
+    assert len(rows_without_wall_time(whole, keys)) == 8
