@@ -11,6 +11,7 @@ the tables) and take Cm = 0 at trim.
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -205,3 +206,104 @@ def test_identify_modes_takes_the_blocks_out_of_a_jsbsim_ordered_matrix():
         assert modes[name]["wn_rad_s"] == pytest.approx(expected[name]["wn_rad_s"], rel=1e-9)
     assert modes["coupling"] < 1e-9  # exactly block-diagonal
     assert set(LONGITUDINAL_STATES) | set(LATERAL_STATES) <= set(names)
+
+
+# --------------------------------------------- nonlinear model against the linear references
+HEFFLEY_FLIGHT = {5: dict(altitude_ft=20_000.0, mach=0.50),
+                  9: dict(altitude_ft=40_000.0, mach=0.80)}
+MACH_KINK = ("transport747 Mach tables have a breakpoint at M 0.8 (Cm_0 and Cm_alpha change "
+             "slope there: Cm_M is about +0.2 below and -0.65 above, published +0.166), so the "
+             "speed stability M_u of the linearisation changes sign; the phugoid frequency "
+             "agrees within 2 % at M 0.79")
+IXZ_SIGN = ("transport747.xml <ixz> 0.97e6: JSBSim puts ixz into the inertia matrix with a "
+            "plus sign (J13 = +ixz), i.e. it expects minus the textbook product of inertia; the "
+            "linearised lateral dynamics equal this reference model with Ixz = -0.97e6 "
+            "(Dutch roll -0.065 +- 0.990j, roll -0.506)")
+
+
+@pytest.fixture(scope="module")
+def jsbsim_modes():
+    """Modes of the JSBSim model at Heffley conditions 5 and 9 (cruise weight, clean, CG 0.25)."""
+    import harness
+
+    return {condition: harness.modes(**flight, flaps_deg=0.0, weight_lbf=WEIGHT_CRUISE_LBF,
+                                     cg_mac=0.25, gear_down=False)
+            for condition, flight in HEFFLEY_FLIGHT.items()}
+
+
+@pytest.mark.parametrize("condition", [5, 9])
+def test_short_period_matches_the_published_derivatives(jsbsim_modes, condition):
+    model, reference = jsbsim_modes[condition]["short_period"], reference_modes(condition)
+    reference = reference["short_period"]
+    # The model takes Cm_alpha, Cm_q, Cm_alphadot and CL_alpha from the same table, so the
+    # differences left are the thrust-line moment, the trim CL (thrust carries ~1.5 % of the
+    # weight), the CL_alphadot sign convention (< 1 % on the short period, transport-747.md)
+    # and the finite-difference linearisation: 3 % on wn, 5 % on zeta.
+    wn_error = relative_error(model["wn_rad_s"], reference["wn_rad_s"])
+    zeta_error = relative_error(model["zeta"], reference["zeta"])
+    assert wn_error < 0.03, f"short-period wn off by {wn_error:.1%}"
+    assert zeta_error < 0.05, f"short-period zeta off by {zeta_error:.1%}"
+
+
+@pytest.mark.parametrize("condition", [
+    5, pytest.param(9, marks=pytest.mark.xfail(strict=True, reason=MACH_KINK))])
+def test_phugoid_matches_the_published_derivatives(jsbsim_modes, condition):
+    model, reference = jsbsim_modes[condition]["phugoid"], reference_modes(condition)["phugoid"]
+    # The reference uses constant published CL_M, CD_M, Cm_M, the model piecewise-linear Mach
+    # tables between the data points: 10 % on the frequency.
+    wn_error = relative_error(model["wn_rad_s"], reference["wn_rad_s"])
+    assert wn_error < 0.10, f"phugoid wn off by {wn_error:.1%}"
+    # The reference holds thrust constant; a jet's thrust lapse with speed (up to T/u0 per m/s)
+    # adds up to (D / (m u0)) / (2 wn) = g (CD/CL) / u0 / (2 wn) to the damping ratio.
+    d = HEFFLEY[condition]
+    u0 = flight_condition(d["altitude_ft"], d["mach"])[0]
+    thrust_lapse_bound = G_MPS2 * d["CD"] / d["CL"] / u0 / (2.0 * reference["wn_rad_s"])
+    zeta_gap = abs(model["zeta"] - reference["zeta"])
+    assert zeta_gap < thrust_lapse_bound, f"phugoid zeta gap {zeta_gap:.4f}"
+
+
+@pytest.mark.xfail(strict=True, reason=IXZ_SIGN)
+def test_dutch_roll_and_roll_match_the_etkin_set(jsbsim_modes):
+    model, reference = jsbsim_modes[9], reference_modes(9)
+    # The model uses the Etkin set at Mach 0.8 plus two estimated terms the set lacks
+    # (CY_p -0.05, CY_r 0.45: they move the reference Dutch roll by 0.0004 1/s); 5 % on the
+    # Dutch-roll frequency and the roll time constant, 0.01 on the Dutch-roll damping ratio
+    # (a third of its value 0.034: it is a small difference of yaw-damping terms).
+    dr_wn = relative_error(model["dutch_roll"]["wn_rad_s"], reference["dutch_roll"]["wn_rad_s"])
+    dr_zeta = abs(model["dutch_roll"]["zeta"] - reference["dutch_roll"]["zeta"])
+    roll = relative_error(model["roll"]["time_constant_s"], reference["roll"]["time_constant_s"])
+    assert dr_wn < 0.05, f"Dutch-roll wn off by {dr_wn:.1%}"
+    assert dr_zeta < 0.01, f"Dutch-roll zeta off by {dr_zeta:.4f}"
+    assert roll < 0.05, f"roll time constant off by {roll:.1%}"
+
+
+def test_spiral_matches_the_etkin_set(jsbsim_modes):
+    model, reference = jsbsim_modes[9]["spiral"], reference_modes(9)["spiral"]
+    # The spiral root is proportional to Cl_beta Cn_r - Cl_r Cn_beta, a difference of two
+    # products that are 23 % apart; a 2 % error in one derivative moves it by about 9 %: 20 %.
+    error = relative_error(model["time_constant_s"], reference["time_constant_s"])
+    assert error < 0.20, f"spiral time constant off by {error:.1%}"
+
+
+@pytest.mark.parametrize("condition", [5, 9])
+def test_linearisation_decouples_at_a_symmetric_trim(jsbsim_modes, condition):
+    # Wings level, no sideslip: the cross blocks are finite-difference noise. 1e-5 1/s is
+    # 1e-3 of the slowest mode modulus used (the spiral, 7e-3 1/s).
+    assert jsbsim_modes[condition]["coupling"] < 1e-5
+
+
+def test_cli_modes_prints_json_and_a_readable_table(capsys):
+    from harness import cli
+
+    assert cli.main(["modes", "--altitude-ft", "20000", "--mach", "0.5", "--flaps-deg", "0",
+                     "--weight-lbf", "636636", "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    for name in ("short_period", "phugoid", "dutch_roll"):
+        assert set(printed[name]) >= {"eigenvalue", "wn_rad_s", "zeta", "period_s"}
+    for name in ("roll", "spiral"):
+        assert set(printed[name]) >= {"eigenvalue", "time_constant_s"}
+    assert cli.main(["modes", "--altitude-ft", "20000", "--mach", "0.5", "--flaps-deg", "0",
+                     "--weight-lbf", "636636"]) == 0
+    table = capsys.readouterr().out
+    sp = printed["short_period"]
+    assert f"{sp['wn_rad_s']:.4f}" in table and "dutch_roll" in table and "spiral" in table
