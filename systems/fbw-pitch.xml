@@ -189,9 +189,9 @@
    </function>
   </fcs_function>
   <fcs_function name="fcs/fbw/alpha-lead-deg">
-   <description>sensed alpha with phase advance (deg): alpha + T_adv * alpha_dot, with the alpha
-    rate estimated from the inertial sensors, alpha_dot = q - gamma_dot = q - g dnz / V, (561.88 = g 180/pi, deg m/s^2), so a
-    step on the AOA sensor (a fault onset) is not amplified</description>
+   <description>sensed alpha with phase advance (deg): alpha + T_adv * alpha_dot, the alpha rate
+    estimated from the inertial sensors as alpha_dot = q - gamma_dot = q - g dnz / V (deg/s;
+    561.88 = g 180/pi), so a step on the AOA sensor (a fault onset) is not amplified</description>
    <function>
     <sum>
      <property>sensors/alpha-deg</property>
