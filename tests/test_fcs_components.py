@@ -86,9 +86,11 @@ def _fly_sensor_faults() -> dict:
             params.update({f"fault/{channel}/mode": mode, f"fault/{channel}/onset-s": ONSET_S,
                            stuck: FAULT_VALUES["stuck"], bias: FAULT_VALUES["bias"],
                            f"fault/{channel}/scale": FAULT_VALUES["scale"]})
-        # ballistic start, pitching up at 3 deg/s (no aerodynamic moment: q stays constant)
+        # ballistic start, pitching up at 3 deg/s (no aerodynamic moment: q stays constant);
+        # a 300 lbf upward body force on the 1000 lbf body: nz = 0.3
         params["ic/q-rad_sec"] = math.radians(3.0)
         session.reset(params)
+        session.set("external_reactions/lift/magnitude", 300.0)
         flights[kind] = _fly(session, 100, names)
     return flights
 
@@ -120,11 +122,16 @@ def test_sensor_fault_equation_every_frame(sensor_flights, channel, kind):
 
 
 def test_sensor_inputs_vary_so_fault_checks_can_fail(sensor_flights):
-    """The healthy alpha, theta and airspeed change over the flight (non-trivial inputs)."""
+    """The healthy alpha, theta and airspeed change over the flight and q, nz are non-zero, so
+    a formula applied to the wrong signal or frame would show."""
     flight = sensor_flights["none"]
     for name in ["sensors/aoa/healthy-deg", "sensors/theta/healthy-deg",
                  "sensors/airspeed/healthy-mps"]:
-        assert np.ptp(flight[name]) > 0.5, f"{name} spans only {np.ptp(flight[name])}"
+        assert np.ptp(flight[name]) > 0.1, f"{name} spans only {np.ptp(flight[name])}"
+    # no moment acts: q stays 3 deg/s up to JSBSim's Earth-rotation terms (~1e-8 deg/s here)
+    assert flight["sensors/q/healthy-deg_sec"][10:] == pytest.approx(3.0, rel=1e-6)
+    # 300 lbf on 1000 lbf; JSBSim's weight uses the local gravity, within 0.5 % of standard
+    assert flight["sensors/nz/healthy-g"][10:] == pytest.approx(0.3, rel=5e-3)
 
 
 def test_healthy_aoa_sensor_is_ideal(sensor_flights):

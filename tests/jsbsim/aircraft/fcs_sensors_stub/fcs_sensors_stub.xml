@@ -1,9 +1,10 @@
 <?xml version="1.0"?>
 <!--
   Stub airframe for component tests of systems/sensors.xml: trivial mass, no aerodynamics, no
-  propulsion, no ground contact. It flies ballistically, so alpha, airspeed and theta vary
-  smoothly (gravity turns the velocity vector, an initial pitch rate turns the body) and the
-  fault channels can be compared frame by frame with their equations.
+  propulsion, no ground contact; one external body-axis force. It flies ballistically, so alpha,
+  airspeed and theta vary smoothly (gravity turns the velocity vector, an initial pitch rate
+  turns the body), the external force gives a normal load factor, and the fault channels can be
+  compared frame by frame with their equations.
 -->
 <fdm_config name="fcs_sensors_stub" version="2.0" release="ALPHA">
  <fileheader>
@@ -24,6 +25,13 @@
   <location name="CG" unit="IN"> <x> 0 </x> <y> 0 </y> <z> 0 </z> </location>
  </mass_balance>
  <ground_reactions/>
+ <!-- a body-axis upward force (set by the test) gives the accelerometer a non-zero reading -->
+ <external_reactions>
+  <force name="lift" frame="BODY">
+   <location unit="IN"> <x> 0 </x> <y> 0 </y> <z> 0 </z> </location>
+   <direction> <x> 0 </x> <y> 0 </y> <z> -1 </z> </direction>
+  </force>
+ </external_reactions>
  <system file="stub-fault-inputs"/>
  <system file="sensors"/>
  <aerodynamics/>
