@@ -17,9 +17,11 @@
   complete public table; the K of a 747 are not published. Blank entries of the tail and wing
   sets (lateral terms) are 0. Choices of this model where the table has no entry:
     CL_ih, Cm_ih (stabilizer): the elevator factor of the same set (same tail surface);
+    Cm_stall (pitch-break shape, the non-linear part of Cm vs alpha): the Cm_alpha factor, as the
+    stall shape of the lift is part of the CL_alpha term and takes its factor;
     CL_de/Cm_de, Cl_da: the one published factor applies to each side's term.
   Terms with no published factor (CL_0, CL_flap, CL_alphadot, CD_flap, CD_gear, CD_stall, CD_beta,
-  CD_de, CY_p, CY_r, Cl_r, Cm_0, Cm_stall, Cm_flap, Cm_alphadot, Cn_p, Cn_da_*) still carry a
+  CD_de, CY_p, CY_r, Cl_r, Cm_0, Cm_flap, Cm_alphadot, Cn_p, Cn_da_*) still carry a
   factor property, declared here with K = 0: a study may write its own value after each reset.
   The stall AOA loss per unit eta (icing/k-alpha-stall-deg) is declared in interface.xml.
 -->
@@ -78,7 +80,6 @@
   <property value="0.0"> icing/k/CY_r </property>
   <property value="0.0"> icing/k/Cl_r </property>
   <property value="0.0"> icing/k/Cm_0 </property>
-  <property value="0.0"> icing/k/Cm_stall </property>
   <property value="0.0"> icing/k/Cm_flap </property>
   <property value="0.0"> icing/k/Cm_alphadot </property>
   <property value="0.0"> icing/k/Cn_p </property>
@@ -266,6 +267,18 @@
       </function>
     </fcs_function>
     <fcs_function name="icing/k/Cm_alpha">
+      <function>
+        <table>
+          <independentVar lookup="row">icing/shape</independentVar>
+          <tableData>
+            0    -1.467
+            1    -0.532
+            2    -0.283
+          </tableData>
+        </table>
+      </function>
+    </fcs_function>
+    <fcs_function name="icing/k/Cm_stall">
       <function>
         <table>
           <independentVar lookup="row">icing/shape</independentVar>

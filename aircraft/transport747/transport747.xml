@@ -381,6 +381,18 @@
         </sum>
       </product>
     </function>
+    <!-- Alpha of the attached-flow drag polar: alpha limited to alpha_c; beyond the stall the drag
+         rise is CD_stall (so the polar's icing factors act on attached flow only) -->
+    <function name="aero/alpha-polar-rad">
+      <description>min(alpha, alpha_c) (rad)</description>
+      <min>
+        <property>aero/alpha-rad</property>
+        <product>
+          <value>0.017453292519943295</value>
+          <property>aero/alpha-stall-deg</property>
+        </product>
+      </min>
+    </function>
     <!-- Horizontal-tail effectiveness vs alpha (flaps 0), Hanke & Nordwall [T]; beyond 25 deg [I]. -->
     <function name="aero/tail-effectiveness">
       <description>horizontal-tail effectiveness factor (-)</description>
@@ -704,7 +716,7 @@
     </function>
     <!-- as CD_0 -->
     <function name="aero/coefficient/CD_alpha">
-      <description>drag linear in alpha</description>
+      <description>drag linear in alpha (attached flow, alpha up to alpha_c)</description>
       <product>
         <property>aero/qbar-psf</property>
         <property>metrics/Sw-sqft</property>
@@ -721,7 +733,7 @@
                  0.9       0.309
           </tableData>
         </table>
-        <property>aero/alpha-rad</property>
+        <property>aero/alpha-polar-rad</property>
         <sum>
           <value>1.0</value>
           <product>
@@ -733,7 +745,7 @@
     </function>
     <!-- as CD_0 -->
     <function name="aero/coefficient/CD_alpha2">
-      <description>drag quadratic in alpha (induced)</description>
+      <description>drag quadratic in alpha (induced; attached flow, alpha up to alpha_c)</description>
       <product>
         <property>aero/qbar-psf</property>
         <property>metrics/Sw-sqft</property>
@@ -750,8 +762,8 @@
                  0.9         2.6
           </tableData>
         </table>
-        <property>aero/alpha-rad</property>
-        <property>aero/alpha-rad</property>
+        <property>aero/alpha-polar-rad</property>
+        <property>aero/alpha-polar-rad</property>
         <sum>
           <value>1.0</value>
           <product>
@@ -808,9 +820,9 @@
         </sum>
       </product>
     </function>
-    <!-- [I] shape vs alpha - alpha_c -->
+    <!-- [I] vs alpha - alpha_c: continues the clean polar's rise past the stall (CD about 0.6 at 30 deg clean, flat-plate order) -->
     <function name="aero/coefficient/CD_stall">
-      <description>drag rise beyond the stall</description>
+      <description>separated-flow drag beyond the stall</description>
       <product>
         <property>aero/qbar-psf</property>
         <property>metrics/Sw-sqft</property>
@@ -820,11 +832,13 @@
                  -40           0
                   -2           0
                    0        0.01
-                   3        0.04
-                   6        0.08
-                  10        0.15
-                  20         0.3
-                  40        0.45
+                   3        0.08
+                   6        0.17
+                  10        0.31
+                  15         0.5
+                  20        0.65
+                  30        0.85
+                  40        0.95
           </tableData>
         </table>
         <sum>
