@@ -137,3 +137,13 @@ def test_surface_travel_matches_actuators():
         assert clips[surface] == travel, surface
     with pytest.raises(KeyError, match="unknown surface"):
         aircraft.surface_travel_deg("elevator")
+
+
+def test_study_reset_file(session):
+    # aircraft/transport747/reset-study.xml holds the study point of harness.aircraft
+    study = aircraft.study_configuration()
+    assert session.exec.load_ic("reset-study", True)
+    session.exec.run_ic()
+    assert session.get("position/h-sl-ft") * 0.3048 == pytest.approx(study.altitude_m, abs=0.01)
+    assert session.get("velocities/vt-fps") * 0.3048 == pytest.approx(study.airspeed_mps,
+                                                                      abs=0.001)
