@@ -24,12 +24,18 @@ RECORDED = ["aero/alpha-deg", "attitude/theta-deg", "attitude/phi-deg", "velocit
             "fcs/elevator-right-pos-deg", "fcs/stabilizer-pos-deg"]
 
 
-def _trimmed(properties: dict | None = None):
-    """Reset the session at the study point with ``properties``, trim, engage the normal law."""
+def _trimmed(properties: dict | None = None, *, altitude_m: float | None = None,
+             speed_mps: float | None = None, flaps_deg: float | None = None):
+    """Reset the session with ``properties``, trim, engage the normal law.
+
+    The flight condition defaults to the study point and its configuration.
+    """
     fdm = session()
     point = study_configuration()
-    fdm.set_initial_conditions(altitude_m=point.altitude_m, speed_mps=point.airspeed_mps)
-    fdm.reset({**configuration_properties(), **(properties or {})})
+    fdm.set_initial_conditions(altitude_m=altitude_m or point.altitude_m,
+                               speed_mps=speed_mps or point.airspeed_mps)
+    flaps = point.flaps_deg if flaps_deg is None else flaps_deg
+    fdm.reset({**configuration_properties(flaps_deg=flaps), **(properties or {})})
     trim = fdm.trim()
     fdm.set("fcs/fbw/engaged", 1.0)
     return fdm, trim
@@ -71,13 +77,15 @@ STEP_COLUMNS = (0.1, 0.4, -0.2)
 ZETA_05_OVERSHOOT = math.exp(-math.pi * 0.5 / math.sqrt(1 - 0.5**2))
 
 
-def column_step_response(column: float) -> dict:
+def column_step_response(column: float, **condition) -> dict:
     """Fly a column step at 1 s and return the normalised C* response and its measures.
+
+    ``condition`` (``altitude_m``, ``speed_mps``, ``flaps_deg``) defaults to the study point.
 
     ``y = (C* - C*_0) / C*_cmd`` over the 10 s after the step; ``overshoot = max(y) - 1``,
     ``rise_s`` the first time y reaches 0.9, ``late_error`` = max |y - 1| from 3 s to 10 s.
     """
-    fdm, _ = _trimmed()
+    fdm, _ = _trimmed(**condition)
     run = _fly(fdm, 11.0, {1.0: {"pilot/column-norm": column}})
     start = int(round(1.0 / fdm.dt_s))
     t = run["t"][start:] - run["t"][start - 1]
@@ -98,6 +106,23 @@ def test_column_step_is_well_damped(column):
     pair has zeta >= 0.5), 90 % rise time <= 1.5 s, and |y - 1| <= 0.1 from 3 s to 10 s.
     """
     step = column_step_response(column)
+    assert step["overshoot"] <= ZETA_05_OVERSHOOT, f"C* overshoot {step['overshoot']:.3f}"
+    assert step["rise_s"] <= 1.5, f"C* 90 % rise time {step['rise_s']:.2f} s"
+    assert step["late_error"] <= 0.1, f"C* off by {step['late_error']:.3f} after 3 s"
+
+
+#: flight conditions away from the study point (altitude m, true airspeed m/s, flaps deg)
+ENVELOPE_POINTS = ((3000.0, 160.0, 0.0), (6000.0, 220.0, 0.0), (9000.0, 240.0, 0.0),
+                   (1000.0, 90.0, 20.0))
+
+
+@pytest.mark.parametrize(("altitude_m", "speed_mps", "flaps_deg"), ENVELOPE_POINTS)
+def test_column_step_is_well_damped_across_the_envelope(altitude_m, speed_mps, flaps_deg):
+    """The dynamic-pressure gain schedule keeps the study-point measures (overshoot <= 16.3 %,
+    rise <= 1.5 s, |y - 1| <= 0.1 after 3 s) from 90 to 240 m/s; without it the overshoot
+    reaches 26-33 % above 200 m/s (docs/fbw-law.md)."""
+    step = column_step_response(0.1, altitude_m=altitude_m, speed_mps=speed_mps,
+                                flaps_deg=flaps_deg)
     assert step["overshoot"] <= ZETA_05_OVERSHOOT, f"C* overshoot {step['overshoot']:.3f}"
     assert step["rise_s"] <= 1.5, f"C* 90 % rise time {step['rise_s']:.2f} s"
     assert step["late_error"] <= 0.1, f"C* off by {step['late_error']:.3f} after 3 s"
