@@ -3,8 +3,8 @@
 This is the only module of the project that imports :mod:`jsbsim`. One :class:`FDMSession`
 (one ``FGFDMExec``) lives in a process; it is reused across runs through :meth:`FDMSession.reset`.
 
-Integrator choice (fixed at load, frame ``dt = 0.02 s``)
----------------------------------------------------------
+Integrator choice (frame ``dt = 0.02 s``; written at load and after every reset)
+-----------------------------------------------------------------------------
 All four JSBSim integrators (rotational and translational rates, attitude quaternion and
 position) are set to third-order Adams-Bashforth (``simulation/integrator/* = 4``):
 
@@ -234,6 +234,9 @@ class FDMSession:
         jsbsim.set_logger(jsbsim.DefaultLogger(jsbsim.LogLevel.FATAL))
         self._fdm = jsbsim.FGFDMExec(str(root))
         self._fdm.set_debug_level(0)
+        # The frame time must be set before loading: JSBSim's FCS components (actuator lags,
+        # filters, rate limits) compute their discrete coefficients when they are built.
+        self._fdm.set_dt(float(dt_s))
         if not self._fdm.load_model(aircraft):
             raise ModelLoadError(f"JSBSim could not load {model_file} (load_model returned False); "
                                  "run it with JSBSIM_DEBUG=1 to see the parser messages")
@@ -241,13 +244,18 @@ class FDMSession:
         self.root = root
         self.aircraft = aircraft
         self.dt_s = float(dt_s)
-        self._fdm.set_dt(self.dt_s)
+        if self._fdm.get_delta_t() != self.dt_s:
+            raise ModelLoadError(f"JSBSim changed the frame time to {self._fdm.get_delta_t()} s "
+                                 f"while loading {model_file}")
         self._manager = self._fdm.get_property_manager()
         self._handles: dict[str, PropertyHandle] = {}
-        for name in INTEGRATOR_PROPERTIES:
-            self.handle(name).set(ADAMS_BASHFORTH_3)
+        self._set_integrators()
         self.engine_count = self._fdm.get_propulsion().get_num_engines()
         self._ic: dict[str, float] = {}
+
+    def _set_integrators(self) -> None:
+        for name in INTEGRATOR_PROPERTIES:
+            self.handle(name).set(ADAMS_BASHFORTH_3)
 
     # ------------------------------------------------------------------ properties
     @property
@@ -365,6 +373,7 @@ class FDMSession:
         for name in properties:
             self.handle(name)
         self._fdm.reset_to_initial_conditions(2)  # bit 2: reset models, skip RunIC
+        self._set_integrators()  # a reset restores JSBSim's default integrators
         self._write_ic()
         self.set_properties(properties)
         if not self._fdm.run_ic():

@@ -51,10 +51,13 @@ def _fresh_flight(column: float) -> np.ndarray:
     return _fly_pulse(session(), column)
 
 
-def test_integrators_are_third_order_adams_bashforth():
+def test_integrators_and_frame_time_hold_across_resets():
     fdm = session()
+    harness.trim()  # a reset restores JSBSim's default integrators unless they are re-written
+    fdm.run(3)
     assert [fdm.get(name) for name in INTEGRATOR_PROPERTIES] == [ADAMS_BASHFORTH_3] * 4
-    assert fdm.dt_s == 0.02
+    assert fdm.dt_s == 0.02 and fdm.exec.get_delta_t() == 0.02
+    assert fdm.sim_time_s == pytest.approx(0.06, abs=1e-12)
 
 
 def test_handles_are_cached_and_read_back_what_is_written():
