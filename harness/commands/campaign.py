@@ -28,6 +28,10 @@ def run(args: argparse.Namespace) -> int:
     except (scenario_mod.ScenarioError, CampaignFolderError, ValueError) as error:
         print(f"icerisk campaign: {error}", file=sys.stderr)
         return 2
+    except (OSError, TimeoutError) as error:  # e.g. no Dask scheduler at --scheduler
+        print(f"icerisk campaign: {type(error).__name__}: {error}; rerun the same command to "
+              "resume", file=sys.stderr)
+        return 1
     print(summary.text())
     return 0
 
