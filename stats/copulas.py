@@ -33,7 +33,7 @@ sign at 90 and 270, and a lower tail at (0, 0) moves to (1, 0) at 90, to (1, 1) 
 the same, and tie with their equivalents in the ranking (see ``fit_all``).
 
 Fits maximise the log-likelihood of pseudo-observations ``ranks / (n + 1)`` (canonical
-maximum likelihood) with a bounded quasi-Newton optimiser started at the Kendall-tau inversion.
+maximum likelihood) with a bounded Brent search around the Kendall-tau inversion.
 Every density is evaluated in logs with expressions free of cancellation; inputs are clipped to
 ``[CLIP, 1 - CLIP]``.
 """
@@ -509,11 +509,16 @@ class Copula:
 
     def cdf(self, u, v) -> np.ndarray:
         """Distribution function C(u, v) = P(U <= u, V <= v) (arrays broadcast, in [0, 1])."""
-        u_arr, v_arr = self._args(u, v)
+        u_raw, v_raw = np.broadcast_arrays(_check_unit(u, "u", closed=True),
+                                           _check_unit(v, "v", closed=True))
+        u_arr, v_arr = np.clip(u_raw, CLIP, 1.0 - CLIP), np.clip(v_raw, CLIP, 1.0 - CLIP)
         base = _REGISTRY[self.family].cdf
         out = _rotated_cdf(lambda a, b: base(a, b, self.theta), u_arr, v_arr, self.rotation)
-        # Frechet-Hoeffding bounds absorb rounding of the rotated forms.
-        return np.clip(out, np.maximum(u_arr + v_arr - 1.0, 0.0), np.minimum(u_arr, v_arr))
+        # Frechet-Hoeffding bounds absorb rounding of the rotated forms; on the edges of the
+        # square C(u, 0) = C(0, v) = 0, C(u, 1) = u and C(1, v) = v hold exactly.
+        out = np.clip(out, np.maximum(u_arr + v_arr - 1.0, 0.0), np.minimum(u_arr, v_arr))
+        out = np.where(u_raw == 1.0, v_raw, np.where(v_raw == 1.0, u_raw, out))
+        return np.where((u_raw == 0.0) | (v_raw == 0.0), 0.0, out)
 
     def sample(self, n: int, rng: np.random.Generator) -> np.ndarray:
         """Draw ``n`` pairs.
@@ -680,15 +685,16 @@ def _cell_probabilities(copula: Copula, k: int) -> np.ndarray:
     return np.clip(grid[1:, 1:] - grid[:-1, 1:] - grid[1:, :-1] + grid[:-1, :-1], 0.0, None)
 
 
-def _rank_cell_covariance(copula: Copula, prob: np.ndarray) -> np.ndarray:
-    """Asymptotic covariance of sqrt(n) (cell frequencies - prob) for rank-based data.
+def _rank_cell_operator(copula: Copula, k: int) -> np.ndarray:
+    """Linear map from C-Brownian-bridge cell increments to empirical-copula cell increments.
 
-    The empirical copula process tends to ``G(x, y) = B(x, y) - C_u(x, y) B(x, 1) -
-    C_v(x, y) B(1, y)`` with ``B`` a C-Brownian bridge (Fermanian, Radulovic and Wegkamp,
-    2004).  At the grid corners ``G`` is a linear map of the bridge's cell increments, whose
-    covariance is ``diag(prob) - prob prob^T``; the cell increments of ``G`` follow.
+    The empirical copula process of rank-based data tends to ``G(x, y) = B(x, y) -
+    C_u(x, y) B(x, 1) - C_v(x, y) B(1, y)`` with ``B`` a C-Brownian bridge (Fermanian,
+    Radulovic and Wegkamp, 2004).  At the grid corners ``G`` is linear in the bridge's cell
+    increments ``W`` (covariance ``diag(prob) - prob prob^T``); differencing the corners gives
+    the cell increments of ``G`` as ``A W``.  Returns ``A``, shape ``(k^2, k^2)``, cells in
+    row-major order (u index first).
     """
-    k = prob.shape[0]
     inner = np.arange(1, k) / k
     step = 1e-6
     x, y = inner[:, None], inner[None, :]
@@ -703,10 +709,8 @@ def _rank_cell_covariance(copula: Copula, prob: np.ndarray) -> np.ndarray:
         - c_u[:, :, None] * before_i[:, None, :]
         - c_v[:, :, None] * before_j[None, :, :]
     )
-    a = (corners[1:, 1:] - corners[:-1, 1:] - corners[1:, :-1] + corners[:-1, :-1])
-    a = a.reshape(k * k, k * k)
-    p = prob.ravel()
-    return a @ (np.diag(p) - np.outer(p, p)) @ a.T
+    a = corners[1:, 1:] - corners[:-1, 1:] - corners[1:, :-1] + corners[:-1, :-1]
+    return a.reshape(k * k, k * k)
 
 
 def _theta_derivative(copula: Copula, k: int) -> np.ndarray:
@@ -728,14 +732,16 @@ def chi_square_gof(u, v, copula: Copula, k: int | None = None) -> tuple[float, f
 
     For rank-based pseudo-observations the statistic is not chi-square with ``cells - 2``
     degrees of freedom: the margins are fixed by the ranks and the cell counts inherit the
-    covariance of the empirical copula process (``_rank_cell_covariance``).  Its asymptotic
-    law is ``sum_j lambda_j chi2_1`` with ``lambda_j`` the eigenvalues of that covariance,
-    scaled by the expected frequencies, after projecting out the direction of the fitted
-    parameter (``d prob / d theta``), which removes one degree of freedom as a
-    minimum-chi-square fit would.  The p-value is the Satterthwaite approximation
-    ``a chi2_b`` with the mean and variance of that law: ``a = sum lambda^2 / sum lambda``,
-    ``b = (sum lambda)^2 / sum lambda^2``.  Without dependence and merging, ``lambda`` is 1
-    on ``(k - 1)^2 - 1`` directions, the contingency-table value.
+    covariance of the empirical copula process (``_rank_cell_operator``).  Its asymptotic law
+    is ``sum_j lambda_j chi2_1``, ``lambda_j`` the eigenvalues of that covariance scaled by
+    the expected frequencies, after projecting out the direction of the fitted parameter
+    (``d prob / d theta``), which removes one degree of freedom as a minimum-chi-square fit
+    would.  The p-value is the Satterthwaite approximation ``a chi2_b`` with the mean and
+    variance of that law, ``a = sum lambda^2 / sum lambda`` and ``b = (sum lambda)^2 /
+    sum lambda^2`` (computed from traces).  Without dependence and merging, ``lambda`` is 1
+    on ``(k - 1)^2 - 1`` directions, the contingency-table value.  The p-value is calibrated
+    from a few hundred pairs up; below about 200 pairs (3 x 3 grid, merged cells) it rejects
+    a true model about twice as often as nominal (docs/copulas.md).
 
     Parameters
     ----------
@@ -770,19 +776,25 @@ def chi_square_gof(u, v, copula: Copula, k: int | None = None) -> tuple[float, f
     prob_g = np.bincount(inverse, weights=prob.ravel())
     stat = float(np.sum((obs_g - n * prob_g) ** 2 / (n * prob_g)))
 
-    merge = np.zeros((ids.size, k * k))
-    merge[inverse, np.arange(k * k)] = 1.0
+    # Covariance of the scaled group deviations, written with elementwise numpy only: BLAS
+    # threads spinning between tiny calls slow a loaded 2-core machine tenfold.
+    group_op = np.zeros((ids.size, k * k))
+    np.add.at(group_op, inverse, _rank_cell_operator(copula, k))
+    p_cells = prob.ravel()
+    mean_part = (group_op * p_cells).sum(axis=1)
     scale = 1.0 / np.sqrt(prob_g)
-    cov = scale[:, None] * (merge @ _rank_cell_covariance(copula, prob) @ merge.T) * scale
-    q = scale * (merge @ _theta_derivative(copula, k))
-    if q @ q > 0.0:
-        proj = np.eye(ids.size) - np.outer(q, q) / (q @ q)
-        cov = proj @ cov @ proj
-    lam = np.clip(np.linalg.eigvalsh(0.5 * (cov + cov.T)), 0.0, None)
-    if lam.sum() <= 0.0:
+    cov = np.einsum("ic,jc->ij", group_op * p_cells, group_op) - np.outer(mean_part, mean_part)
+    cov *= np.outer(scale, scale)
+    q = scale * np.bincount(inverse, weights=_theta_derivative(copula, k))
+    if q @ q > 0.0:  # project out the fitted parameter's direction
+        q /= math.sqrt(q @ q)
+        cq = (cov * q).sum(axis=1)
+        cov = cov - np.outer(q, cq) - np.outer(cq, q) + (q @ cq) * np.outer(q, q)
+    trace, trace_sq = float(np.trace(cov)), float(np.sum(cov * cov))
+    if trace <= 0.0:
         return stat, math.nan, 0.0
-    a = float(np.sum(lam**2) / np.sum(lam))
-    dof = float(np.sum(lam) ** 2 / np.sum(lam**2))
+    a = trace_sq / trace  # Satterthwaite: a chi2_b with the law's mean and variance
+    dof = trace * trace / trace_sq
     p = float(sps.chi2.sf(stat / a, dof)) if dof >= 0.5 else math.nan
     return stat, p, dof
 
@@ -825,19 +837,61 @@ def fit(u, v, family: str, rotation: int = 0, *, start: float | None = None) -> 
     return _fit_checked(u_arr, v_arr, family, rotation, start)
 
 
+# Monotone maps of theta to a bounded, roughly Kendall-tau-like scale z (and back), in which the
+# likelihood is searched: a bracket of fixed width in z suits every family and parameter.
+_Z_SCALE: dict[str, tuple[Callable, Callable]] = {
+    "gaussian": (lambda t: t, lambda z: z),
+    "frank": (lambda t: t / (abs(t) + 9.0), lambda z: 9.0 * z / (1.0 - abs(z))),
+    "clayton": (lambda t: t / (t + 2.0), lambda z: 2.0 * z / (1.0 - z)),
+    "gumbel": (lambda t: 1.0 - 1.0 / t, lambda z: 1.0 / (1.0 - z)),
+    "joe": (lambda t: 1.0 - 1.0 / t, lambda z: 1.0 / (1.0 - z)),
+}
+
+#: Half-width of the first search bracket around the start, on the z scale.
+_BRACKET = 0.15
+
+
+def _maximise(negloglik: Callable, family: str, start: float) -> float:
+    """Bounded Brent search for the theta minimising ``negloglik``.
+
+    The search starts on ``z(start) +- _BRACKET`` and is repeated on the whole admissible
+    range if the optimum lands on an inner end of that bracket.  Pure Python/numpy (no BLAS).
+    """
+    lo, hi = THETA_BOUNDS[family]
+    to_z, from_z = _Z_SCALE[family]
+    z_lo, z_hi = to_z(lo), to_z(hi)
+
+    def objective(z):
+        return negloglik(float(np.clip(from_z(z), lo, hi)))
+
+    z0 = to_z(start)
+    brackets = [(max(z_lo, z0 - _BRACKET), min(z_hi, z0 + _BRACKET)), (z_lo, z_hi)]
+    for b_lo, b_hi in brackets:
+        res = optimize.minimize_scalar(objective, bounds=(b_lo, b_hi), method="bounded",
+                                       options={"xatol": 1e-9})
+        z = float(res.x)
+        inner_end = (b_lo > z_lo and z - b_lo < 1e-6) or (b_hi < z_hi and b_hi - z < 1e-6)
+        if not inner_end:
+            break
+    theta = float(np.clip(from_z(z), lo, hi))
+    # Brent never evaluates the bracket ends: take a bound if it is at least as good.
+    for bound in (lo, hi):
+        if negloglik(bound) <= negloglik(theta):
+            theta = bound
+    return theta
+
+
 def _fit_checked(u, v, family, rotation, start) -> CopulaFit:
     lo, hi = THETA_BOUNDS[family]
     bu, bv = _to_base(np.clip(u, CLIP, 1.0 - CLIP), np.clip(v, CLIP, 1.0 - CLIP), rotation)
     logpdf = _REGISTRY[family].logpdf
 
-    def negloglik(x):
-        value = -float(np.sum(logpdf(bu, bv, float(x[0]))))
+    def negloglik(theta):
+        value = -float(np.sum(logpdf(bu, bv, theta)))
         return value if math.isfinite(value) else 1e300
 
-    res = optimize.minimize(negloglik, x0=[start], method="L-BFGS-B", bounds=[(lo, hi)],
-                            options={"ftol": 1e-14, "gtol": 1e-9, "maxiter": 200})
-    theta = float(np.clip(res.x[0], lo, hi))
-    loglik = -negloglik([theta])
+    theta = _maximise(negloglik, family, start)
+    loglik = -negloglik(theta)
     n = u.size
     model = Copula(family, rotation, theta)
     chi2, p, dof = chi_square_gof(u, v, model)
