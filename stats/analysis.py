@@ -307,9 +307,10 @@ def tables(summary: dict) -> dict[str, tuple[list[str], list[list]]]:
         for key in ("v_min", "alpha_max", "joint", "empirical"):
             r = summary["risk"][key]
             rows.append([key, r.get("model", "exceedance fraction"), r["p"], r["ci_low"],
-                         r["ci_high"], r["interval"], r["level"], r["level_name"]])
+                         r["ci_high"], r["interval"], r["level"], r["level_name"],
+                         r["level_upper"]])
         out["table_risk"] = (["risk", "model", "p", "ci low", "ci high", "interval",
-                              "MIL-STD-882 level", "level name"], rows)
+                              "MIL-STD-882 level", "level name", "level of ci high"], rows)
     return out
 
 

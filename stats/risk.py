@@ -96,7 +96,8 @@ def empirical_risk(events, confidence: float = 0.95) -> dict:
     dict
         ``p``, ``ci_low``, ``ci_high`` (Clopper-Pearson, exact), ``wilson_low``, ``wilson_high``,
         ``clopper_pearson_low``, ``clopper_pearson_high``, ``k``, ``n``, ``level``,
-        ``level_name``, ``interval`` (``"clopper-pearson"``).
+        ``level_name``, ``level_upper`` (level of ``ci_high``, the conservative reading),
+        ``interval`` (``"clopper-pearson"``).
     """
     ev = np.asarray(events, dtype=bool)
     n, k = int(ev.size), int(ev.sum())
@@ -110,6 +111,7 @@ def empirical_risk(events, confidence: float = 0.95) -> dict:
         "wilson_low": float(w_lo), "wilson_high": float(w_hi),
         "clopper_pearson_low": float(cp_lo), "clopper_pearson_high": float(cp_hi),
         "k": k, "n": n, "confidence": confidence, "level": lv, "level_name": level_name(lv),
+        "level_upper": risk_level(float(cp_hi)),
     }
 
 
@@ -126,6 +128,12 @@ def model_risk_record(p: float, boot, confidence: float = 0.95, **extra) -> dict
         Two-sided level of the percentile interval.
     **extra
         Further fields copied into the record (the model used, for instance).
+
+    Returns
+    -------
+    dict
+        ``p``, ``ci_low``, ``ci_high``, ``interval``, ``confidence``, ``n_boot``, ``level``,
+        ``level_name``, ``level_upper`` (level of ``ci_high``) and ``extra``.
     """
     b = np.asarray(boot, dtype=float)
     b = b[np.isfinite(b)]
@@ -134,7 +142,8 @@ def model_risk_record(p: float, boot, confidence: float = 0.95, **extra) -> dict
     lv = risk_level(float(p))
     rec = {"p": float(p), "ci_low": float(lo), "ci_high": float(hi),
            "interval": "bootstrap-percentile", "confidence": confidence,
-           "n_boot": int(b.size), "level": lv, "level_name": level_name(lv)}
+           "n_boot": int(b.size), "level": lv, "level_name": level_name(lv),
+           "level_upper": risk_level(float(hi)) if np.isfinite(hi) else None}
     rec.update(extra)
     return rec
 

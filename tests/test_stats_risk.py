@@ -44,7 +44,7 @@ def test_joint_risk_equals_the_exact_probability_on_a_known_model():
     # The test discriminates: ignoring the rotation (raw copula with the oriented margins)
     # gives a clearly different number.
     wrong = risk.joint_risk(raw_copula, 1.0 - U_C, W_C)
-    assert abs(wrong - EXACT) > 0.01  # 0.015 here, 30 times the MC SE of the next test
+    assert abs(wrong - EXACT) > 0.01  # 0.015 here, 25 times the MC SE of the next test
 
 
 def test_exact_joint_risk_agrees_with_monte_carlo_frequency():
@@ -86,7 +86,7 @@ def test_empirical_intervals_match_closed_forms():
     ph = k / n
     centre = (ph + z * z / (2 * n)) / (1 + z * z / n)
     half = z / (1 + z * z / n) * np.sqrt(ph * (1 - ph) / n + z * z / (4 * n * n))
-    assert r["p"] == 0.1 and r["level"] == "B"
+    assert r["p"] == 0.1 and r["level"] == "B" and r["level_upper"] == "A"  # ci_high 0.111
     np.testing.assert_allclose([r["clopper_pearson_low"], r["clopper_pearson_high"]], cp,
                                rtol=1e-10)
     np.testing.assert_allclose([r["wilson_low"], r["wilson_high"]],
@@ -117,3 +117,11 @@ def test_bootstrap_risks_cover_the_truth_and_are_seeded():
     assert abs(p_j.mean() - exact) < 4 * p_j.std(), (p_j.mean(), p_j.std(), exact)
     rec = risk.model_risk_record(exact, p_j)
     assert rec["ci_low"] < rec["ci_high"] and rec["n_boot"] == 60
+    assert rec["level_upper"] == risk.risk_level(rec["ci_high"])
+
+
+def test_no_exceedance_gives_level_e_with_a_conservative_upper_level():
+    r = risk.empirical_risk(np.zeros(40, dtype=bool))
+    # Clopper-Pearson upper bound for 0 of 40 is 1 - 0.025^(1/40) = 0.0881
+    assert r["p"] == 0.0 and r["level"] == "E" and r["level_upper"] == "B"
+    assert abs(r["ci_high"] - (1 - 0.025 ** (1 / 40))) < 1e-12

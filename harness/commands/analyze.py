@@ -26,7 +26,7 @@ def register(subparsers) -> None:
     """Add the ``analyze`` sub-command to the ``icerisk`` parser."""
     p = subparsers.add_parser(
         "analyze", help="fit marginals and copulas to run extremes and compute the flight risk",
-        description=__doc__.splitlines()[0])
+        description="Statistics of run extremes: Tables 1-5, Figs 7-10 and the flight risk.")
     p.add_argument("source", type=Path, metavar="SOURCE",
                    help=f"campaign folder (with {DATABASE}) or CSV file of run extremes")
     p.add_argument("--out", type=Path, required=True, metavar="DIR",
