@@ -138,7 +138,7 @@ def fig9_joint_histogram(result, path: Path) -> Path:
     ax.set_ylabel(LABELS["alpha_max_deg"])
     ax.set_title("Joint histogram of the extremes (analogue of paper Fig. 9)")
     if ax.get_legend_handles_labels()[0]:
-        ax.legend(loc="upper right")
+        ax.legend(loc="best", framealpha=0.9)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

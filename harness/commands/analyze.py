@@ -131,5 +131,5 @@ def run(args: argparse.Namespace) -> int:
     for key in ("v_min", "alpha_max", "joint", "empirical"):
         r = s["risk"][key]
         print(f"  risk {key:9s} p = {r['p']:.4g}  [{r['ci_low']:.4g}, {r['ci_high']:.4g}]  "
-              f"MIL-STD-882 level {r['level']} ({r['level_name']})")
+              f"MIL-STD-882 level {r['level']} ({r['level_name']}; {r['level_upper']} at ci high)")
     return 0
