@@ -8,12 +8,13 @@ Integrator choice (frame ``dt = 0.02 s``; written at load and after every reset)
 All four JSBSim integrators (rotational and translational rates, attitude quaternion and
 position) are set to third-order Adams-Bashforth (``simulation/integrator/* = 4``):
 
-* accuracy: a 60 s free response of a trimmed transport from a disturbed state (alpha
-  5 deg off trim, p, q, r of 0.02-0.05 rad/s), flown at 20 ms and compared with the same
-  flight at 0.5 ms, has a maximum alpha error of 0.004 deg with AB3, 0.005 deg with AB2,
-  0.05 deg with rectangular Euler (JSBSim's default for the rotational rate and attitude)
-  and 0.10 deg with JSBSim's trapezoidal scheme; AB4 and AB5 gain nothing over AB3 at this
-  frame (errors equal to 1e-5 deg);
+* accuracy: a 60 s free response of the transport747 trimmed at 3000 m / 120 m/s and
+  disturbed (alpha and theta 3 deg off trim, p, q, r of 0.05, 0.03, 0.02 rad/s), flown at
+  20 ms and compared with the same flight at 0.5 ms, has a maximum alpha error of 0.0012 deg
+  and roll-angle error of 0.0002 deg with AB3, against 0.0015 / 0.0007 deg with AB2,
+  0.017 / 0.049 deg with JSBSim's default set (Euler for the rotational rate and attitude),
+  0.021 / 0.056 deg with Euler throughout and 0.042 / 0.117 deg with JSBSim's trapezoidal
+  scheme; AB4 gives the same errors as AB3 (the rest is the frame time of the FCS filters);
 * stability: AB3 is stable for ``|lambda| dt < 0.545`` on the negative real axis and for
   ``|omega| dt < 0.72`` on the imaginary axis, i.e. for real modes faster than the
   aircraft's (|lambda| < 27 rad/s) and lightly damped oscillations up to 36 rad/s. AB2 is

@@ -9,9 +9,16 @@ fastest block (least disturbed by other load on the machine); the models alterna
 Usage::
 
     .venv/bin/python scripts/bench_fdm.py [--steps 5000] [--repeats 3] [--rounds 2]
+    .venv/bin/python scripts/bench_fdm.py --accuracy
 
 Prints both rates, the cost ratio (time per step of transport747 over the stock B747) and
 exits with status 1 when the ratio exceeds the goal of 3.
+
+``--accuracy`` instead measures the integrator choice documented in :mod:`harness.fdm`: a 60 s
+free response of transport747 (trimmed at the study point, then alpha and theta 3 deg off
+trim and body rates p, q, r = 0.05, 0.03, 0.02 rad/s) flown at 20 ms with each JSBSim
+integrator set, against the same flight at 0.5 ms with AB4; it prints the largest error of
+alpha, theta, phi, beta, airspeed and altitude (each integrator set in its own subprocess).
 """
 
 from __future__ import annotations
@@ -25,6 +32,13 @@ import time
 #: Goal: transport747 costs at most this many times the stock B747 per step.
 MAX_COST_RATIO = 3.0
 MODELS = ("transport747", "B747")
+#: Integrator sets compared by ``--accuracy`` (JSBSim codes for rotational rate, translational
+#: rate, rotational position, translational position: 1 Euler, 2 trapezoidal, 3-5 AB2-AB4).
+INTEGRATOR_SETS = {"JSBSim default": "1,3,1,4", "Euler": "1,1,1,1", "trapezoidal": "2,2,2,2",
+                   "AB2": "3,3,3,3", "AB3 (chosen)": "4,4,4,4", "AB4": "5,5,5,5"}
+REFERENCE_SET, REFERENCE_DT_S = "5,5,5,5", 0.0005
+RESPONSE = ("aero/alpha-deg", "attitude/theta-deg", "attitude/phi-deg", "aero/beta-deg",
+            "velocities/vt-fps", "position/h-sl-ft")
 
 
 def time_model(aircraft: str, steps: int, repeats: int) -> float:
@@ -46,6 +60,47 @@ def time_model(aircraft: str, steps: int, repeats: int) -> float:
     return best
 
 
+def free_response(dt_s: float, integrators: str) -> list[list[float]]:
+    """Fly the disturbed 60 s free response (this process); return samples every 0.5 s."""
+    from harness import aircraft
+    from harness.fdm import INTEGRATOR_PROPERTIES, FDMSession
+
+    session = FDMSession(dt_s=dt_s)
+    session.set_initial_conditions(aircraft.STUDY_ALTITUDE_M, aircraft.STUDY_AIRSPEED_MPS)
+    session.reset(aircraft.configuration_properties())
+    trim = session.trim()
+    session.set_properties({"ic/alpha-deg": trim.alpha_deg + 3.0,
+                            "ic/theta-deg": trim.theta_deg + 3.0, "ic/p-rad_sec": 0.05,
+                            "ic/q-rad_sec": 0.03, "ic/r-rad_sec": 0.02})
+    session.exec.run_ic()
+    for name, code in zip(INTEGRATOR_PROPERTIES, integrators.split(","), strict=True):
+        session.set(name, int(code))
+    every = round(0.5 / dt_s)
+    samples = []
+    for frame in range(round(60.0 / dt_s)):
+        session.step()
+        if (frame + 1) % every == 0:
+            samples.append([session.get(name) for name in RESPONSE])
+    return samples
+
+
+def accuracy_report() -> None:
+    """Print the largest free-response errors of each integrator set at 20 ms."""
+    def fly(dt_s: float, integrators: str) -> list[list[float]]:
+        output = subprocess.run([sys.executable, __file__, "--response", str(dt_s), integrators],
+                                check=True, capture_output=True, text=True).stdout
+        return json.loads(output.strip().splitlines()[-1])
+
+    reference = fly(REFERENCE_DT_S, REFERENCE_SET)
+    print(f"largest error over 60 s against dt = {REFERENCE_DT_S} s (alpha, theta, phi, beta "
+          "in deg; airspeed, altitude in ft/s, ft)")
+    for label, integrators in INTEGRATOR_SETS.items():
+        flown = fly(0.02, integrators)
+        errors = [max(abs(a[i] - b[i]) for a, b in zip(flown, reference, strict=True))
+                  for i in range(len(RESPONSE))]
+        print(f"{label:<15}" + "".join(f"{error:10.5f}" for error in errors))
+
+
 def measure_in_subprocess(aircraft: str, steps: int, repeats: int) -> float:
     """Run :func:`time_model` in a fresh interpreter and return its steps/s."""
     output = subprocess.run(
@@ -61,8 +116,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--steps", type=int, default=5000, help="frames per timed block")
     parser.add_argument("--repeats", type=int, default=3, help="timed blocks per subprocess")
     parser.add_argument("--rounds", type=int, default=2, help="alternating rounds of both models")
+    parser.add_argument("--accuracy", action="store_true",
+                        help="measure the integrator choice instead of the speed")
     parser.add_argument("--worker", choices=MODELS, help=argparse.SUPPRESS)
+    parser.add_argument("--response", nargs=2, metavar=("DT_S", "SET"), help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.response:
+        print(json.dumps(free_response(float(args.response[0]), args.response[1])))
+        return 0
+    if args.accuracy:
+        accuracy_report()
+        return 0
     for name in ("steps", "repeats", "rounds"):
         if getattr(args, name) < 1:
             parser.error(f"--{name} must be at least 1")
