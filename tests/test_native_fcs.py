@@ -1,0 +1,148 @@
+"""The native control system (icing ramp, sensors with faults, fly-by-wire law, autopilot,
+actuators with faults) against JSBSim running the same system files.
+
+JSBSim flies the transport747 (child process, one FGFDMExec) from a trim with the normal law
+engaged, a column doublet, an icing ramp and, from t = 4 s, an AOA bias and a jammed left
+elevator. Each frame it records every property the control system reads from outside itself
+and every value the components compute. The native :class:`ControlSystem` is then run on the
+recorded inputs, frame by frame, and must compute the same values.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from harness import aircraft, paths
+from harness.native.fcs import load_systems
+from harness.xmlfunc import canonical_name
+
+SYSTEMS = ["interface", "icing", "sensors", "autopilot", "fbw-pitch", "actuators"]
+#: Properties the system files read that no component writes (found by the native loader),
+#: split by where JSBSim computes them in a frame.
+STATE_INPUTS = [
+    "attitude/phi-deg", "attitude/theta-deg", "velocities/p-rad_sec", "velocities/q-rad_sec",
+    "velocities/r-rad_sec",
+]  # fmt: skip
+AUXILIARY_INPUTS = [
+    "accelerations/Nz", "aero/alpha-deg", "aero/beta-deg", "velocities/mach",
+    "velocities/vc-fps", "velocities/vc-kts", "velocities/vt-fps", "aero/alpha-stall-clean-deg",
+]  # fmt: skip
+COMMAND_INPUTS = [
+    "fcs/pitch-trim-cmd-norm", "fcs/throttle-cmd-norm[0]", "fcs/throttle-cmd-norm[1]",
+    "fcs/throttle-cmd-norm[2]", "fcs/throttle-cmd-norm[3]", "gear/gear-cmd-norm",
+]  # fmt: skip
+FRAMES = 400
+DT_S = 0.02
+
+RUN = {
+    "icing/eta-final": 0.3, "icing/t0-s": 0.0, "icing/tmax-s": 6.0, "icing/shape": 0.0,
+    "fault/aoa/mode": 3.0, "fault/aoa/bias-deg": -5.0, "fault/aoa/onset-s": 4.0,
+    "fault/elevator-left/mode": 1.0, "fault/elevator-left/stuck-deg": -10.0,
+    "fault/elevator-left/onset-s": 4.0, "fcs/fbw/engaged": 0.0, "fcs/ap/engaged": 0.0,
+    "propulsion/fuel_freeze": 1.0,
+}  # fmt: skip
+
+PROBE = """
+import json, sys
+from harness import aircraft
+from harness.fdm import FDMSession
+spec = json.loads(sys.stdin.read())
+s = FDMSession()
+s.set_initial_conditions(altitude_m=3000.0, speed_mps=120.0)
+s.reset({**aircraft.configuration_properties(), **spec["run"]})
+s.trim()
+s.set("fcs/fbw/engaged", 1.0)
+inputs, outputs, columns = [], [], []
+read = lambda names: [s.get(n) for n in names]
+inputs.append(read(spec["inputs"]) + [s.get("simulation/sim-time-sec")])
+for k in range(spec["frames"]):
+    t = k * spec["dt"]
+    column = 0.3 if 1.0 <= t < 2.0 else (-0.3 if 2.0 <= t < 3.0 else 0.0)
+    s.set("pilot/column-norm", column)
+    columns.append(column)
+    s.step()
+    outputs.append(read(spec["outputs"]))
+    inputs.append(read(spec["inputs"]) + [s.get("simulation/sim-time-sec")])
+print(json.dumps({"inputs": inputs, "outputs": outputs, "columns": columns}))
+"""
+
+
+@pytest.fixture(scope="module")
+def system():
+    root = paths.jsbsim_root() / "systems"
+    return load_systems([root / f"{name}.xml" for name in SYSTEMS])
+
+
+@pytest.fixture(scope="module")
+def recording(system):
+    inputs = STATE_INPUTS + AUXILIARY_INPUTS + COMMAND_INPUTS
+    outputs = sorted(system.outputs)
+    spec = {"run": RUN, "frames": FRAMES, "dt": DT_S, "inputs": inputs, "outputs": outputs}
+    completed = subprocess.run(
+        [sys.executable, "-c", PROBE], input=json.dumps(spec), capture_output=True, text=True,
+        check=True, timeout=300, env={**os.environ, "JSBSIM_DEBUG": "0"},
+    )  # fmt: skip
+    data = json.loads(completed.stdout.strip().splitlines()[-1])
+    return inputs, outputs, data
+
+
+def fly_native(system, inputs, data, channel_dt_s):
+    """Run the native control system on JSBSim's recorded inputs; return its outputs."""
+    props = {name: np.array([value]) for name, value in system.defaults.items()}
+    props.update(
+        {name: np.array([value]) for name, value in aircraft.configuration_properties().items()}
+    )
+    props.update({name: np.array([value]) for name, value in RUN.items()})
+    props["pilot/column-norm"] = np.zeros(1)
+    system.reset()
+    rows = data["inputs"]
+
+    def load(row, names):
+        for name in names:
+            props[canonical_name(name)] = np.array([row[inputs.index(name)]])
+
+    load(rows[0], inputs)
+    props["simulation/sim-time-sec"] = np.array([rows[0][-1]])
+    for _ in range(2):  # the trimmed frame, law disengaged: let the holds see the actuators
+        system.run(props, channel_dt_s, first=True)
+    props["fcs/fbw/engaged"] = np.ones(1)
+    results = []
+    for k in range(FRAMES):
+        # JSBSim integrates first in a frame, then runs the control system on the new state
+        # and on the auxiliary values (alpha, Nz, Mach, airspeeds) of the previous frame
+        load(rows[k + 1], STATE_INPUTS + COMMAND_INPUTS)
+        load(rows[k], AUXILIARY_INPUTS)
+        props["simulation/sim-time-sec"] = np.array([rows[k][-1] + DT_S])
+        props["pilot/column-norm"] = np.array([data["columns"][k]])
+        system.run(props, channel_dt_s)
+        results.append({name: float(props[name][0]) for name in props})
+    return results
+
+
+def test_every_system_component_is_inside_the_native_model(system):
+    assert len(system.components) > 100
+    assert {c.kind for c in system.components} >= {"actuator", "pid", "switch", "fcs_function"}
+
+
+@pytest.mark.slow
+def test_control_system_equals_jsbsim_frame_by_frame(system, recording):
+    inputs, outputs, data = recording
+    results = fly_native(system, inputs, data, DT_S)
+    reference = np.array(data["outputs"])
+    worst = {}
+    for j, name in enumerate(outputs):
+        ours = np.array([row[name] for row in results])
+        scale = max(np.max(np.abs(reference[:, j])), 1.0)
+        worst[name] = float(np.max(np.abs(ours - reference[:, j])) / scale)
+    bad = {name: f"{error:.2e}" for name, error in worst.items() if error > 1e-9}
+    # same component formulas in double precision: round-off relative to each signal's range
+    assert not bad, f"{len(bad)} of {len(outputs)} signals differ: {bad}"
+    # the run exercised the law, the faults and the icing ramp
+    column = outputs.index("fcs/elevator-left-pos-deg")
+    assert np.ptp(reference[:, column]) > 5.0
