@@ -120,7 +120,7 @@ ENVELOPE_POINTS = ((3000.0, 160.0, 0.0), (6000.0, 220.0, 0.0), (9000.0, 240.0, 0
 def test_column_step_is_well_damped_across_the_envelope(altitude_m, speed_mps, flaps_deg):
     """The dynamic-pressure gain schedule keeps the study-point measures (overshoot <= 16.3 %,
     rise <= 1.5 s, |y - 1| <= 0.1 after 3 s) from 90 to 240 m/s; without it the overshoot
-    reaches 26-33 % above 200 m/s (docs/fbw-law.md)."""
+    reaches 22-27 % above 200 m/s (docs/fbw-law.md)."""
     step = column_step_response(0.1, altitude_m=altitude_m, speed_mps=speed_mps,
                                 flaps_deg=flaps_deg)
     assert step["overshoot"] <= ZETA_05_OVERSHOOT, f"C* overshoot {step['overshoot']:.3f}"

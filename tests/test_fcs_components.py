@@ -252,7 +252,7 @@ def _fly_law_cases() -> dict:
                                         freeze_frame=200)
     cases = {}
     for name, inputs in PROTECTION_CASES.items():
-        session.reset(inputs)
+        session.reset({**inputs, "fcs/fbw/engaged": 1.0})
         session.step()
         cases[name] = {out: session.get(out) for out in LAW_OUTPUTS + ["fcs/fbw/alpha-lead-deg"]}
     return {"params": params, "flights": flights, "protection": cases}
@@ -408,7 +408,10 @@ def test_law_protection_algebra(law, case):
     assert out["fcs/fbw/alpha-error-g"] == pytest.approx(alpha_error, **close)
     assert out["fcs/fbw/control-error-g"] == pytest.approx(min(cstar_error, alpha_error), **close)
     assert out["fcs/fbw/alpha-protection-active"] == float(alpha_active)
-    assert out["fcs/fbw/protection-active"] == float(alpha_active or abs(command - pilot) > 1e-9)
+    protection = alpha_active or abs(command - pilot) > 1e-9
+    assert out["fcs/fbw/protection-active"] == float(protection)
+    # the stabilizer trim freezes while a protection acts (no case exceeds |dnz| 0.3 g)
+    assert out["fcs/fbw/trim-trigger"] == float(protection)
 
 
 def test_law_protection_cases_exercise_every_path(law):
