@@ -92,7 +92,8 @@ def bootstrap_pvalues(family: str, params, x, n_boot: int, rng: np.random.Genera
     Returns
     -------
     dict
-        ``ks``, ``ks_p``, ``ad``, ``ad_p``.
+        ``ks``, ``ks_p``, ``ad``, ``ad_p`` and ``n_boot_failed`` (refits that gave no finite
+        statistic; they are left out of the p-values).
     """
     x = np.asarray(x, dtype=float)
     params = np.asarray(params, dtype=float)
@@ -102,11 +103,14 @@ def bootstrap_pvalues(family: str, params, x, n_boot: int, rng: np.random.Genera
     pb = marginals.fit_params(family, xb, start=params if family == "gev" else None)
     ub = marginals.cdf(family, pb, xb)
     ks_b, ad_b = ks_statistic(ub), ad_statistic(ub)
+    valid = np.isfinite(ks_b) & np.isfinite(ad_b)  # a refit that failed is left out
+    m = int(valid.sum())
     return {
         "ks": ks,
-        "ks_p": float((1 + np.sum(ks_b >= ks)) / (n_boot + 1)),
+        "ks_p": float((1 + np.sum(ks_b[valid] >= ks)) / (m + 1)),
         "ad": ad,
-        "ad_p": float((1 + np.sum(ad_b >= ad)) / (n_boot + 1)),
+        "ad_p": float((1 + np.sum(ad_b[valid] >= ad)) / (m + 1)),
+        "n_boot_failed": n_boot - m,
     }
 
 
