@@ -68,11 +68,13 @@ def plot_flight(path: Path, series: dict[str, np.ndarray], record: dict, title: 
     (a, b), (c, d), (e, f) = axes
     a.plot(t, series["airspeed_mps"], color="C0", label="true airspeed")
     if math.isfinite(record.get("v_c_mps") or math.nan):
-        a.axhline(record["v_c_mps"], color="k", ls="--", lw=1, label="stall speed V_c (at the V_min frame)")
+        a.axhline(record["v_c_mps"], color="k", ls="--", lw=1,
+                  label="stall speed V_c (at the V_min frame)")
     a.set(ylabel="airspeed (m/s)", title="(a) airspeed")
     b.plot(t, series["alpha_deg"], color="C0", label="true alpha")
     b.plot(t, series["alpha_sensed_deg"], color="C1", ls="--", label="sensed alpha")
-    b.plot(t, series["alpha_stall_deg"], color="k", ls=":", lw=1.2, label="stall alpha_c (model, per frame)")
+    b.plot(t, series["alpha_stall_deg"], color="k", ls=":", lw=1.2,
+           label="stall alpha_c (model, per frame)")
     b.set(ylabel="angle of attack (deg)", title="(b) angle of attack")
     c.plot(t, series["altitude_m"], color="C0", label="altitude (ASL)")
     c.set(ylabel="altitude (m)", title="(c) altitude")
