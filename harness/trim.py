@@ -54,7 +54,7 @@ ETA_RANGE = (0.0, 0.4)
 ICING_SHAPES = {"all": 0, "tail": 1, "wing": 2}
 
 
-class ModeIdentificationError(ValueError):
+class ModeIdentificationError(RuntimeError):
     """The eigenvalues do not show the expected pattern of modes."""
 
 

@@ -185,6 +185,9 @@ def test_cli_accepts_feet_and_mach_and_refuses_both_forms(capsys):
     printed = json.loads(capsys.readouterr().out)
     assert printed["altitude_m"] == pytest.approx(6096.0, rel=1e-9)
     assert printed["mach"] == pytest.approx(0.5, rel=1e-9)
+    assert cli.main(["trim", "--altitude-ft", "20000", "--mach", "0.5", "--flaps-deg", "0"]) == 0
+    table = capsys.readouterr().out
+    assert f"alpha (deg)             {printed['alpha_deg']:.3f}" in table
     with pytest.raises(SystemExit) as stop:
         cli.main(["trim", "--altitude-m", "3000", "--altitude-ft", "9000"])
     assert stop.value.code == 2

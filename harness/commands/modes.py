@@ -39,11 +39,11 @@ def format_modes(result: dict) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Handle ``icerisk modes``."""
-    from harness.trim import modes
+    from harness.trim import ModeIdentificationError, modes
 
     try:
         result = modes(**condition_kwargs(args))
-    except (FDMError, ValueError) as error:
+    except (FDMError, ModeIdentificationError, ValueError) as error:
         return report_failure("modes", error)
     print(json.dumps(result, indent=2) if args.json else format_modes(result))
     return 0
