@@ -99,7 +99,8 @@ def test_default_loading_gives_published_inertias(session):
     # so that the default distribution reproduces them: 0.1 % covers the rounding of the inputs
     session.set_initial_conditions(altitude_ft=20000.0, mach=0.5)
     session.reset(aircraft.configuration_properties(636_636, 0.25, 0.0, False))
-    published = {"ixx": 18.2e6, "iyy": 33.1e6, "izz": 49.7e6, "ixz": 0.97e6}
+    # JSBSim's inertia/ixz-slugs_ft2 is the inertia-matrix entry J13 = -Ixz (Ixz = int x z dm)
+    published = {"ixx": 18.2e6, "iyy": 33.1e6, "izz": 49.7e6, "ixz": -0.97e6}
     for axis, value in published.items():
         model = session.get(f"inertia/{axis}-slugs_ft2")
         assert model == pytest.approx(value, rel=1e-3), f"{axis}: {model:.4g} vs {value:.4g}"

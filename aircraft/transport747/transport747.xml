@@ -68,13 +68,16 @@
     </location>
   </metrics>
 
-  <mass_balance>
+  <mass_balance negated_crossproduct_inertia="false">
     <!-- Empty aircraft (operating empty weight of the -100 class, about 360,000 lbf [I]) with its CG
          at 0.25 MAC. The empty inertias are chosen so that the default load distribution of
          harness/aircraft.py (fuel in the wing tanks, payload split between the forward and aft
          holds) gives the CR-2144 cruise inertias at 636,636 lbf (Ixx 18.2e6, Iyy 33.1e6,
          Izz 49.7e6, Ixz 0.97e6 slug ft^2, body axes) [V]; tests/test_aircraft_mass.py checks it.
-         ixz follows the usual body-axis convention (positive nose-down principal axis). -->
+         ixz is the textbook body-axis product of inertia, Ixz = integral of x z dm (x forward,
+         z down), as CR-2144 and Etkin give it (Etkin's stability-axis Izx -0.212e7 kg m^2 at
+         alpha 4.6 deg is this value rotated); negated_crossproduct_inertia="false" tells JSBSim
+         so (its default expects the negated product). -->
     <ixx unit="SLUG*FT2"> 11.322e6 </ixx>
     <iyy unit="SLUG*FT2"> 28.323e6 </iyy>
     <izz unit="SLUG*FT2"> 38.045e6 </izz>
@@ -438,7 +441,9 @@
                  0.5      0.1244
                  0.6       0.185
                  0.7        0.24
+                0.75      0.2345
                  0.8      0.2427
+                0.85      0.2259
                  0.9       0.288
           </tableData>
         </table>
@@ -474,7 +479,7 @@
     </function>
 
     <axis name="LIFT">
-    <!-- CL0(Mach): Heffley conditions 5, 7, 9, 10 [V], Hanke graph 2.0-8 at Mach 0.3 and Roskam Mach 0.65 [T]; K = 0 (Twin Otter CL0 factor) -->
+    <!-- CL0(Mach): Heffley conditions 5, 7, 9, 10 [V], Hanke graph 2.0-8 at Mach 0.3 and Roskam Mach 0.65 [T]; the Mach 0.75 and 0.85 rows give CL_M = 0.205 about condition 9 (including the aeroelastic change of lift slope with qbar) [V]; K = 0 (Twin Otter CL0 factor) -->
     <function name="aero/coefficient/CL_0">
       <description>lift at zero alpha, clean</description>
       <product>
@@ -489,7 +494,9 @@
                  0.5      0.1244
                  0.6       0.185
                  0.7        0.24
+                0.75      0.2345
                  0.8      0.2427
+                0.85      0.2259
                  0.9       0.288
           </tableData>
         </table>
@@ -686,7 +693,7 @@
     </function>
     </axis>
     <axis name="DRAG">
-    <!-- polar fitted to Heffley conditions 5, 9, 10 (CD, CD_alpha) [V] with e = 0.8 below Mach 0.6 [I] -->
+    <!-- polar fitted to Heffley conditions 5, 9, 10 (CD, CD_alpha) [V] with e = 0.8 below Mach 0.6 [I]; the Mach 0.75 and 0.85 rows of CD_0 and CD_alpha give CD_M = 0.0275 about condition 9 [V] -->
     <function name="aero/coefficient/CD_0">
       <description>drag at zero alpha, clean, incl. compressibility</description>
       <product>
@@ -701,7 +708,9 @@
                  0.5     0.01345
                  0.6      0.0148
                  0.7       0.017
+                0.75      0.0188
                  0.8     0.02055
+                0.85       0.022
                  0.9       0.024
           </tableData>
         </table>
@@ -729,7 +738,9 @@
                  0.5      0.0697
                  0.6       0.077
                  0.7       0.086
+                0.75      0.1128
                  0.8      0.0966
+                0.85      0.0734
                  0.9       0.309
           </tableData>
         </table>
@@ -758,7 +769,9 @@
                  0.5       1.248
                  0.6         1.5
                  0.7        1.77
+                0.75      1.9075
                  0.8       2.045
+                0.85      2.3225
                  0.9         2.6
           </tableData>
         </table>
@@ -1172,7 +1185,7 @@
     </function>
     </axis>
     <axis name="PITCH">
-    <!-- Hanke &amp; Nordwall clean basic Cm (0.14 at alpha_wing 0) moved to alpha_FRL 0 [T] -->
+    <!-- Hanke &amp; Nordwall clean basic Cm (0.14 at alpha_wing 0) moved to alpha_FRL 0 [T]; the Mach 0.75 and 0.85 rows give Cm_M = 0.166 about condition 9 [V] -->
     <function name="aero/coefficient/Cm_0">
       <description>pitching moment at zero alpha about 0.25 MAC</description>
       <product>
@@ -1188,7 +1201,9 @@
                  0.5       0.092
                  0.6       0.092
                  0.7       0.092
+                0.75      0.1028
                  0.8        0.11
+                0.85      0.1411
                  0.9        0.09
           </tableData>
         </table>
