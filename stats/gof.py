@@ -20,7 +20,18 @@ DEFAULT_N_BOOT = 499
 
 
 def ks_statistic(u) -> np.ndarray:
-    """Kolmogorov-Smirnov distance from U(0, 1) of the transforms ``u (..., n)``."""
+    """Kolmogorov-Smirnov distance of probability-integral transforms from U(0, 1).
+
+    Parameters
+    ----------
+    u : array_like, shape (..., n)
+        Fitted cdf at the data, one sample per row.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``max(D+, D-)`` of each row, shape ``(...)``.
+    """
     us = np.sort(np.asarray(u, dtype=float), axis=-1)
     n = us.shape[-1]
     i = np.arange(1, n + 1)
@@ -30,7 +41,18 @@ def ks_statistic(u) -> np.ndarray:
 
 
 def ad_statistic(u) -> np.ndarray:
-    """Anderson-Darling statistic A^2 of probability-integral transforms ``u (..., n)``."""
+    """Anderson-Darling statistic of probability-integral transforms.
+
+    Parameters
+    ----------
+    u : array_like, shape (..., n)
+        Fitted cdf at the data, one sample per row (clipped away from 0 and 1).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``A^2 = -n - (1/n) sum (2i - 1) [log u_(i) + log(1 - u_(n+1-i))]`` of each row.
+    """
     us = np.clip(np.sort(np.asarray(u, dtype=float), axis=-1), 1e-300, 1.0 - 1e-16)
     n = us.shape[-1]
     w = 2.0 * np.arange(1, n + 1) - 1.0

@@ -346,7 +346,23 @@ def fit_params(family: str, x, start=None) -> np.ndarray:
 
 # --------------------------------------------------------------------------- distribution
 def cdf(family: str, params, x) -> np.ndarray:
-    """Distribution function; ``params (..., k)`` broadcast against ``x (..., n)``."""
+    """Distribution function F(x) of a family.
+
+    Parameters
+    ----------
+    family : str
+        One of ``FAMILIES``.
+    params : array_like, shape (k,) or (..., k)
+        Parameters in the order of ``PARAM_NAMES[family]``; leading axes broadcast against
+        those of ``x``.
+    x : array_like, shape (n,) or (..., n)
+        Values of the fitted variable (its units).
+
+    Returns
+    -------
+    numpy.ndarray
+        F(x) in [0, 1] (0 below and 1 above the support).
+    """
     x = np.asarray(x, dtype=float)
     p = _split(params)
     if family == "gev":
@@ -371,7 +387,10 @@ def cdf(family: str, params, x) -> np.ndarray:
 
 
 def logpdf(family: str, params, x) -> np.ndarray:
-    """Log-density (``-inf`` outside the support); broadcasting as in :func:`cdf`."""
+    """Log-density of a family (``-inf`` outside the support).
+
+    Parameters and broadcasting as in :func:`cdf`; the density is per unit of ``x``.
+    """
     x = np.asarray(x, dtype=float)
     p = _split(params)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -402,7 +421,22 @@ def logpdf(family: str, params, x) -> np.ndarray:
 
 
 def ppf(family: str, params, u) -> np.ndarray:
-    """Quantile function (inverse of :func:`cdf`) at probabilities ``u`` in (0, 1)."""
+    """Quantile function, the inverse of :func:`cdf`.
+
+    Parameters
+    ----------
+    family : str
+        One of ``FAMILIES``.
+    params : array_like, shape (k,) or (..., k)
+        Parameters, broadcast as in :func:`cdf`.
+    u : array_like
+        Probabilities in (0, 1).
+
+    Returns
+    -------
+    numpy.ndarray
+        Quantiles in the units of the fitted variable.
+    """
     u = np.asarray(u, dtype=float)
     p = _split(params)
     if family == "gev":
@@ -426,7 +460,26 @@ def ppf(family: str, params, u) -> np.ndarray:
 
 
 def sample(family: str, params, size: int, rng: np.random.Generator, n_rep: int | None = None):
-    """Draw ``size`` values (``(n_rep, size)`` if ``n_rep`` is given) by inverting the cdf."""
+    """Random sample of a fitted family by inversion of the cdf.
+
+    Parameters
+    ----------
+    family : str
+        One of ``FAMILIES``.
+    params : array_like, shape (k,)
+        Parameters in the order of ``PARAM_NAMES[family]``.
+    size : int
+        Values per sample.
+    rng : numpy.random.Generator
+        Source of the uniforms (no global random state).
+    n_rep : int, optional
+        Number of independent samples; the result is then ``(n_rep, size)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(size,)`` or ``(n_rep, size)``.
+    """
     shape = (size,) if n_rep is None else (n_rep, size)
     u = rng.random(shape)
     u = np.clip(u, 1e-300, 1.0 - 1e-16)
