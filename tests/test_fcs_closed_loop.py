@@ -155,6 +155,21 @@ def test_alpha_protection_holds_alpha_healthy(full_back_column):
     assert run["fcs/fbw/alpha-protection-active"][last].min() == 1.0
 
 
+def test_alpha_protection_neutral_column_holds_alpha_prot():
+    """Neutral column, throttles to idle at 1 s: the speed bleeds off, the C* law holds the flight
+    path until alpha reaches alpha_prot, and the protection then holds alpha_prot (the seed
+    paper's 'neutral holds alpha_prot'): over 250-300 s the true alpha is within 0.1 deg of it
+    (healthy sensor, so sensed = true alpha) and it never exceeds it by more than 0.1 deg."""
+    fdm, _ = _trimmed()
+    run = _fly(fdm, 300.0, {1.0: {f"fcs/throttle-cmd-norm[{i}]": 0.0 for i in range(4)}})
+    alpha_prot = fdm.get("fcs/fbw/alpha-prot-deg")
+    held = run["t"] >= 250.0
+    assert np.abs(run["aero/alpha-deg"][held] - alpha_prot).max() < 0.1
+    assert run["aero/alpha-deg"].max() < alpha_prot + 0.1
+    # at the equilibrium both errors are ~0 and the selection alternates between them
+    assert run["fcs/fbw/alpha-protection-active"][held].mean() > 0.2
+
+
 def test_alpha_protection_with_aoa_bias_acts_early_or_late(full_back_column):
     """The law holds the *sensed* alpha at alpha_max, so the true alpha it reaches is lower by a
     +5 deg bias (early) and higher by a -5 deg bias (late: beyond the stall AOA, the paper's
