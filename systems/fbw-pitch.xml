@@ -26,7 +26,12 @@
 -->
 <system name="fbw-pitch">
 
- <!-- ===== design constants (restored at every reset) ===== -->
+ <!-- ===== design constants (restored at every reset; docs/fbw-law.md) =====
+   crossover speed V_co 400 ft/s (Tobie, Elliott and Malcom); load-factor and attitude limits of a
+   typical civil law; alpha margins below the clean stall AOA; VMO 365 kt CAS and MMO 0.92 of the
+   747-100/200 class [I]; design qbar = study point (3000 m, 120 m/s, ISA: 6547 Pa); PI gains tuned
+   at the study point; elevator (inboard) and stabilizer travel as in systems/actuators.xml;
+   stabilizer trim gain and freeze threshold of this design. -->
  <property value="122.0">fcs/fbw/param/crossover-speed-mps</property>
  <property value="2.5">fcs/fbw/param/nz-max-flaps-up-g</property>
  <property value="-1.0">fcs/fbw/param/nz-min-flaps-up-g</property>
