@@ -471,7 +471,10 @@ class FDMSession:
 
         Call right after :meth:`trim`. JSBSim's states are ``Vt, Alpha, Theta, Q, Beta, Phi,
         P, Psi, R, Latitude, Longitude, Alt`` (plus engine states for some engine types);
-        its inputs are the JSBSim standard commands ``ThtlCmd, DaCmd, DeCmd, DrCmd``.
+        its inputs are the JSBSim standard commands ``ThtlCmd, DaCmd, DeCmd, DrCmd``. The
+        transport747 surfaces follow the ``pilot/*`` inceptors through actuators whose lag is
+        not a JSBSim state, so only the throttle column of ``B`` is non-zero; use ``A`` for
+        the modes. The state is left as found up to round-off (relative 1e-12).
         """
         lin = jsbsim.FGLinearization(self._fdm)
         A, B, C, D = (np.array(m, dtype=float) for m in lin.state_space)
