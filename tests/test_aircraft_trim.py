@@ -123,3 +123,22 @@ def test_untrimmable_condition_is_reported(session):
     session.set_initial_conditions(altitude_m=3000.0, speed_mps=60.0)
     session.reset(aircraft.configuration_properties(study.weight_lbf, 0.25, study.flaps_deg))
     assert not session.trim(strict=False).converged
+
+
+def test_study_configuration_margins(session):
+    # docs/aircraft.md: 1.35-1.6 V_stall ice-free (reference advice), some degrees of alpha to
+    # the iced stall at eta 0.3, and inside the flap placard
+    from harness import envelope
+
+    study = aircraft.study_configuration()
+    result = trim(session, dict(altitude_m=study.altitude_m, speed_mps=study.airspeed_mps),
+                  study.weight_lbf, study.flaps_deg)
+    v_stall = envelope.stall_speed_mps(study.weight_lbf, study.flaps_deg, result.mach, 0.0,
+                                       study.altitude_m)
+    assert 1.35 <= study.airspeed_mps / v_stall <= 1.6, study.airspeed_mps / v_stall
+    assert session.get("velocities/ve-kts") < aircraft.FLAP_PLACARD_KT[study.flaps_deg] - 20.0
+    iced = trim(session, dict(altitude_m=study.altitude_m, speed_mps=study.airspeed_mps),
+                study.weight_lbf, study.flaps_deg, eta=0.3)
+    assert envelope.stall_alpha_deg(study.flaps_deg, iced.mach, 0.3) - iced.alpha_deg > 5.0
+    assert study.airspeed_mps > 1.1 * envelope.stall_speed_mps(
+        study.weight_lbf, study.flaps_deg, iced.mach, 0.3, study.altitude_m)
