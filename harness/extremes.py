@@ -14,7 +14,9 @@ at the run's configuration, evaluated at the frame of the extreme they are compa
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
+from functools import partial
 
 import numpy as np
 
@@ -114,3 +116,43 @@ def stall_limits(found: Mapping[str, np.ndarray], weight_lbf, flaps_deg,
                      dtype=float)
     exceeded = (found["alpha_max_deg"] > alpha_c) | (found["v_min_mps"] < v_c)
     return {"alpha_c_deg": alpha_c, "v_c_mps": v_c, "stall_exceeded": exceeded}
+
+
+def run_extremes(series: Mapping[str, np.ndarray], scenario, status: str) -> tuple[dict, str]:
+    """Return the record extremes of one flown run (both backends use this) and a note.
+
+    Parameters
+    ----------
+    series : mapping
+        The run's time series (columns of :data:`REQUIRED`, shape ``(T,)``).
+    scenario : harness.scenario.ResolvedScenario
+        The run (configuration, ice shape, initial altitude).
+    status : str
+        The run's status (``ok``, ``ground_impact`` or ``non_finite``), for the flags.
+
+    Returns
+    -------
+    extremes : dict
+        The extreme fields (float) and flags (bool) of ``harness.backend.RunRecord``.
+    note : str
+        Empty, or why the stall limits could not be evaluated (an extreme outside the range of
+        :mod:`harness.envelope`, e.g. beyond Mach 0.95); they are then NaN and
+        ``stall_exceeded`` is False.
+    """
+    from harness import envelope
+
+    init = scenario.initial
+    found = extremes(series, init.altitude_m)
+    shape = scenario.icing.shape
+    note = ""
+    try:
+        found.update(stall_limits(found, init.weight_lbf, init.flaps_deg,
+                                  partial(envelope.stall_alpha_deg, shape=shape),
+                                  partial(envelope.stall_speed_mps, shape=shape)))
+    except ValueError as error:
+        found.update(alpha_c_deg=math.nan, v_c_mps=math.nan, stall_exceeded=False)
+        note = f"stall limits not evaluated: {error}"
+    values = {k: float(v) for k, v in found.items() if k != "stall_exceeded"}
+    values.update(stall_exceeded=bool(found["stall_exceeded"]),
+                  ground_impact=status == "ground_impact", non_finite=status == "non_finite")
+    return values, note

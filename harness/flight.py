@@ -23,13 +23,12 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Sequence
-from functools import partial
 
 import numpy as np
 
-from harness import aircraft, envelope
+from harness import aircraft
 from harness.backend import FlightResult, RunRecord, failed_record
-from harness.extremes import extremes, stall_limits
+from harness.extremes import run_extremes
 from harness.fdm import FT_PER_M, FDMSession, session
 from harness.pilot import ScalarPilot, attitude_target_deg
 from harness.scenario import SENSOR_CHANNELS, ResolvedScenario
@@ -141,22 +140,11 @@ class JSBSimBackend:
             return FlightResult(failed_record(scenario, "non_finite", reason,
                                               time.perf_counter() - start), trim=trim.as_dict())
         data = self._series(frames, channels, scenario.dt_s)
-        found = extremes(data, init.altitude_m)
-        shape = scenario.icing.shape
-        try:
-            found.update(stall_limits(found, init.weight_lbf, init.flaps_deg,
-                                      partial(envelope.stall_alpha_deg, shape=shape),
-                                      partial(envelope.stall_speed_mps, shape=shape)))
-        except ValueError as error:  # an extreme outside the envelope model's range
-            found.update(alpha_c_deg=math.nan, v_c_mps=math.nan, stall_exceeded=False)
-            reason = "; ".join(filter(None, [reason, f"stall limits not evaluated: {error}"]))
+        values, note = run_extremes(data, scenario, status)
         record = RunRecord(
             run_index=scenario.run_index, seed=scenario.seed, draws=dict(scenario.draws),
-            status=status, reason=reason, wall_time_s=time.perf_counter() - start,
-            extremes={**{k: float(v) for k, v in found.items()},
-                      "stall_exceeded": bool(found["stall_exceeded"]),
-                      "ground_impact": status == "ground_impact",
-                      "non_finite": status == "non_finite"})
+            status=status, reason="; ".join(filter(None, [reason, note])),
+            wall_time_s=time.perf_counter() - start, extremes=values)
         return FlightResult(record, timeseries=data if timeseries else None, trim=trim.as_dict())
 
     def _fast_getter(self, name: str):

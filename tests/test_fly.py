@@ -161,8 +161,9 @@ def test_sampled_pilot_gain_range_is_stable_at_the_slowest_pilot(backend):
                            "pilot.tau_s=0.3", "pilot.tn_s=0.2"])
     ts = result.timeseries
     late = ts["time_s"] > 50.0
-    # A pilot-law loop near its stability limit keeps a limit cycle of several degrees (it does
-    # at twice this gain); a stable one is down to hundredths of a degree 40 s after the jam.
+    # A pilot-law loop near its stability limit keeps a limit cycle of degrees (it does at
+    # twice this gain, docs/harness.md); a stable one is down to hundredths of a degree 40 s
+    # after the jam.
     assert np.std(ts["theta_deg"][late]) < 0.05
     assert np.std(ts["column"][late]) < 0.01
 
