@@ -177,7 +177,7 @@
       <damping_coeff unit="LBS/FT/SEC"> 80000.0 </damping_coeff>
     </contact>
     <contact type="STRUCTURE" name="TAIL_SKID">
-      <location unit="IN"> <x> 2300.0 </x> <y> 0.0 </y> <z> -110.0 </z> </location>
+      <location unit="IN"> <x> 2300.0 </x> <y> 0.0 </y> <z> -50.0 </z> </location>
       <static_friction> 1.0 </static_friction>
       <dynamic_friction> 1.0 </dynamic_friction>
       <spring_coeff unit="LBS/FT"> 400000.0 </spring_coeff>
