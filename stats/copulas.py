@@ -572,7 +572,8 @@ class CopulaFit(Copula):
     chi2 : float
         Pearson statistic on the cells of the pseudo-observations (see ``chi_square_gof``).
     p : float
-        Its p-value; NaN when the merged grid leaves no degree of freedom.
+        Its p-value; NaN when the merged grid leaves no degree of freedom (``chi2``, ``p``
+        and ``dof`` are NaN after ``fit(..., gof=False)``).
     rank : int
         1 for the best model of a ``fit_all`` call; 0 for a single ``fit``.
     n : int
@@ -603,7 +604,7 @@ class CopulaFit(Copula):
             "loglik": float(self.loglik),
             "aic": float(self.aic),
             "bic": float(self.bic),
-            "chi2": float(self.chi2),
+            "chi2": None if math.isnan(self.chi2) else float(self.chi2),
             "p": None if math.isnan(self.p) else float(self.p),
             "rank": int(self.rank),
         }
@@ -798,7 +799,8 @@ def chi_square_gof(u, v, copula: Copula, k: int | None = None) -> tuple[float, f
     p = float(sps.chi2.sf(stat / a, dof)) if dof >= 0.5 else math.nan
     return stat, p, dof
 
-def fit(u, v, family: str, rotation: int = 0, *, start: float | None = None) -> CopulaFit:
+def fit(u, v, family: str, rotation: int = 0, *, start: float | None = None,
+        gof: bool = True) -> CopulaFit:
     """Maximum-likelihood fit of one copula family and rotation to pseudo-observations.
 
     Parameters
@@ -814,6 +816,9 @@ def fit(u, v, family: str, rotation: int = 0, *, start: float | None = None) -> 
         Starting ``theta`` (within ``THETA_BOUNDS[family]``).  Default: the inversion of the
         sample's Kendall tau (sign changed at 90 and 270), clipped to the bounds.  Pass it when
         refitting many resamples to skip the tau computation.
+    gof : bool, optional
+        Run the chi-square test (default).  ``False`` leaves ``chi2``, ``p`` and ``dof`` NaN
+        and halves the time of a refit (bootstrap resamples need only ``theta``).
 
     Returns
     -------
@@ -834,7 +839,7 @@ def fit(u, v, family: str, rotation: int = 0, *, start: float | None = None) -> 
         start = theta_from_tau(family, -tau if rotation in (90, 270) else tau)
     else:
         start = _check_theta(family, start)
-    return _fit_checked(u_arr, v_arr, family, rotation, start)
+    return _fit_checked(u_arr, v_arr, family, rotation, start, gof=bool(gof))
 
 
 # Monotone maps of theta to a bounded, roughly Kendall-tau-like scale z (and back), in which the
@@ -881,7 +886,7 @@ def _maximise(negloglik: Callable, family: str, start: float) -> float:
     return theta
 
 
-def _fit_checked(u, v, family, rotation, start) -> CopulaFit:
+def _fit_checked(u, v, family, rotation, start, *, gof=True) -> CopulaFit:
     lo, hi = THETA_BOUNDS[family]
     bu, bv = _to_base(np.clip(u, CLIP, 1.0 - CLIP), np.clip(v, CLIP, 1.0 - CLIP), rotation)
     logpdf = _REGISTRY[family].logpdf
@@ -894,7 +899,7 @@ def _fit_checked(u, v, family, rotation, start) -> CopulaFit:
     loglik = -negloglik(theta)
     n = u.size
     model = Copula(family, rotation, theta)
-    chi2, p, dof = chi_square_gof(u, v, model)
+    chi2, p, dof = chi_square_gof(u, v, model) if gof else (math.nan, math.nan, math.nan)
     return CopulaFit(family=family, rotation=rotation, theta=theta, loglik=loglik,
                      aic=2.0 - 2.0 * loglik, bic=math.log(n) - 2.0 * loglik, chi2=chi2, p=p,
                      rank=0, n=n, dof=dof,

@@ -296,8 +296,12 @@ def test_fit_with_start_gives_the_same_optimum():
     u = cop.pseudo_observations(x)
     a = cop.fit(u[:, 0], u[:, 1], "clayton", 180)
     b = cop.fit(u[:, 0], u[:, 1], "clayton", 180, start=4.0)
-    # optimiser tolerance ftol = 1e-14 relative: thetas agree far inside the SE (~0.06)
-    assert b.theta == pytest.approx(a.theta, abs=1e-4)
+    # Brent tolerance 1e-9 on the z scale: thetas agree far inside the SE (~0.06)
+    assert b.theta == pytest.approx(a.theta, abs=1e-6)
+    c = cop.fit(u[:, 0], u[:, 1], "clayton", 180, start=a.theta, gof=False)
+    assert c.theta == pytest.approx(a.theta, abs=1e-6) and c.loglik == pytest.approx(a.loglik)
+    assert math.isnan(c.chi2) and math.isnan(c.p)
+    assert c.to_dict()["chi2"] is None and c.to_dict()["p"] is None
 
 
 def test_pseudo_observations_are_ranks_over_n_plus_one():
