@@ -218,3 +218,21 @@ def test_trim_failure_is_recorded(backend):
                            "initial.weight_lbf=775000"])
     assert result.record.status == "trim_failed" and result.record.reason
     assert result.timeseries is None and math.isnan(result.record.to_row()["v_min_mps"])
+
+
+def test_altitude_task_holds_height_better_than_attitude_task(backend):
+    # Ice builds up over 30 s: holding the attitude, the aircraft sinks; holding the altitude
+    # (through the attitude), the pilot raises the nose. With the throttle fixed at trim the
+    # drag rise still costs height, but over 100 s the altitude task must lose clearly less
+    # (at least 20 %) and fly a higher attitude, its offset within the limit (+0.5 deg for the
+    # overshoot of the inner loop).
+    sets = ["scenario.duration_s=100", "icing.eta_final=0.3", "icing.tmax_s=30",
+            "faults.aoa.mode=none", "faults.elevator_left.mode=none"]
+    attitude = fly(backend, [*sets, "pilot.task=attitude"])
+    altitude = fly(backend, [*sets, "pilot.task=altitude", "pilot.theta_limit_deg=4"])
+    loss = {name: r.record.extremes["altitude_loss_m"] for name, r in
+            (("attitude", attitude), ("altitude", altitude))}
+    assert loss["altitude"] < 0.8 * loss["attitude"], loss
+    theta_trim = altitude.trim["theta_deg"]
+    assert altitude.record.extremes["theta_max_deg"] > attitude.record.extremes["theta_max_deg"]
+    assert altitude.record.extremes["theta_max_deg"] < theta_trim + 4.0 + 0.5
