@@ -14,7 +14,8 @@ One flight
    ``ground_impact`` when the altitude above ground reaches 0 and ``non_finite`` when the state
    stops being finite. The extremes are taken from the frames flown.
 
-Recording is into preallocated arrays; a campaign records only the channels the extremes need,
+Recording goes into a preallocated list of per-frame tuples (turned into arrays at the end); a
+campaign records only the channels the extremes need,
 ``icerisk fly`` records every column of ``timeseries.csv``.
 """
 
