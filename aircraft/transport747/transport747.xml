@@ -358,7 +358,11 @@
       <table>
           <independentVar lookup="row">aero/stall-delta-deg</independentVar>
           <tableData>
-                 -40           0
+                 -60          34
+                 -40          14
+                 -32           6
+                 -28           2
+                 -24           0
                   -4           0
                   -3        -0.1
                   -2       -0.35
