@@ -28,8 +28,9 @@ JSBSim 1.3's components (channel time step = the frame time ``dt``):
     FGFilter's Tustin forms with constant coefficients; the first frame outputs the input.
 
 Every component then applies ``<clipto>`` (bounds may be properties) and copies its value to
-``<output>``. ``<property value=...>`` declarations give initial values. Anything else raises
-:class:`SystemFileError` naming the file, line and element.
+``<output>``; writing one of JSBSim's own surface nodes (``fcs/rudder-pos-deg``...) also sets
+its radian twin, as FGFCS ties both to one value. ``<property value=...>`` declarations give
+initial values. Anything else raises :class:`SystemFileError` naming the file, line and element.
 """
 
 from __future__ import annotations
@@ -58,6 +59,16 @@ COMPONENTS = (
     "lead_lag_filter", "washout_filter", "integrator",
 )  # fmt: skip
 _IGNORED = {"description", "documentation"}
+
+
+#: JSBSim's own surface-position nodes: writing the degree node also sets the radian node
+#: (FGFCS ties both to one value), and the reverse.
+_NATIVE_SURFACES = ("elevator", "rudder", "left-aileron", "right-aileron", "flap", "speedbrake",
+                    "spoiler")  # fmt: skip
+NATIVE_ALIASES: dict[str, tuple[str, float]] = {}
+for _surface in _NATIVE_SURFACES:
+    NATIVE_ALIASES[f"fcs/{_surface}-pos-deg"] = (f"fcs/{_surface}-pos-rad", np.pi / 180.0)
+    NATIVE_ALIASES[f"fcs/{_surface}-pos-rad"] = (f"fcs/{_surface}-pos-deg", 180.0 / np.pi)
 
 
 class SystemFileError(ValueError):
@@ -320,8 +331,9 @@ class ControlSystem:
 
     @property
     def outputs(self) -> frozenset[str]:
-        """Every property a component writes."""
-        return frozenset(name for c in self.components for name in (c.name, *c.outputs))
+        """Every property a component writes (with JSBSim's tied surface nodes)."""
+        written = {name for c in self.components for name in (c.name, *c.outputs)}
+        return frozenset(written | {NATIVE_ALIASES[n][0] for n in written if n in NATIVE_ALIASES})
 
     def reset(self) -> None:
         """Forget the dynamic states (the next frame initialises them from their inputs)."""
@@ -348,9 +360,11 @@ class ControlSystem:
             if component.clip is not None:
                 low, high = component.clip
                 value = np.minimum(np.maximum(value, low(props)), high(props))
-            props[component.name] = value
-            for output in component.outputs:
-                props[output] = value
+            for target in (component.name, *component.outputs):
+                props[target] = value
+                if target in NATIVE_ALIASES:
+                    alias, factor = NATIVE_ALIASES[target]
+                    props[alias] = value * factor
         return props
 
 

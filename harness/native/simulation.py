@@ -1,0 +1,518 @@
+"""Fly a batch of resolved scenarios on the native model: trim, control system, pilot, extremes.
+
+A batch is a list of scenarios with the same configuration, duration and frame time; each is
+one column of the arrays. The sequence of one frame mirrors the JSBSim backend
+(:mod:`harness.flight`) and JSBSim's own order inside a frame:
+
+1. the control system (:mod:`harness.native.fcs`, the same system files) runs on the current
+   state (attitude, rates), on the auxiliary values of the previous frame (alpha, beta, Nz,
+   Mach, airspeeds; JSBSim computes them after its control system) and on the column the
+   pilot chose from the previous frame's displayed attitude;
+2. the airframe is integrated over the frame by RK4 (:mod:`harness.native.model`) with the
+   surfaces, icing state and throttles the control system produced;
+3. the frame is recorded and the pilot (:class:`harness.pilot.PilotModel`) reads
+   ``sensors/theta-deg``.
+
+The trim is longitudinal, in the direct law with the column at 0, like the JSBSim backend's:
+alpha, the common throttle command and ``fcs/pitch-trim-cmd-norm`` are solved so that
+udot = wdot = qdot = 0, with the surfaces produced by the control system files themselves.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Mapping, Sequence
+from functools import partial
+from pathlib import Path
+
+import numpy as np
+
+from harness import aircraft, envelope, paths, xmlfunc
+from harness.backend import FlightResult, RunRecord, failed_record
+from harness.extremes import extremes, stall_limits
+from harness.native import dynamics, eom
+from harness.native.airframe import load_airframe
+from harness.native.atmosphere import standard_atmosphere_ft
+from harness.native.fcs import ControlSystem, load_systems
+from harness.native.model import FrameState, NativeAircraft
+from harness.pilot import PilotModel
+from harness.scenario import SENSOR_CHANNELS, ResolvedScenario
+
+M_PER_FT = 0.3048
+KTS_PER_FPS = 1.0 / 1.6878098571011957
+G0_FPS2 = 9.80665 / M_PER_FT
+RAD_TO_DEG = 180.0 / math.pi
+_SEA_LEVEL = standard_atmosphere_ft(0.0)
+
+#: The control system's inputs from the state of this frame (JSBSim propagates first).
+STATE_INPUTS = (
+    "attitude/phi-deg",
+    "attitude/theta-deg",
+    "velocities/p-rad_sec",
+    "velocities/q-rad_sec",
+    "velocities/r-rad_sec",
+)
+
+
+def run_properties(scenario: ResolvedScenario) -> dict[str, float]:
+    """Every run parameter written after a reset (the same values as ``harness.flight``)."""
+    init = scenario.initial
+    props = {
+        **aircraft.configuration_properties(
+            init.weight_lbf, init.cg_mac, init.flaps_deg, init.gear_down
+        ),
+        "icing/t0-s": scenario.icing.t0_s,
+        "icing/tmax-s": scenario.icing.tmax_s,
+        "icing/eta-final": scenario.icing.eta_final,
+        "icing/shape": float(scenario.icing.shape_index()),
+        "fcs/fbw/engaged": 0.0,
+        "fcs/ap/engaged": 0.0,
+        "pilot/column-norm": 0.0,
+        "pilot/wheel-norm": 0.0,
+        "pilot/pedal-norm": 0.0,
+        "propulsion/fuel_freeze": 1.0,
+    }
+    for fault in scenario.faults:
+        prefix = f"fault/{fault.jsbsim_channel}"
+        props[f"{prefix}/mode"] = float(fault.mode_code())
+        props[f"{prefix}/onset-s"] = fault.onset_s
+        props[f"{prefix}/stuck-deg"] = fault.value_deg if fault.mode == "stuck" else 0.0
+        if fault.channel in SENSOR_CHANNELS:
+            props[f"{prefix}/bias-deg"] = fault.value_deg if fault.mode == "bias" else 0.0
+            props[f"{prefix}/scale"] = fault.factor if fault.mode == "scale" else 1.0
+        else:
+            props[f"{prefix}/effectiveness"] = fault.factor if fault.mode == "loss" else 1.0
+    return props
+
+
+def engage_properties(scenario: ResolvedScenario) -> dict[str, float]:
+    """The properties written after the trim (normal law, autopilot), as ``harness.flight``."""
+    ap = scenario.autopilot
+    props = {"fcs/fbw/engaged": 1.0, "fcs/ap/engaged": 1.0 if ap.engaged else 0.0}
+    if ap.engaged:
+        props.update(
+            {
+                "fcs/ap/airspeed-cmd-mps": ap.airspeed_cmd_mps,
+                "fcs/ap/theta-cmd-deg": ap.theta_cmd_deg,
+                "fcs/ap/phi-cmd-deg": ap.phi_cmd_deg,
+            }
+        )
+    return props
+
+
+def calibrated_airspeed_fps(mach, pressure_psf):
+    """Calibrated airspeed (ft/s) from Mach and static pressure (subsonic isentropic pitot)."""
+    impact = pressure_psf * ((1.0 + 0.2 * mach * mach) ** 3.5 - 1.0)
+    ratio = impact / _SEA_LEVEL.pressure_psf + 1.0
+    return _SEA_LEVEL.speed_of_sound_fps * np.sqrt(5.0 * (ratio ** (2.0 / 7.0) - 1.0))
+
+
+class NativeSimulator:
+    """The transport747 (or another aircraft of the JSBSim root) flown natively in batches.
+
+    Parameters
+    ----------
+    root : pathlib.Path, optional
+        JSBSim root (default :func:`harness.paths.jsbsim_root`).
+    aircraft_name : str
+        Aircraft folder and file name.
+    gravity_fps2 : float or None
+        Constant gravity; None: inverse-square gravity of the altitude (flat, still Earth).
+    """
+
+    def __init__(
+        self, root: Path | None = None, aircraft_name: str = paths.AIRCRAFT_NAME, gravity_fps2=None
+    ):
+        root = Path(root) if root is not None else paths.jsbsim_root()
+        path = root / "aircraft" / aircraft_name / f"{aircraft_name}.xml"
+        self.airframe = load_airframe(path)
+        systems = [
+            root / "systems" / f"{element.get('file')}.xml"
+            for element in xmlfunc.parse_xml_file(path).findall("system")
+        ]
+        self.system_files = systems
+        self.gravity_fps2 = gravity_fps2
+        self.aero_controls = sorted(
+            name for name in self.airframe.aero.inputs if name not in dynamics.STATE_PROPERTIES
+        )
+        self.auxiliary_inputs = ("aero/alpha-stall-clean-deg",)
+
+    # ------------------------------------------------------------------ helpers
+    def _new_system(self) -> ControlSystem:
+        return load_systems(self.system_files)
+
+    def _auxiliary(self, condition: Mapping, values: Mapping, nz) -> dict[str, np.ndarray]:
+        """JSBSim auxiliary values (read one frame late by the control system)."""
+        air = standard_atmosphere_ft(condition["position/h-sl-ft"])
+        vc = calibrated_airspeed_fps(condition["velocities/mach"], air.pressure_psf)
+        result = {
+            "aero/alpha-deg": condition["aero/alpha-deg"],
+            "aero/beta-deg": condition["aero/beta-deg"],
+            "velocities/mach": condition["velocities/mach"],
+            "velocities/vt-fps": condition["velocities/vt-fps"],
+            "velocities/vc-fps": vc,
+            "velocities/vc-kts": vc * KTS_PER_FPS,
+            "accelerations/Nz": nz,
+        }
+        for name in self.auxiliary_inputs:
+            result[name] = values[name]
+        return result
+
+    def _state_inputs(self, rigid: np.ndarray) -> dict[str, np.ndarray]:
+        phi, theta, _ = eom.euler_from_quaternion(rigid[eom.QUATERNION])
+        return {
+            "attitude/phi-deg": phi * RAD_TO_DEG,
+            "attitude/theta-deg": theta * RAD_TO_DEG,
+            "velocities/p-rad_sec": rigid[10],
+            "velocities/q-rad_sec": rigid[11],
+            "velocities/r-rad_sec": rigid[12],
+        }
+
+    def _throttle(self, props: Mapping) -> np.ndarray:
+        names = ["fcs/throttle-pos-norm"] + [
+            f"fcs/throttle-pos-norm[{i}]" for i in range(1, len(self.airframe.engines))
+        ]
+        return np.clip(
+            np.array([np.broadcast_to(props[n], props["icing/eta"].shape) for n in names]), 0.0, 1.0
+        )
+
+    def _loads(self, model: NativeAircraft, rigid, props, throttle, alphadot):
+        """Derivative, aero values, condition and Nz at ``rigid`` (steady N2 for the trim)."""
+        controls = {name: props[name] for name in self.aero_controls}
+        n2 = np.array(
+            [
+                e.turbine.n2_target_pct(t)
+                for e, t in zip(self.airframe.engines, throttle, strict=True)
+            ]
+        )
+        thrust, _ = model.thrust(rigid, n2, throttle, step=False)
+        force, moment = dynamics.thrust_loads(self.airframe, thrust)
+        condition = dynamics.flight_condition(self.airframe, rigid, alphadot)
+        condition.update(controls)
+        aero = dynamics.aerodynamic_loads(self.airframe, condition)
+        xdot = eom.rigid_body_derivative(
+            rigid,
+            aero.force_body_lbf + force,
+            aero.moment_body_lbft + moment,
+            model.mass_slug,
+            model.inertia,
+            model.inertia_inverse,
+            model._gravity(rigid),
+        )
+        nz = -(aero.force_body_lbf[2] + force[2]) / (model.mass_slug * G0_FPS2)
+        return xdot, aero.values, condition, nz
+
+    # --------------------------------------------------------------------- trim
+    def trim(self, model, system, props, altitude_ft, airspeed_fps, max_iterations=30):
+        """Trim the batch (see the module docstring); return the frame, props and a report."""
+        n = altitude_ft.size
+        x = np.array([np.full(n, 0.06), np.full(n, 0.55), np.full(n, 0.05)])
+
+        def evaluate(x):
+            alpha, throttle, trim = x
+            rigid = np.zeros((eom.STATE_SIZE, n))
+            rigid[2] = -altitude_ft
+            rigid[3], rigid[5] = airspeed_fps * np.cos(alpha), airspeed_fps * np.sin(alpha)
+            rigid[eom.QUATERNION] = eom.quaternion_from_euler(0.0 * alpha, alpha, 0.0 * alpha)
+            trial = dict(props)
+            trial["fcs/pitch-trim-cmd-norm"] = trim
+            for i in range(len(self.airframe.engines)):
+                trial["fcs/throttle-cmd-norm" + (f"[{i}]" if i else "")] = throttle
+            condition = dynamics.flight_condition(self.airframe, rigid, 0.0)
+            trial.update(self._state_inputs(rigid))
+            stall = {"aero/alpha-stall-clean-deg": np.zeros(n)}
+            trial.update(self._auxiliary(condition, stall, np.ones(n)))
+            system.reset()
+            system.run(trial, model.dt_s, first=True)  # surfaces, flaps, icing for the aero
+            values = self.airframe.aero.evaluate(
+                {**condition, **{k: trial[k] for k in self.aero_controls}}
+            )
+            trial.update(self._auxiliary(condition, values, np.ones(n)))
+            system.run(trial, model.dt_s, first=True)
+            throttle_pos = self._throttle(trial)
+            xdot, _, _, _ = self._loads(model, rigid, trial, throttle_pos, 0.0)
+            return np.array([xdot[3], xdot[5], 100.0 * xdot[11]]), rigid, trial
+
+        for _ in range(max_iterations):
+            r, _, _ = evaluate(x)
+            if np.max(np.abs(r)) < 1e-8:
+                break
+            jacobian = np.empty((3, 3, n))
+            for j, step in enumerate((1e-6, 1e-6, 1e-6)):
+                shifted = x.copy()
+                shifted[j] += step
+                jacobian[:, j] = (evaluate(shifted)[0] - r) / step
+            with np.errstate(all="ignore"):
+                delta = np.linalg.solve(
+                    np.moveaxis(jacobian, -1, 0), np.moveaxis(-r, -1, 0)[..., None]
+                )
+            x = x + np.clip(np.nan_to_num(delta[..., 0].T), -0.05, 0.05)
+            x[1] = np.clip(x[1], 0.0, 1.0)
+            x[2] = np.clip(x[2], -1.0, 1.0)
+        r, rigid, trial = evaluate(x)
+        residual = np.max(np.abs(r * np.array([[1.0], [1.0], [0.01]])), axis=0)
+        n2 = np.array(
+            [
+                e.turbine.n2_target_pct(t)
+                for e, t in zip(self.airframe.engines, self._throttle(trial), strict=True)
+            ]
+        )
+        frame = FrameState(rigid, n2, np.zeros(n))
+        # residual limits of the JSBSim backend's trim check: 1e-2 ft/s^2, 1e-3 rad/s^2
+        converged = (np.abs(r[0]) < 1e-2) & (np.abs(r[1]) < 1e-2) & (np.abs(r[2]) < 0.1)
+        return (
+            frame,
+            trial,
+            {
+                "alpha_rad": x[0],
+                "throttle": x[1],
+                "pitch_trim_norm": x[2],
+                "residual": residual,
+                "converged": converged,
+            },
+        )
+
+    # ------------------------------------------------------------------ flight
+    def fly(
+        self, scenarios: Sequence[ResolvedScenario], timeseries: bool = False
+    ) -> list[FlightResult]:
+        """Fly scenarios of one configuration, duration and frame time as one batch."""
+        start = time.perf_counter()
+        first = scenarios[0]
+        n = len(scenarios)
+        keys = {
+            (
+                s.duration_s,
+                s.dt_s,
+                s.initial.weight_lbf,
+                s.initial.cg_mac,
+                s.initial.flaps_deg,
+                s.initial.gear_down,
+                s.icing.shape,
+            )
+            for s in scenarios
+        }
+        if len(keys) != 1:
+            raise ValueError(
+                "NativeSimulator.fly: a batch needs one configuration, duration, "
+                "frame time and ice shape; use NativeBackend to group scenarios"
+            )
+        run = [run_properties(s) for s in scenarios]
+        airframe = self.airframe.loaded(run[0])
+        model = NativeAircraft(airframe, first.dt_s, self.gravity_fps2)
+        system = self._new_system()
+        props = {name: np.full(n, value) for name, value in system.defaults.items()}
+        for name in run[0]:
+            props[xmlfunc.canonical_name(name)] = np.array([r[name] for r in run], dtype=float)
+        props["simulation/sim-time-sec"] = np.zeros(n)
+        altitude_ft = np.array([s.initial.altitude_m for s in scenarios]) / M_PER_FT
+        airspeed_fps = np.array([s.initial.airspeed_mps for s in scenarios]) / M_PER_FT
+        frame, props, trim = self.trim(model, system, props, altitude_ft, airspeed_fps)
+        theta_trim_deg = trim["alpha_rad"] * RAD_TO_DEG
+        for name, _ in engage_properties(first).items():
+            props[name] = np.array([engage_properties(s)[name] for s in scenarios], dtype=float)
+
+        n_frames = int(round(first.duration_s / first.dt_s)) + 1
+        channels = (
+            "airspeed_mps",
+            "alpha_deg",
+            "theta_deg",
+            "q_deg_s",
+            "nz_g",
+            "phi_deg",
+            "altitude_m",
+            "altitude_agl_m",
+            "mach",
+            "eta",
+            "theta_sensed_deg",
+        )
+        details = (
+            "alpha_sensed_deg",
+            "alpha_stall_deg",
+            "elevator_left_deg",
+            "elevator_right_deg",
+            "stabilizer_deg",
+            "throttle",
+            "column",
+            "gamma_deg",
+        )
+        names = channels + (details if timeseries else ())
+        data = {name: np.full((n_frames, n), np.nan) for name in names}
+        pilots = PilotModel(
+            [s.pilot.kp_norm_per_deg for s in scenarios],
+            [s.pilot.tau_s for s in scenarios],
+            [s.pilot.tn_s for s in scenarios],
+            first.dt_s,
+        )
+        flying = np.array([s.pilot.task != "none" for s in scenarios])
+        altitude_task = np.array([s.pilot.task == "altitude" for s in scenarios])
+        gains = np.array([s.pilot.altitude_gain_deg_per_m for s in scenarios])
+        limits = np.array([s.pilot.theta_limit_deg for s in scenarios])
+        status = np.array(["ok"] * n, dtype=object)
+        reasons = [""] * n
+        active = np.ones(n, dtype=bool)
+        last_frame = np.full(n, n_frames - 1)
+
+        # the trimmed frame's loads give the auxiliary values the first frame reads
+        throttle = self._throttle(props)
+        _, values, condition, nz = self._loads(model, frame.rigid, props, throttle, 0.0)
+        auxiliary = self._auxiliary(condition, values, nz)
+        column = np.zeros(n)
+        for k in range(n_frames):
+            props.update(self._state_inputs(frame.rigid))
+            props.update(auxiliary)
+            props["pilot/column-norm"] = column
+            props["simulation/sim-time-sec"] = np.full(n, (k + 1) * first.dt_s)
+            system.run(props, first.dt_s)
+            throttle = self._throttle(props)
+            controls = {name: props[name] for name in self.aero_controls}
+            with np.errstate(all="ignore"):
+                new, values = model.step(frame, controls, throttle)
+            condition = {key: values[key] for key in dynamics.STATE_PROPERTIES if key in values}
+            xdot = values["xdot"]
+            nz = self._nz(model, frame, values)
+            row = self._row(frame.rigid, condition, props, nz, throttle, column, xdot, timeseries)
+            for name in names:
+                data[name][k] = np.where(active, row[name], np.nan)
+            finite = np.all(np.isfinite(frame.rigid), axis=0) & np.isfinite(row["theta_sensed_deg"])
+            impact = active & finite & (row["altitude_agl_m"] <= 0.0)
+            lost = active & ~finite
+            for i in np.flatnonzero(lost):
+                status[i], reasons[i] = (
+                    "non_finite",
+                    f"non-finite state at t = {k * first.dt_s:.2f} s",
+                )
+                for name in names:
+                    data[name][k:, i] = np.nan
+                last_frame[i] = k - 1
+            for i in np.flatnonzero(impact):
+                status[i], reasons[i] = (
+                    "ground_impact",
+                    f"ground impact at t = {k * first.dt_s:.2f} s",
+                )
+                last_frame[i] = k
+            active &= ~(impact | lost)
+            if k == n_frames - 1 or not active.any():
+                break
+            auxiliary = self._auxiliary(condition, values, nz)
+            target = theta_trim_deg + np.where(
+                altitude_task,
+                np.clip(gains * (altitude_ft * M_PER_FT - row["altitude_m"]), -limits, limits),
+                0.0,
+            )
+            column = np.where(flying, pilots.step(target - row["theta_sensed_deg"]), 0.0)
+            keep = np.where(np.all(np.isfinite(new.rigid), axis=0), new.rigid, frame.rigid)
+            frame = FrameState(keep, new.n2_pct, np.nan_to_num(new.alphadot_rad_s), new.time_s)
+        wall = (time.perf_counter() - start) / n
+        return self._results(scenarios, data, status, reasons, last_frame, trim, timeseries, wall)
+
+    @staticmethod
+    def _nz(model, frame, values):
+        xdot = values["xdot"]
+        # non-gravitational acceleration along -z body: Nz = -(wdot - g_z + (omega x v)_z) / g0
+        rigid = frame.rigid
+        gravity = eom.gravity_body(rigid[eom.QUATERNION], model._gravity(rigid))
+        coriolis = eom.cross(rigid[eom.RATES], rigid[eom.VELOCITY])
+        return -(xdot[5] - gravity[2] + coriolis[2]) / G0_FPS2
+
+    def _row(self, rigid, condition, props, nz, throttle, column, xdot, timeseries):
+        phi, theta, _ = eom.euler_from_quaternion(rigid[eom.QUATERNION])
+        altitude_m = -rigid[2] * M_PER_FT
+        row = {
+            "airspeed_mps": condition["velocities/vt-fps"] * M_PER_FT,
+            "alpha_deg": condition["aero/alpha-deg"],
+            "theta_deg": theta * RAD_TO_DEG,
+            "q_deg_s": rigid[11] * RAD_TO_DEG,
+            "nz_g": nz,
+            "phi_deg": phi * RAD_TO_DEG,
+            "altitude_m": altitude_m,
+            "altitude_agl_m": altitude_m,
+            "mach": condition["velocities/mach"],
+            "eta": np.broadcast_to(props["icing/eta"], altitude_m.shape),
+            "theta_sensed_deg": props["sensors/theta-deg"],
+        }
+        if timeseries:
+            vn = eom.dcm_body_to_ned(rigid[eom.QUATERNION])
+            down = np.einsum("jb,jb->b", vn[2], rigid[eom.VELOCITY])
+            row.update(
+                {
+                    "alpha_sensed_deg": props["sensors/alpha-deg"],
+                    "alpha_stall_deg": props.get(
+                        "aero/alpha-stall-deg", np.full(altitude_m.shape, np.nan)
+                    ),
+                    "elevator_left_deg": props["fcs/elevator-left-pos-deg"],
+                    "elevator_right_deg": props["fcs/elevator-right-pos-deg"],
+                    "stabilizer_deg": props["fcs/stabilizer-pos-deg"],
+                    "throttle": throttle[0],
+                    "column": column,
+                    "gamma_deg": np.degrees(
+                        np.arcsin(np.clip(-down / condition["velocities/vt-fps"], -1, 1))
+                    ),
+                }
+            )
+        return row
+
+    def _results(self, scenarios, data, status, reasons, last_frame, trim, timeseries, wall):
+        dt = scenarios[0].dt_s
+        results = []
+        for i, scenario in enumerate(scenarios):
+            trim_info = {
+                "alpha_deg": float(trim["alpha_rad"][i] * RAD_TO_DEG),
+                "throttle": float(trim["throttle"][i]),
+                "pitch_trim_norm": float(trim["pitch_trim_norm"][i]),
+                "residual": float(trim["residual"][i]),
+            }
+            if not trim["converged"][i]:
+                results.append(
+                    FlightResult(
+                        failed_record(
+                            scenario,
+                            "trim_failed",
+                            f"native trim residual {trim['residual'][i]:.2e}",
+                        ),
+                        trim=trim_info,
+                    )
+                )
+                continue
+            stop = int(last_frame[i]) + 1
+            if stop <= 0:
+                results.append(
+                    FlightResult(failed_record(scenario, "non_finite", reasons[i]), trim=trim_info)
+                )
+                continue
+            series = {"time_s": np.arange(stop) * dt}
+            series.update({name: values[:stop, i] for name, values in data.items()})
+            found = extremes(series, scenario.initial.altitude_m)
+            reason = reasons[i]
+            try:
+                found.update(
+                    stall_limits(
+                        found,
+                        scenario.initial.weight_lbf,
+                        scenario.initial.flaps_deg,
+                        partial(envelope.stall_alpha_deg, shape=scenario.icing.shape),
+                        partial(envelope.stall_speed_mps, shape=scenario.icing.shape),
+                    )
+                )
+            except ValueError as error:
+                found.update(alpha_c_deg=math.nan, v_c_mps=math.nan, stall_exceeded=False)
+                reason = "; ".join(filter(None, [reason, f"stall limits not evaluated: {error}"]))
+            record = RunRecord(
+                run_index=scenario.run_index,
+                seed=scenario.seed,
+                draws=dict(scenario.draws),
+                status=str(status[i]),
+                reason=reason,
+                wall_time_s=wall,
+                extremes={
+                    **{k: float(v) for k, v in found.items()},
+                    "stall_exceeded": bool(found["stall_exceeded"]),
+                    "ground_impact": status[i] == "ground_impact",
+                    "non_finite": status[i] == "non_finite",
+                },
+            )
+            results.append(
+                FlightResult(record, timeseries=series if timeseries else None, trim=trim_info)
+            )
+        return results
