@@ -953,3 +953,48 @@ def fit_all(u, v, families: Sequence[str] = FAMILIES,
         ranked.extend(sorted(order[i:j]))  # fits were built in family, rotation order
         i = j
     return [dataclasses.replace(fits[idx], rank=r) for r, idx in enumerate(ranked, start=1)]
+
+
+def chi_square_bootstrap_p(u, v, fitted: CopulaFit, n_boot: int,
+                           rng: np.random.Generator) -> float:
+    """Parametric-bootstrap p-value of the chi-square statistic, valid for small samples.
+
+    Each replicate draws ``n`` pairs from ``fitted``, turns them into pseudo-observations,
+    refits the same family and rotation (started at ``fitted.theta``) and recomputes the
+    statistic on the same grid.  The asymptotic p-value of ``chi_square_gof`` is liberal below
+    about 200 pairs; this one is exact up to Monte-Carlo error (about
+    ``sqrt(p (1 - p) / n_boot)``).
+
+    Parameters
+    ----------
+    u, v : array_like
+        The pseudo-observations ``fitted`` was fitted to.
+    fitted : CopulaFit
+        The fit under test (its ``chi2`` is the observed statistic).
+    n_boot : int
+        Number of replicates, at least 1 (19 gives the coarsest test at 5 %).
+    rng : numpy.random.Generator
+        Source of randomness.
+
+    Returns
+    -------
+    float
+        ``(1 + #{replicate statistic >= observed}) / (n_boot + 1)``.
+    """
+    u_arr, v_arr = _check_pairs(u, v)
+    if not isinstance(fitted, CopulaFit) or math.isnan(fitted.chi2) or fitted.n != u_arr.size:
+        raise CopulaInputError(
+            "stats.copulas: argument 'fitted' must be the CopulaFit of these u, v with its "
+            "chi-square statistic (fit(..., gof=True))"
+        )
+    if isinstance(n_boot, bool) or not isinstance(n_boot, int | np.integer) or n_boot < 1:
+        raise CopulaInputError(
+            f"stats.copulas: argument 'n_boot' must be an integer >= 1, got {n_boot!r}"
+        )
+    exceed = 0
+    for _ in range(int(n_boot)):
+        x = pseudo_observations(fitted.sample(u_arr.size, rng))
+        replicate = _fit_checked(x[:, 0], x[:, 1], fitted.family, fitted.rotation,
+                                 fitted.theta)
+        exceed += replicate.chi2 >= fitted.chi2
+    return (1.0 + exceed) / (n_boot + 1.0)

@@ -1,4 +1,4 @@
-"""Calibration and power of the copula chi-square test (slow: about 20-40 s on 2 cores)."""
+"""Calibration and power of the copula chi-square tests (the null-uniformity test: 20-40 s)."""
 
 import math
 
@@ -48,3 +48,28 @@ def test_chi_square_rejects_a_wrong_family():
     wrong = cop.fit(u[:, 0], u[:, 1], "gumbel", 0)
     right = cop.fit(u[:, 0], u[:, 1], "clayton", 0)
     assert wrong.p < 1e-6 < right.p
+
+
+def test_bootstrap_p_agrees_with_the_asymptotic_p_where_that_is_calibrated():
+    rng = np.random.default_rng(2024)
+    c = cop.Copula("frank", 270, 4.0)
+    u = cop.pseudo_observations(c.sample(1000, rng))
+    f = cop.fit(u[:, 0], u[:, 1], "frank", 270)
+    p_boot = cop.chi_square_bootstrap_p(u[:, 0], u[:, 1], f, 99, np.random.default_rng(1))
+    # Monte-Carlo SE of a 99-replicate p-value <= 0.05; 3 SE plus the asymptotic error
+    assert abs(p_boot - f.p) < 0.2, (p_boot, f.p)
+    again = cop.chi_square_bootstrap_p(u[:, 0], u[:, 1], f, 99, np.random.default_rng(1))
+    assert again == p_boot
+
+
+def test_bootstrap_p_rejects_a_wrong_family_and_checks_its_input():
+    rng = np.random.default_rng(31)
+    u = cop.pseudo_observations(cop.Copula("clayton", 0, 2.0).sample(300, rng))
+    wrong = cop.fit(u[:, 0], u[:, 1], "gumbel", 0)
+    # every replicate of the Gumbel fit stays far below the observed misfit: the smallest p
+    assert cop.chi_square_bootstrap_p(u[:, 0], u[:, 1], wrong, 19, rng) == 1.0 / 20.0
+    untested = cop.fit(u[:, 0], u[:, 1], "gumbel", 0, gof=False)
+    with pytest.raises(cop.CopulaInputError, match="'fitted' must be the CopulaFit"):
+        cop.chi_square_bootstrap_p(u[:, 0], u[:, 1], untested, 19, rng)
+    with pytest.raises(cop.CopulaInputError, match="'n_boot' must be an integer >= 1"):
+        cop.chi_square_bootstrap_p(u[:, 0], u[:, 1], wrong, 0, rng)
