@@ -13,6 +13,11 @@ Executors
   threads, so start workers with ``--nthreads 1``). A run whose worker dies is retried by Dask on
   another worker; after Dask's ``allowed-failures`` it is recorded as ``worker_died``.
 
+Runs are sent in batches of the backend's ``preferred_batch_size`` (a class attribute; 1 when
+absent, as for JSBSim; the batched native model flies a batch as arrays). A batch whose ``fly``
+call raises is flown again run by run, so only the run that raised is an ``error``; a batch whose
+worker dies is split into single runs for the isolation above.
+
 All executors yield :class:`~harness.backend.RunRecord` objects in completion order; the store
 keys them by run index, so results do not depend on the executor, the worker count or the order.
 """
@@ -33,7 +38,7 @@ from pathlib import Path
 from typing import TextIO
 
 from harness import manifest, sampling
-from harness.backend import Backend, RunRecord, failed_record, make_backend
+from harness.backend import Backend, RunRecord, failed_record, make_backend, resolve_factory
 from harness.progress import Progress
 from harness.scenario import ResolvedScenario, Scenario
 from harness.store import ResultStore
@@ -67,16 +72,37 @@ def fly_one(spec: str, scenario: ResolvedScenario) -> RunRecord:
                                  time.perf_counter() - start)
 
 
+def fly_batch(spec: str, scenarios: Sequence[ResolvedScenario]) -> list[RunRecord]:
+    """Fly a batch in one backend call; if the call raises, fly its runs one by one."""
+    if len(scenarios) == 1:
+        return [fly_one(spec, scenarios[0])]
+    with _worker_lock:
+        try:
+            return [result.record for result in _worker_backend(spec).fly(list(scenarios))]
+        except Exception:  # isolate the run that raised: the others keep their results
+            pass
+    return [fly_one(spec, scenario) for scenario in scenarios]
+
+
+def batch_size_of(spec: str) -> int:
+    """Return the backend's ``preferred_batch_size`` (runs per ``fly`` call; default 1)."""
+    return max(1, int(getattr(resolve_factory(spec), "preferred_batch_size", 1)))
+
+
+def _chunks(scenarios: Sequence[ResolvedScenario], size: int) -> deque:
+    return deque(tuple(scenarios[i:i + size]) for i in range(0, len(scenarios), size))
+
+
 class SerialExecutor:
-    """Fly the runs one after the other in this process."""
+    """Fly the runs in this process, in batches of the backend's preferred size."""
 
     def __init__(self, backend: str):
         self.backend = backend
 
     def run(self, scenarios: Sequence[ResolvedScenario]) -> Iterator[RunRecord]:
         """Yield the record of each scenario."""
-        for scenario in scenarios:
-            yield fly_one(self.backend, scenario)
+        for batch in _chunks(scenarios, batch_size_of(self.backend)):
+            yield from fly_batch(self.backend, batch)
 
 
 class PoolExecutor:
@@ -102,40 +128,42 @@ class PoolExecutor:
                                    initializer=init_worker, initargs=(self.backend,))
 
     def run(self, scenarios: Sequence[ResolvedScenario]) -> Iterator[RunRecord]:
-        """Yield the record of each scenario as it completes."""
-        pending = deque(scenarios)
-        suspects: deque[ResolvedScenario] = deque()
+        """Yield the record of each scenario as its batch completes."""
+        pending = _chunks(scenarios, batch_size_of(self.backend))
+        suspects: deque[tuple] = deque()  # single runs that were in flight when a worker died
         in_flight: dict = {}
-        isolated: set = set()
+        alone = None  # the suspect flying alone, if any
         pool = self._pool()
         try:
             while pending or suspects or in_flight:
                 if suspects:
                     if not in_flight:  # a suspect flies alone: a crash is then its own
-                        scenario = suspects.popleft()
-                        isolated.add(id(scenario))
-                        in_flight[pool.submit(fly_one, self.backend, scenario)] = scenario
+                        alone = suspects.popleft()
+                        in_flight[pool.submit(fly_batch, self.backend, alone)] = alone
                 else:
                     while pending and len(in_flight) < 2 * self.workers:
-                        scenario = pending.popleft()
-                        in_flight[pool.submit(fly_one, self.backend, scenario)] = scenario
+                        batch = pending.popleft()
+                        in_flight[pool.submit(fly_batch, self.backend, batch)] = batch
                 done, _ = wait(in_flight, return_when=FIRST_COMPLETED)
                 broken = False
                 for future in done:
-                    scenario = in_flight.pop(future)
+                    batch = in_flight.pop(future)
                     try:
-                        yield future.result()
+                        yield from future.result()
                     except BrokenProcessPool:
                         broken = True
-                        if id(scenario) in isolated:
-                            yield failed_record(scenario, "worker_died",
+                        if batch is alone:
+                            yield failed_record(batch[0], "worker_died",
                                                 "the worker process died while flying this run")
                         else:
-                            suspects.append(scenario)
+                            suspects.extend((scenario,) for scenario in batch)
                     except Exception as error:
-                        yield failed_record(scenario, "error", f"{type(error).__name__}: {error}")
+                        for scenario in batch:
+                            yield failed_record(scenario, "error",
+                                                f"{type(error).__name__}: {error}")
                 if broken:
-                    suspects.extend(in_flight.values())
+                    for batch in in_flight.values():
+                        suspects.extend((scenario,) for scenario in batch)
                     in_flight.clear()
                     pool.shutdown(wait=True, cancel_futures=True)
                     pool = self._pool()
@@ -159,7 +187,7 @@ class DaskExecutor:
         self.address = address
 
     def run(self, scenarios: Sequence[ResolvedScenario]) -> Iterator[RunRecord]:
-        """Yield the record of each scenario as it completes."""
+        """Yield the record of each scenario as its batch completes."""
         try:
             from distributed import Client, as_completed
         except ImportError as error:
@@ -168,26 +196,32 @@ class DaskExecutor:
         client = self.address if isinstance(self.address, Client) else Client(self.address)
         try:
             workers = max(1, len(client.scheduler_info()["workers"]))
-            pending = deque(scenarios)
-            futures = {}
+            pending = _chunks(scenarios, batch_size_of(self.backend))
+            batches = {}
             queue = as_completed()
-            while pending and len(futures) < 2 * workers:
-                scenario = pending.popleft()
-                future = client.submit(fly_one, self.backend, scenario, pure=False)
-                futures[future.key] = scenario
+
+            def submit(batch):
+                future = client.submit(fly_batch, self.backend, batch, pure=False)
+                batches[future.key] = batch
                 queue.add(future)
+
+            while pending and len(batches) < 2 * workers:
+                submit(pending.popleft())
             for future in queue:
-                scenario = futures.pop(future.key)
+                batch = batches.pop(future.key)
                 try:
-                    yield future.result()
+                    yield from future.result()
                 except Exception as error:
-                    status = "worker_died" if type(error).__name__ == "KilledWorker" else "error"
-                    yield failed_record(scenario, status, f"{type(error).__name__}: {error}")
+                    died = type(error).__name__ == "KilledWorker"
+                    if died and len(batch) > 1:  # find the run that kills its worker
+                        pending.extendleft((scenario,) for scenario in reversed(batch))
+                    else:
+                        status = "worker_died" if died else "error"
+                        for scenario in batch:
+                            yield failed_record(scenario, status,
+                                                f"{type(error).__name__}: {error}")
                 if pending:
-                    scenario = pending.popleft()
-                    new = client.submit(fly_one, self.backend, scenario, pure=False)
-                    futures[new.key] = scenario
-                    queue.add(new)
+                    submit(pending.popleft())
         finally:
             if client is not self.address:
                 client.close()

@@ -77,6 +77,20 @@ def toy():
     return ToyBackend()
 
 
+class BatchedToyBackend(ToyBackend):
+    """The toy flown four runs per call (as the native model flies batches)."""
+
+    preferred_batch_size = 4
+    calls: list = []
+
+    def fly(self, scenarios, *, timeseries=False):
+        BatchedToyBackend.calls.append(len(scenarios))
+        return super().fly(scenarios, timeseries=timeseries)
+
+
+TOY_BATCHED = "test_campaign:BatchedToyBackend"
+
+
 def toy_scenario(**changes):
     table = json.loads(json.dumps(TOY_TABLE))
     for key, value in changes.items():
@@ -226,3 +240,23 @@ def test_progress_bar_on_a_terminal_and_quiet_otherwise(tmp_path):
     quiet = FakeTerminal(False)
     run_campaign(toy_scenario(), 3, 1, tmp_path / "c", SerialExecutor(TOY), TOY, stream=quiet)
     assert quiet.text == ""
+
+
+def test_batched_backend_gets_batches_and_failures_stay_per_run(tmp_path, monkeypatch):
+    scenario = toy_scenario()
+    BatchedToyBackend.calls.clear()
+    run_campaign(scenario, 10, 4, tmp_path / "serial", SerialExecutor(TOY_BATCHED), TOY_BATCHED)
+    assert BatchedToyBackend.calls == [4, 4, 2]
+    run_campaign(scenario, 10, 4, tmp_path / "single", SerialExecutor(TOY), TOY)
+    single = rows_without_wall_time(tmp_path / "single")
+    assert rows_without_wall_time(tmp_path / "serial") == single
+    monkeypatch.setenv("TOY_ERROR_RUNS", "1")
+    monkeypatch.setenv("TOY_DIE_RUNS", "6")
+    summary = run_campaign(scenario, 10, 4, tmp_path / "pool", PoolExecutor(TOY_BATCHED, 2),
+                           TOY_BATCHED)
+    assert summary.counts == {"ok": 8, "error": 1, "worker_died": 1}
+    rows = {r["run_index"]: r for r in rows_without_wall_time(tmp_path / "pool")}
+    assert rows[1]["status"] == "error" and rows[6]["status"] == "worker_died"
+    reference = {r["run_index"]: r for r in single}
+    for i in set(range(10)) - {1, 6}:
+        assert rows[i] == reference[i]
