@@ -1,8 +1,9 @@
 """Benchmark of the harness on this machine (prints figures; asserts nothing about time).
 
 1. bare JSBSim stepping rate of the aircraft (normal law engaged, after a trim);
-2. the harness's per-frame cost (pilot + property reads/writes + recording + checks) over the
-   same frames, as a ratio over bare stepping (goal: at most 1.25);
+2. the harness's per-frame cost (pilot + property reads/writes + recording + checks, plus the
+   extremes and stall limits at the end) over the same frames, as a ratio over bare stepping
+   (goal: at most 1.25);
 3. campaign throughput of the paper case with 1 and 2 worker processes: runs/min and
    simulated seconds per wall second, and the scaling from 1 to 2 workers (goal: >= 1.8);
 4. the projected wall time of a paper-size campaign (3000 runs) with 2 workers.
@@ -23,6 +24,7 @@ os.environ.setdefault("JSBSIM_DEBUG", "0")
 from harness import sampling  # noqa: E402
 from harness import scenario as scenario_mod  # noqa: E402
 from harness.campaign import PoolExecutor, run_campaign  # noqa: E402
+from harness.extremes import run_extremes  # noqa: E402
 from harness.flight import CORE_CHANNELS, JSBSimBackend, engage_properties, run_properties  # noqa: E402
 
 
@@ -49,7 +51,8 @@ def frame_costs(frames: int, repeats: int = 5) -> tuple[float, float]:
         bare.append((time.perf_counter() - start) / frames)
         theta = trimmed(backend, resolved)
         start = time.perf_counter()
-        backend._fly_frames(resolved, theta, CORE_CHANNELS)
+        rows, status, _ = backend._fly_frames(resolved, theta, CORE_CHANNELS)
+        run_extremes(backend._series(rows, CORE_CHANNELS, resolved.dt_s), resolved, status)
         harness.append((time.perf_counter() - start) / (frames + 1))
     return min(bare), min(harness)
 
