@@ -17,6 +17,7 @@
   complete public table; the K of a 747 are not published. Blank entries of the tail and wing
   sets (lateral terms) are 0. Choices of this model where the table has no entry:
     CL_ih, Cm_ih (stabilizer): the elevator factor of the same set (same tail surface);
+    Cl_de_left/right (roll of a one-sided elevator, from its tail lift): the CL_de factor;
     Cm_stall (pitch-break shape, the non-linear part of Cm vs alpha): the Cm_alpha factor, as the
     stall shape of the lift is part of the CL_alpha term and takes its factor;
     CL_de/Cm_de, Cl_da: the one published factor applies to each side's term.
@@ -262,6 +263,30 @@
             0    -1.185
             1     0.000
             2     0.000
+          </tableData>
+        </table>
+      </function>
+    </fcs_function>
+    <fcs_function name="icing/k/Cl_de_left">
+      <function>
+        <table>
+          <independentVar lookup="row">icing/shape</independentVar>
+          <tableData>
+            0    -1.407
+            1    -1.056
+            2    -0.340
+          </tableData>
+        </table>
+      </function>
+    </fcs_function>
+    <fcs_function name="icing/k/Cl_de_right">
+      <function>
+        <table>
+          <independentVar lookup="row">icing/shape</independentVar>
+          <tableData>
+            0    -1.407
+            1    -1.056
+            2    -0.340
           </tableData>
         </table>
       </function>

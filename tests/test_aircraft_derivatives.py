@@ -162,18 +162,24 @@ def test_derivative_matches_reference(measured, condition, name):
                                    f"(allowed {100 * allowed / abs(reference):.1f} %)")
 
 
-def test_one_sided_elevator_is_half_the_authority(measured, session):
+def test_one_sided_elevator_is_half_the_authority_and_rolls(measured, session):
     # each side carries half of Cm_de (Hanke: about 25 % per segment, two segments per side)
     c = CONDITIONS[5]
     session.set_initial_conditions(**c["ic"])
     session.reset(aircraft.configuration_properties(c["weight"], 0.25, c["flaps"], False))
     session.trim()
     base = session.get("fcs/elevator-left-pos-deg")
-    moments = []
+    results = []
     for sign in (1.0, -1.0):
         session.set_properties({"fault/elevator-left/mode": 1, "fault/elevator-left/onset-s": 0.0,
                                 "fault/elevator-left/stuck-deg": base + sign})
         session.exec.run_ic()
-        moments.append(static(coefficients(session), "Cm"))
-    left_only = (moments[0] - moments[1]) / (2 * D2R)
+        results.append(coefficients(session))
+    session.set("fault/elevator-left/mode", 0)
+    left_only = (static(results[0], "Cm") - static(results[1], "Cm")) / (2 * D2R)
     assert left_only == pytest.approx(0.5 * measured[5]["Cm_de"], rel=1e-6)
+    # its half of the tail lift acts 14.5 ft outboard (strip estimate, y/b = 0.0741): a rolling
+    # moment 0.5 CL_de y/b per rad, right roll for trailing edge down; the symmetric pair has none
+    roll = (results[0]["Cl"] - results[1]["Cl"]) / (2 * D2R)
+    assert roll == pytest.approx(0.5 * REFERENCE[5]["CL_de"] * 0.0741, rel=1e-3)
+    assert abs(measured[5]["Cl_de"]) < 1e-9

@@ -21,10 +21,11 @@ PUBLISHED_K = {
     "Cl_beta": (-1.481, 0, 0), "Cl_p": (-1.481, 0, 0), "Cl_da_left": (-1.481, 0, 0),
     "Cl_da_right": (-1.481, 0, 0), "Cl_dr": (-1.185, 0, 0), "Cn_beta": (-2.963, 0, 0),
     "Cn_r": (-0.889, 0, 0), "Cn_dr": (-1.185, 0, 0),
-    # model choices documented in icing.xml: the stabilizer takes the elevator's factor, the
-    # pitch-break shape the Cm_alpha factor
+    # model choices documented in icing.xml: the stabilizer and the elevators' rolling moment
+    # take the elevator's factor, the pitch-break shape the Cm_alpha factor
     "CL_ih": (-1.407, -1.056, -0.340), "Cm_ih": (-1.481, -1.248, -0.265),
     "Cm_stall": (-1.467, -0.532, -0.283),
+    "Cl_de_left": (-1.407, -1.056, -0.340), "Cl_de_right": (-1.407, -1.056, -0.340),
 }
 ALPHADOT_TERMS = ("CL_alphadot", "Cm_alphadot")
 

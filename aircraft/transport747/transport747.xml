@@ -1187,6 +1187,64 @@
         </sum>
       </product>
     </function>
+    <!-- [I] strip estimate: 0.5 CL_de(M) * y/b with the centroid 14.5 ft outboard (747 tail span 72.75 ft), y/b = 0.0741; a deflected left elevator (trailing edge down) lifts the left tail and rolls right -->
+    <function name="aero/coefficient/Cl_de_left">
+      <description>roll due to the left elevator: its half of the tail lift at the elevator-half centroid</description>
+      <product>
+        <property>aero/qbar-psf</property>
+        <property>metrics/Sw-sqft</property>
+        <property>metrics/bw-ft</property>
+        <value>0.03705</value>
+        <table>
+          <independentVar lookup="row">velocities/mach</independentVar>
+          <tableData>
+                 0.2       0.338
+                0.25       0.338
+                 0.5       0.356
+                 0.8       0.367
+                 0.9         0.3
+          </tableData>
+        </table>
+        <property>fcs/elevator-left-pos-rad</property>
+        <property>aero/tail-effectiveness</property>
+        <sum>
+          <value>1.0</value>
+          <product>
+            <property>icing/eta</property>
+            <property>icing/k/Cl_de_left</property>
+          </product>
+        </sum>
+      </product>
+    </function>
+    <!-- [I] strip estimate: 0.5 CL_de(M) * y/b with the centroid 14.5 ft outboard (747 tail span 72.75 ft), y/b = 0.0741; a deflected left elevator (trailing edge down) lifts the left tail and rolls right -->
+    <function name="aero/coefficient/Cl_de_right">
+      <description>roll due to the right elevator: its half of the tail lift at the elevator-half centroid</description>
+      <product>
+        <property>aero/qbar-psf</property>
+        <property>metrics/Sw-sqft</property>
+        <property>metrics/bw-ft</property>
+        <value>-0.03705</value>
+        <table>
+          <independentVar lookup="row">velocities/mach</independentVar>
+          <tableData>
+                 0.2       0.338
+                0.25       0.338
+                 0.5       0.356
+                 0.8       0.367
+                 0.9         0.3
+          </tableData>
+        </table>
+        <property>fcs/elevator-right-pos-rad</property>
+        <property>aero/tail-effectiveness</property>
+        <sum>
+          <value>1.0</value>
+          <product>
+            <property>icing/eta</property>
+            <property>icing/k/Cl_de_right</property>
+          </product>
+        </sum>
+      </product>
+    </function>
     </axis>
     <axis name="PITCH">
     <!-- Hanke &amp; Nordwall clean basic Cm (0.14 at alpha_wing 0) moved to alpha_FRL 0 [T]; the Mach 0.75 and 0.85 rows give Cm_M = 0.166 about condition 9 [V] -->
