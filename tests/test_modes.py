@@ -211,14 +211,6 @@ def test_identify_modes_takes_the_blocks_out_of_a_jsbsim_ordered_matrix():
 # --------------------------------------------- nonlinear model against the linear references
 HEFFLEY_FLIGHT = {5: dict(altitude_ft=20_000.0, mach=0.50),
                   9: dict(altitude_ft=40_000.0, mach=0.80)}
-MACH_KINK = ("transport747 Mach tables have a breakpoint at M 0.8 (Cm_0 and Cm_alpha change "
-             "slope there: Cm_M is about +0.2 below and -0.65 above, published +0.166), so the "
-             "speed stability M_u of the linearisation changes sign; the phugoid frequency "
-             "agrees within 2 % at M 0.79")
-IXZ_SIGN = ("transport747.xml <ixz> 0.97e6: JSBSim puts ixz into the inertia matrix with a "
-            "plus sign (J13 = +ixz), i.e. it expects minus the textbook product of inertia; the "
-            "linearised lateral dynamics equal this reference model with Ixz = -0.97e6 "
-            "(Dutch roll -0.065 +- 0.990j, roll -0.506)")
 
 
 @pytest.fixture(scope="module")
@@ -245,8 +237,7 @@ def test_short_period_matches_the_published_derivatives(jsbsim_modes, condition)
     assert zeta_error < 0.05, f"short-period zeta off by {zeta_error:.1%}"
 
 
-@pytest.mark.parametrize("condition", [
-    5, pytest.param(9, marks=pytest.mark.xfail(strict=True, reason=MACH_KINK))])
+@pytest.mark.parametrize("condition", [5, 9])
 def test_phugoid_matches_the_published_derivatives(jsbsim_modes, condition):
     model, reference = jsbsim_modes[condition]["phugoid"], reference_modes(condition)["phugoid"]
     # The reference uses constant published CL_M, CD_M, Cm_M, the model piecewise-linear Mach
@@ -262,7 +253,6 @@ def test_phugoid_matches_the_published_derivatives(jsbsim_modes, condition):
     assert zeta_gap < thrust_lapse_bound, f"phugoid zeta gap {zeta_gap:.4f}"
 
 
-@pytest.mark.xfail(strict=True, reason=IXZ_SIGN)
 def test_dutch_roll_and_roll_match_the_etkin_set(jsbsim_modes):
     model, reference = jsbsim_modes[9], reference_modes(9)
     # The model uses the Etkin set at Mach 0.8 plus two estimated terms the set lacks
