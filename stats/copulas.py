@@ -533,7 +533,8 @@ class Copula:
         Returns
         -------
         numpy.ndarray
-            Shape ``(n, 2)``: columns ``u`` and ``v``, uniform margins on (0, 1).
+            Shape ``(n, 2)``: columns ``u`` and ``v``, uniform margins, values in
+            ``[CLIP, 1 - CLIP]``.
         """
         if not isinstance(rng, np.random.Generator):
             raise CopulaInputError(
@@ -549,7 +550,7 @@ class Copula:
             u = 1.0 - u
         if self.rotation in (180, 270):
             v = 1.0 - v
-        return np.column_stack([u, v])
+        return np.clip(np.column_stack([u, v]), CLIP, 1.0 - CLIP)
 
     def kendall_tau(self) -> float:
         """Kendall's tau of the rotated copula (closed form; sign flips at 90 and 270)."""
