@@ -431,12 +431,12 @@
         <product><property>velocities/p-aero-rad_sec</property><sin><property>aero/alpha-rad</property></sin></product>
       </difference>
     </function>
-    <!-- CLmax of the wing-body (stabilizer and elevators at 0) at the current flap, Mach and icing:
-         the lift build-up evaluated at alpha = alpha_c, where h = h(0). -->
-    <function name="aero/cl-max">
-      <description>CLmax at the current flaps, Mach and eta (-)</description>
-      <sum>
-        <table>
+    <!-- CL0(Mach) at alpha_FRL = 0, clean: Heffley conditions 5, 7, 9, 10 [V], Hanke graph 2.0-8 at
+         Mach 0.3 and Roskam Mach 0.65 [T]; the Mach 0.75 and 0.85 rows give CL_M = 0.205 about
+         condition 9 (including the aeroelastic change of lift slope with qbar) [V]. -->
+    <function name="aero/cl-zero-alpha">
+      <description>clean lift coefficient at zero alpha (-)</description>
+      <table>
           <independentVar lookup="row">velocities/mach</independentVar>
           <tableData>
                  0.2       0.146
@@ -451,7 +451,12 @@
                  0.9       0.288
           </tableData>
         </table>
-        <table>
+    </function>
+    <!-- Flap lift increment at fixed alpha: Heffley condition 2 (flaps 20: CL 1.11 at 5.7 deg) [V],
+         Roskam approach (flaps 30) [T], others interpolated with the graph 2.0-7 CLmax increments [I]. -->
+    <function name="aero/cl-flap-increment">
+      <description>flap lift increment (-)</description>
+      <table>
           <independentVar lookup="row">fcs/flap-pos-deg</independentVar>
           <tableData>
                    0           0
@@ -463,6 +468,14 @@
                   30        0.68
           </tableData>
         </table>
+    </function>
+    <!-- CLmax of the wing-body (stabilizer and elevators at 0) at the current flap, Mach and icing:
+         the lift build-up evaluated at alpha = alpha_c, where h = h(0). -->
+    <function name="aero/cl-max">
+      <description>CLmax at the current flaps, Mach and eta (-)</description>
+      <sum>
+        <property>aero/cl-zero-alpha</property>
+        <property>aero/cl-flap-increment</property>
         <product>
           <property>aero/cl-alpha-rigid-per-rad</property>
           <property>aero/aeroelastic-factor</property>
@@ -483,27 +496,13 @@
     </function>
 
     <axis name="LIFT">
-    <!-- CL0(Mach): Heffley conditions 5, 7, 9, 10 [V], Hanke graph 2.0-8 at Mach 0.3 and Roskam Mach 0.65 [T]; the Mach 0.75 and 0.85 rows give CL_M = 0.205 about condition 9 (including the aeroelastic change of lift slope with qbar) [V]; K = 0 (Twin Otter CL0 factor) -->
+    <!-- aero/cl-zero-alpha (sources there); K = 0 (Twin Otter CL0 factor) -->
     <function name="aero/coefficient/CL_0">
       <description>lift at zero alpha, clean</description>
       <product>
         <property>aero/qbar-psf</property>
         <property>metrics/Sw-sqft</property>
-        <table>
-          <independentVar lookup="row">velocities/mach</independentVar>
-          <tableData>
-                 0.2       0.146
-                 0.3       0.146
-                 0.4       0.138
-                 0.5      0.1244
-                 0.6       0.185
-                 0.7        0.24
-                0.75      0.2345
-                 0.8      0.2427
-                0.85      0.2259
-                 0.9       0.288
-          </tableData>
-        </table>
+        <property>aero/cl-zero-alpha</property>
         <sum>
           <value>1.0</value>
           <product>
@@ -531,24 +530,13 @@
         </sum>
       </product>
     </function>
-    <!-- Heffley condition 2 (flaps 20: CL 1.11 at 5.7 deg) [V], Roskam approach (flaps 30) [T], others interpolated with the graph 2.0-7 CLmax increments [I] -->
+    <!-- aero/cl-flap-increment (sources there) -->
     <function name="aero/coefficient/CL_flap">
       <description>flap lift increment at fixed alpha</description>
       <product>
         <property>aero/qbar-psf</property>
         <property>metrics/Sw-sqft</property>
-        <table>
-          <independentVar lookup="row">fcs/flap-pos-deg</independentVar>
-          <tableData>
-                   0           0
-                   1         0.1
-                   5        0.22
-                  10         0.3
-                  20        0.42
-                  25        0.55
-                  30        0.68
-          </tableData>
-        </table>
+        <property>aero/cl-flap-increment</property>
         <sum>
           <value>1.0</value>
           <product>
