@@ -25,7 +25,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy import optimize
 
 from stats import copulas, gof, plots, risk, twosample
 from stats.describe import SampleError, describe, validate_sample
@@ -127,25 +126,15 @@ def orient(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, source: str
 def _copula_refitter(selected):
     """Return ``refit(y_v, y_a) -> cdf`` refitting the selected copula family and rotation.
 
-    Only ``theta`` is needed on a resample, so the refit maximises the pseudo-likelihood
-    (bounded L-BFGS-B from the full-sample ``theta``) without the chi-square test that
-    ``copulas.fit`` adds.
+    Only ``theta`` is needed on a resample: the refit starts from the full-sample ``theta`` and
+    skips the chi-square test (``gof=False``).
     """
-    lo, hi = copulas.THETA_BOUNDS[selected.family]
 
     def refit(y_v, y_a):
         u = copulas.pseudo_observations(y_v)
         w = copulas.pseudo_observations(y_a)
-
-        def negloglik(x):
-            ll = copulas.Copula(selected.family, selected.rotation, float(x[0])).logpdf(u, w)
-            value = -float(np.sum(ll))
-            return value if np.isfinite(value) else 1e300
-
-        res = optimize.minimize(negloglik, x0=[selected.theta], method="L-BFGS-B",
-                                bounds=[(lo, hi)])
-        theta = float(np.clip(res.x[0], lo, hi))
-        return copulas.Copula(selected.family, selected.rotation, theta).cdf
+        return copulas.fit(u, w, selected.family, selected.rotation, start=selected.theta,
+                           gof=False).cdf
 
     return refit
 

@@ -69,8 +69,11 @@ def _gev_y(xi, z):
     t = 1.0 + xi * z
     with np.errstate(invalid="ignore", divide="ignore"):
         small = np.abs(xi) < _XI_SMALL
-        safe_xi = np.where(small, 1.0, xi)
-        y = np.where(small, z - 0.5 * xi * z * z, np.log1p(xi * z) / safe_xi)
+        if np.any(small):
+            safe_xi = np.where(small, 1.0, xi)
+            y = np.where(small, z - 0.5 * xi * z * z, np.log1p(xi * z) / safe_xi)
+        else:
+            y = np.log1p(xi * z) / xi
     return np.where(t > 0, y, np.nan), t
 
 
@@ -84,16 +87,21 @@ def _gev_score(theta, x):
     z = (x - mu) / sigma
     y, t = _gev_y(xi, z)
     feasible = np.all(t > 0, axis=-1) & (theta[:, 2] > _XI_MIN) & np.all(np.isfinite(theta), -1)
+    score = np.empty(z.shape + (3,))
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         w = np.exp(-y)
         logpdf = -s - (1.0 + xi) * y - w
-        d_mu = ((1.0 + xi) - w) / (sigma * t)
-        d_s = (z * (1.0 - w) - 1.0) / t
+        inv_t = 1.0 / t
+        z_t = z * inv_t
+        score[..., 0] = ((1.0 + xi) - w) * inv_t / sigma
+        score[..., 1] = z_t * (1.0 - w) - inv_t
         small = np.abs(xi) < _XI_SMALL
-        safe_xi = np.where(small, 1.0, xi)
-        q = np.where(small, 0.5 * z * z - (2.0 / 3.0) * xi * z**3, (y - z / t) / safe_xi)
-        d_xi = (1.0 - w) * q - z / t
-    score = np.stack([d_mu, d_s, d_xi], axis=-1)
+        if np.any(small):
+            safe_xi = np.where(small, 1.0, xi)
+            q = np.where(small, 0.5 * z * z - (2.0 / 3.0) * xi * z**3, (y - z_t) / safe_xi)
+        else:
+            q = (y - z_t) / xi
+        score[..., 2] = (1.0 - w) * q - z_t
     return logpdf, score, feasible
 
 
@@ -176,7 +184,7 @@ def _gev_fit_theta(x, theta0, max_iter=200, tol=1e-9):
         idx = np.flatnonzero(active)
         sc = score[idx]
         g = sc.sum(axis=1)
-        curv = np.einsum("bni,bnj->bij", sc, sc)
+        curv = np.matmul(np.swapaxes(sc, 1, 2), sc)  # BHHH: sum of score outer products
         if iteration >= _BHHH_STEPS:
             curv = _curvature(theta[idx], x[idx], g, curv)
         diag = np.einsum("bii->bi", curv)
