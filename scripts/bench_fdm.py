@@ -3,8 +3,9 @@
 Each model is flown in its own subprocess (one FGFDMExec per process) at dt = 20 ms from a
 longitudinal trim at 20,000 ft, Mach 0.5 (Heffley condition 5). Each subprocess times
 ``--repeats`` blocks of ``--steps`` frames, re-trimming before every block, and reports its
-fastest block (least disturbed by other load on the machine); the models alternate for
-``--rounds`` rounds and the fastest rate of each is kept.
+fastest block; the models alternate for ``--rounds`` rounds and the fastest rate of each is
+kept. Time is the process's CPU time (``time.process_time``), so other load on a shared
+machine changes the figures less than wall-clock time would.
 
 Usage::
 
@@ -42,7 +43,7 @@ RESPONSE = ("aero/alpha-deg", "attitude/theta-deg", "attitude/phi-deg", "aero/be
 
 
 def time_model(aircraft: str, steps: int, repeats: int) -> float:
-    """Return the best steps/s of ``repeats`` timed blocks of ``steps`` frames (this process)."""
+    """Return the best steps per CPU second of ``repeats`` blocks of ``steps`` frames."""
     from harness.fdm import FDMSession, stock_jsbsim_root
 
     root = stock_jsbsim_root() if aircraft == "B747" else None
@@ -52,11 +53,11 @@ def time_model(aircraft: str, steps: int, repeats: int) -> float:
     best = 0.0
     for _ in range(repeats):
         session.reset()
-        session.set("simulation/do_simple_trim", 0)  # JSBSim longitudinal trim
-        start = time.perf_counter()
+        session.exec.do_trim(0)  # JSBSim longitudinal trim; raises TrimFailureError
+        start = time.process_time()
         for _ in range(steps):
             run()
-        best = max(best, steps / (time.perf_counter() - start))
+        best = max(best, steps / (time.process_time() - start))
     return best
 
 
@@ -103,11 +104,13 @@ def accuracy_report() -> None:
 
 def measure_in_subprocess(aircraft: str, steps: int, repeats: int) -> float:
     """Run :func:`time_model` in a fresh interpreter and return its steps/s."""
-    output = subprocess.run(
+    completed = subprocess.run(
         [sys.executable, __file__, "--worker", aircraft, "--steps", str(steps),
-         "--repeats", str(repeats)],
-        check=True, capture_output=True, text=True).stdout
-    return float(json.loads(output.strip().splitlines()[-1])["steps_per_s"])
+         "--repeats", str(repeats)], capture_output=True, text=True)
+    if completed.returncode != 0:
+        raise SystemExit(f"bench_fdm: the {aircraft} worker failed (status "
+                         f"{completed.returncode}): {completed.stderr.strip()[-500:]}")
+    return float(json.loads(completed.stdout.strip().splitlines()[-1])["steps_per_s"])
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -140,7 +143,8 @@ def main(argv: list[str] | None = None) -> int:
     ours, stock = rates["transport747"], rates["B747"]
     ratio = stock / ours
     for model in MODELS:
-        print(f"{model:<13} {rates[model]:10.0f} steps/s  {1e6 / rates[model]:7.2f} us/step")
+        print(f"{model:<13} {rates[model]:10.0f} steps per CPU second  "
+              f"{1e6 / rates[model]:7.2f} us/step")
     verdict = "within" if ratio <= MAX_COST_RATIO else "ABOVE"
     print(f"cost ratio transport747 / B747 per step: {ratio:.2f} ({verdict} the goal of "
           f"{MAX_COST_RATIO:g})")
