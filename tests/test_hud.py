@@ -121,7 +121,8 @@ def test_frame_pixels_show_the_state_colours(tmp_path):
         rgb = _pixel(fig, _patch(fig, "alpha-box"), 0.08, 0.15)
         assert np.abs(rgb - _hex_rgb(SHADE_HEX[6])).max() <= 3  # deep black: past the stall
         rgb = _pixel(fig, _patch(fig, "airspeed-box"), 0.08, 0.15)
-        assert np.abs(rgb - _hex_rgb(SHADE_HEX[0])).max() <= 3  # 125 m/s: 1.40 V_c iced and 0.93 of the flap placard: green
+        # 125 m/s is 1.40 V_c iced and 0.93 of the flap placard speed: green on both sides.
+        assert np.abs(rgb - _hex_rgb(SHADE_HEX[0])).max() <= 3
         surface = _patch(fig, "surface-elevator-right")
         assert np.abs(_pixel(fig, surface) - _hex_rgb(ICING_HEX["red"])).max() <= 3
     finally:
