@@ -71,7 +71,7 @@ def plot_spectrum(
     cmap = ListedColormap(SHADE_HEX)
     norm = BoundaryNorm(np.arange(len(SHADE_HEX) + 1) - 0.5, cmap.N)
     time_s = np.asarray(time_s, dtype=float)
-    fig, axes = plt.subplots(len(rows), 1, figsize=(9, 0.55 * len(rows) + 1.8), sharex=True)
+    fig, axes = plt.subplots(len(rows), 1, figsize=(9, 0.55 * len(rows) + 2.1), sharex=True)
     for ax, (label, shades) in zip(axes, rows, strict=True):
         ax.pcolormesh(
             _edges(time_s), [0.0, 1.0], np.asarray(shades)[None, :], cmap=cmap, norm=norm
@@ -91,7 +91,7 @@ def plot_spectrum(
         for c, n in zip(SHADE_HEX, SHADE_NAMES, strict=True)
     ]
     fig.legend(handles=handles, loc="lower center", ncol=7, fontsize=8, frameon=False)
-    fig.subplots_adjust(left=0.3, right=0.97, top=0.86, bottom=0.17, hspace=0.25)
+    fig.subplots_adjust(left=0.3, right=0.97, top=0.83, bottom=0.17, hspace=0.25)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path

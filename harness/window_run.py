@@ -687,7 +687,7 @@ def run_window(
     files.append(plot_window(spec, cell_list, results, n, duration, out_dir / "window.png"))
     for index, spectrum in sorted(spectra.items()):
         cell = by_index[index]
-        title = (f"{spec.name}, {spec.panel_title(_panel_fields(spec, cell))}, "
+        title = (f"{spec.name}, cell {index}: {spec.panel_title(_panel_fields(spec, cell))}\n"
                  f"{spec.x.label} = {cell.x:g}, {spec.y.label} = {cell.y:g}")
         time_s = np.arange(spectrum.integrated.size) * cell.scenario.dt_s
         files.append(plot_spectrum(time_s, spectrum, spec.palette, title,
