@@ -40,12 +40,12 @@ def main(argv=None) -> int:
     parser.add_argument("--out", help="write tables, figures and JSON here as well")
     args = parser.parse_args(argv)
     v, a = synthetic_sample(args.n, args.seed)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     result = analysis.analyze(v, a, V_C_MPS, ALPHA_C_DEG, seed=args.seed)
     t_fit = time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as tmp:
         analysis.write_outputs(result, args.out or tmp)
-    t_all = time.perf_counter() - t0
+    t_all, cpu = time.perf_counter() - t0, time.process_time() - c0
     s = result.summary
     print(f"runs: {args.n}; GOF bootstrap: {s['n_boot_gof']} per family and variable; "
           f"risk bootstrap: {s['n_boot_risk']} resamples")
@@ -62,8 +62,8 @@ def main(argv=None) -> int:
     best = {k: gof.best(s["marginals"][k].values())["family"] for k in analysis.VARIABLES}
     print(f"best marginals: {best}; best copula: {s['copulas'][0]['family']} "
           f"{s['copulas'][0]['rotation']} deg")
-    print(f"analysis: {t_fit:.1f} s; with tables, figures and JSON: {t_all:.1f} s "
-          f"(target < 60 s)")
+    print(f"analysis: {t_fit:.1f} s; with tables, figures and JSON: {t_all:.1f} s wall, "
+          f"{cpu:.1f} s CPU of this process (target < 60 s)")
     return 0 if t_all < 60.0 else 1
 
 
