@@ -238,9 +238,14 @@ class FDMSession:
         # The frame time must be set before loading: JSBSim's FCS components (actuator lags,
         # filters, rate limits) compute their discrete coefficients when they are built.
         self._fdm.set_dt(float(dt_s))
-        if not self._fdm.load_model(aircraft):
-            raise ModelLoadError(f"JSBSim could not load {model_file} (load_model returned False); "
-                                 "run it with JSBSIM_DEBUG=1 to see the parser messages")
+        try:
+            loaded = self._fdm.load_model(aircraft)
+        except jsbsim.BaseError as error:
+            raise ModelLoadError(f"JSBSim could not load {model_file}: {error}") from error
+        if not loaded:
+            raise ModelLoadError(f"JSBSim could not load {model_file} (load_model returned "
+                                 "False); the session silences JSBSim's log, so load the file "
+                                 "with a plain jsbsim.FGFDMExec to see the parser messages")
         _SESSION, _SESSION_PID = self, os.getpid()
         self.root = root
         self.aircraft = aircraft

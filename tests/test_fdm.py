@@ -51,6 +51,26 @@ def _fresh_flight(column: float) -> np.ndarray:
     return _fly_pulse(session(), column)
 
 
+def _load_error(root: str, aircraft_name: str) -> str:
+    from harness.fdm import FDMSession, ModelLoadError
+
+    try:
+        FDMSession(root=root, aircraft=aircraft_name)
+    except ModelLoadError as error:
+        return str(error)
+    return "loaded"
+
+
+BROKEN_AIRCRAFT = """<?xml version="1.0"?>
+<fdm_config name="broken" version="2.0" release="ALPHA">
+  <metrics> <wingarea unit="FT2"> 100 </wingarea> </metrics>
+  <aerodynamics> <axis name="LIFT"> <function name="aero/coefficient/CL">
+    <product> <property>no/such-property</property> </product>
+  </function> </axis> </aerodynamics>
+</fdm_config>
+"""
+
+
 def test_integrators_and_frame_time_hold_across_resets():
     fdm = session()
     harness.trim()  # a reset restores JSBSim's default integrators unless they are re-written
@@ -90,6 +110,18 @@ def test_properties_read_by_the_session_exist():
              "propulsion/set-running", *(f"fcs/throttle-cmd-norm[{i}]" for i in range(4))]
     assert [name for name in names if not fdm.has_property(name)] == []
     assert fdm.engine_count == 4
+
+
+def test_missing_or_unloadable_aircraft_raises_a_load_error(tmp_path):
+    folder = tmp_path / "aircraft" / "broken"
+    folder.mkdir(parents=True)
+    (folder / "broken.xml").write_text(BROKEN_AIRCRAFT)
+    with ProcessPoolExecutor(max_workers=1,
+                             mp_context=multiprocessing.get_context("spawn")) as pool:
+        missing = pool.submit(_load_error, str(tmp_path), "absent").result()
+        broken = pool.submit(_load_error, str(tmp_path), "broken").result()
+    assert "absent.xml does not exist" in missing
+    assert "could not load" in broken and "broken.xml" in broken
 
 
 def test_second_session_in_one_process_is_refused():
@@ -167,6 +199,7 @@ def test_trim_rejects_bad_options_before_flying():
         harness.trim(flaps_deg=7.0)
 
 
+@pytest.mark.slow  # the first cli.main of a process imports every sub-command (3-8 s)
 def test_cli_trim_json_equals_the_python_api(capsys):
     argv = ["trim", "--altitude-m", "3000", "--speed-mps", "120", "--flaps-deg", "10",
             "--weight-lbf", "564032", "--eta", "0.1", "--json"]

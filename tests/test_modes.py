@@ -282,6 +282,7 @@ def test_linearisation_decouples_at_a_symmetric_trim(jsbsim_modes, condition):
     assert jsbsim_modes[condition]["coupling"] < 1e-5
 
 
+@pytest.mark.slow  # the first cli.main of a process imports every sub-command (3-8 s)
 def test_cli_modes_prints_json_and_a_readable_table(capsys):
     from harness import cli
 
