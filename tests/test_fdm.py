@@ -235,3 +235,18 @@ def test_cli_untrimmable_condition_exits_nonzero_without_traceback():
     assert completed.returncode == 1
     assert "cannot trim" in completed.stderr
     assert "Traceback" not in completed.stderr and completed.stdout == ""
+
+
+def test_full_trim_agrees_with_the_longitudinal_trim_of_a_symmetric_aircraft():
+    longitudinal = harness.trim()
+    fdm = session()
+    fdm.set_initial_conditions(aircraft.STUDY_ALTITUDE_M, aircraft.STUDY_AIRSPEED_MPS)
+    fdm.reset(aircraft.configuration_properties())
+    full = fdm.trim("full")
+    # The lateral axes of a symmetric aircraft trim at zero; the longitudinal solution is the
+    # same up to JSBSim's trim tolerance (1e-3 ft/s^2 on wdot: about 1e-4 deg of alpha here).
+    assert full.alpha_deg == pytest.approx(longitudinal["alpha_deg"], abs=1e-3)
+    assert full.throttle == pytest.approx(longitudinal["throttle"], abs=1e-4)
+    assert abs(fdm.get("attitude/phi-deg")) < 1e-6 and abs(fdm.get("aero/beta-deg")) < 1e-6
+    with pytest.raises(ValueError, match="mode = 'sideways' is not one of"):
+        fdm.trim("sideways")
