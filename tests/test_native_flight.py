@@ -1,0 +1,114 @@
+"""Cross-model tests of whole flights: native backend against the JSBSim backend.
+
+Both fly the same resolved scenario through the same XML (aircraft, engines, systems) and the
+same pilot model. Differences come from
+
+* the Earth: JSBSim flies a rotating WGS84 Earth, the native model a flat, still one. At the
+  study point (equator, heading north, 120 m/s) JSBSim's apparent gravity is lower than the
+  native inverse-square g(h) by the centrifugal term omega^2 r = 0.111 ft/s^2, the J2 term and
+  the curvature term V^2 / r = 0.007 ft/s^2: 0.30 % of the weight, i.e. 0.30 % of the trim
+  lift coefficient, 0.025 deg of trim alpha at CL_alpha = 4.6 /rad and CL = 0.74;
+* the integrator: JSBSim's 3rd-order Adams-Bashforth against classical RK4 at 20 ms (both
+  within 0.005 deg of alpha of a 0.5 ms reference on this aircraft, see harness/fdm.py);
+* the atmosphere constants (US 1976 here, JSBSim's own): < 2e-5 in density.
+
+The flight comparison runs the native model with JSBSim's apparent gravity at the trim point,
+which removes the first, systematic item, so the remaining tolerances bound integrator and
+round-off differences accumulated over the flight.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from harness import scenario
+from harness.native.simulation import NativeSimulator
+
+OMEGA_EARTH_RAD_S = 7.292115e-5
+EQUATORIAL_RADIUS_FT = 20925646.32546
+
+OVERRIDES = [
+    "scenario.duration_s=30", "icing.tmax_s=15", "icing.eta_final=0.3",
+    "faults.aoa.onset_s=10", "faults.elevator_left.onset_s=10",
+]  # fmt: skip
+
+PROBE = """
+import json, sys
+from harness import scenario, sampling
+from harness.flight import JSBSimBackend
+overrides = json.loads(sys.argv[1])
+runs = [scenario.load("paper-case", overrides).resolve()]
+backend = JSBSimBackend()
+result = backend.fly(runs, timeseries=True)[0]
+gravity = backend.fdm.get("accelerations/gravity-ft_sec2")
+series = {k: list(map(float, v)) for k, v in result.timeseries.items()}
+print(json.dumps({"series": series, "trim": result.trim, "gravity": gravity,
+                  "extremes": {k: float(v) for k, v in result.record.extremes.items()}}))
+"""
+
+
+@pytest.fixture(scope="module")
+def jsbsim_flight():
+    completed = subprocess.run(
+        [sys.executable, "-c", PROBE, json.dumps(OVERRIDES)], capture_output=True, text=True,
+        check=True, timeout=600, env={**os.environ, "JSBSIM_DEBUG": "0"},
+    )  # fmt: skip
+    return json.loads(completed.stdout.strip().splitlines()[-1])
+
+
+def apparent_gravity_fps2(jsbsim_gravity, altitude_m, airspeed_mps):
+    """JSBSim's gravity minus the centrifugal and curvature terms at the equator, heading north."""
+    radius = EQUATORIAL_RADIUS_FT + altitude_m / 0.3048
+    speed = airspeed_mps / 0.3048
+    return jsbsim_gravity - OMEGA_EARTH_RAD_S**2 * radius - speed**2 / radius
+
+
+def test_trims_agree(jsbsim_flight):
+    # the trim does not depend on the duration: fly two frames only
+    run = scenario.load("paper-case", [*OVERRIDES, "scenario.duration_s=0.04"]).resolve()
+    native = NativeSimulator().fly([run])[0].trim
+    jsb = jsbsim_flight["trim"]
+    # flat-earth gravity is 0.30 % above JSBSim's apparent gravity (module docstring): trim
+    # alpha 0.025 deg higher, throttle and stabilizer slightly higher; allow twice that
+    assert abs(native["alpha_deg"] - jsb["alpha_deg"]) < 0.05
+    assert abs(native["throttle"] - jsb["throttle"]) < 0.005
+    native_trimmed = (
+        NativeSimulator(gravity_fps2=apparent_gravity_fps2(jsbsim_flight["gravity"], 3000.0, 120.0))
+        .fly([run])[0]
+        .trim
+    )
+    # with the same apparent gravity, only the atmosphere constants (2e-5) and JSBSim's trim
+    # tolerance (1e-3 ft/s^2 in wdot, i.e. 3e-5 g) remain: 0.003 deg of alpha
+    assert abs(native_trimmed["alpha_deg"] - jsb["alpha_deg"]) < 0.003
+    assert abs(native_trimmed["throttle"] - jsb["throttle"]) < 5e-4
+
+
+@pytest.mark.slow
+def test_paper_case_flight_agrees_over_the_whole_flight(jsbsim_flight):
+    """Icing ramp, AOA bias and left elevator jam at 10 s, pilot in the loop: 30 s."""
+    run = scenario.load("paper-case", OVERRIDES).resolve()
+    gravity = apparent_gravity_fps2(jsbsim_flight["gravity"], 3000.0, 120.0)
+    native = NativeSimulator(gravity_fps2=gravity).fly([run], timeseries=True)[0]
+    ours, theirs = native.timeseries, {k: np.array(v) for k, v in jsbsim_flight["series"].items()}
+    assert native.record.status == "ok"
+    n = min(ours["time_s"].size, theirs["time_s"].size)
+    assert n == round(30 / 0.02) + 1
+    # the jam at 10 s drives a transient of several deg of alpha and theta and ~1 m/s of
+    # airspeed; the tolerances are 2-3 % of each signal's excursion, the size of the
+    # integrator differences (AB3 vs RK4) and the one-frame ordering of JSBSim's auxiliary
+    # values over a pilot-in-the-loop flight
+    tolerances = {"airspeed_mps": 0.15, "alpha_deg": 0.06, "theta_deg": 0.1, "altitude_m": 2.0,
+                  "q_deg_s": 0.15}  # fmt: skip
+    report = {}
+    for name, tolerance in tolerances.items():
+        difference = np.max(np.abs(ours[name][:n] - theirs[name][:n]))
+        report[name] = (float(difference), float(np.ptp(theirs[name][:n])))
+        assert difference < tolerance, f"{name}: max |native - JSBSim| {difference:.3g} ({report})"
+    print("max |native - JSBSim| and JSBSim excursion:", report)
+    assert report["alpha_deg"][1] > 1.0  # the flight really has a transient
