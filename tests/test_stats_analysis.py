@@ -131,3 +131,16 @@ def test_bad_limits_and_options():
         analysis.analyze(v, a, np.ones(7), ALPHA_C)
     with pytest.raises(ValueError, match="n_boot_gof must be >= 1"):
         analysis.analyze(v, a, V_C, ALPHA_C, n_boot_gof=0)
+
+
+def test_without_limits_no_risk_and_stated_reference(tmp_path):
+    v, a = known_sample(80, 9)
+    res = analysis.analyze(v, a, n_boot_gof=5, n_boot_risk=5)
+    s = res.summary
+    assert s["risk"] is None and "v_c_mps and alpha_c_deg" in s["risk_note"]
+    info_v, info_a = s["variables"]["v_min_mps"], s["variables"]["alpha_max_deg"]
+    assert info_v["v_ref_mps"] == float(np.median(v)) and "median" in info_v["orientation"]
+    np.testing.assert_allclose(res.oriented["v_min_mps"], np.median(v) / v, rtol=1e-15)
+    assert info_a["units"] == "deg" and info_a["limit"] is None
+    names = {f.name for f in analysis.write_outputs(res, tmp_path)}
+    assert "table_risk.csv" not in names and "fig8_marginals.png" in names
