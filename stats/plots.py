@@ -23,8 +23,10 @@ CMAP = "cividis"
 
 
 def _oriented_label(info: dict) -> str:
-    units = info["units"]
-    return f"{info['fitted_variable']} ({'dimensionless' if units == '1' else units})"
+    units = "dimensionless" if info["units"] == "1" else info["units"]
+    if info["v_ref_mps"] is not None:
+        units += f"; V_ref = {info['v_ref_mps']:.4g} m/s"
+    return f"{info['fitted_variable']} ({units})"
 
 
 def _params(rec: dict) -> np.ndarray:
