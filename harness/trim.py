@@ -97,10 +97,10 @@ def real_mode(root: complex) -> dict:
     """Return ``eigenvalue`` [re, 0] and ``time_constant_s`` = -1/re of a first-order mode.
 
     A negative time constant means a divergent mode (its time to double is
-    ``-time_constant_s * ln 2``).
+    ``-time_constant_s * ln 2``); a root at exactly zero has none (None).
     """
     re = complex(root).real
-    return {"eigenvalue": [re, 0.0], "time_constant_s": -1.0 / re if re != 0 else math.inf}
+    return {"eigenvalue": [re, 0.0], "time_constant_s": -1.0 / re if re != 0 else None}
 
 
 def longitudinal_modes(eigenvalues: np.ndarray) -> dict:

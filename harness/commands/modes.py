@@ -30,8 +30,9 @@ def format_modes(result: dict) -> str:
                      f"{mode['zeta']:>9.4f}{period:>12}")
     lines += ["", f"{'mode':<14}{'eigenvalue (1/s)':>26}{'time constant (s)':>20}"]
     for name in FIRST_ORDER:
-        mode = result[name]
-        lines.append(f"{name:<14}{mode['eigenvalue'][0]:>26.5f}{mode['time_constant_s']:>20.2f}")
+        mode, tau = result[name], result[name]["time_constant_s"]
+        tau_text = "-" if tau is None else f"{tau:.2f}"
+        lines.append(f"{name:<14}{mode['eigenvalue'][0]:>26.5f}{tau_text:>20}")
     lines += ["", f"lateral/longitudinal coupling: {result['coupling']:.2e} 1/s "
                   "(largest eigenvalue shift from the decoupled blocks)"]
     return "\n".join(lines)
