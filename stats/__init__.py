@@ -1,1 +1,4 @@
-"""icerisk statistics: extreme-value marginals, copulas, risk probabilities (no simulation imports)."""
+"""icerisk statistics: extreme-value marginals, copulas, risk probabilities.
+
+This package never imports the simulation (``harness``).
+"""
