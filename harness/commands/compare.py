@@ -1,0 +1,255 @@
+"""``icerisk compare``: fly the same draws on the JSBSim and the native backend and compare them.
+
+Output folder (created; refused if it holds files and is not an icerisk compare folder):
+
+* ``compare.json``: for ``v_min_mps`` and ``alpha_max_deg`` the two-sample K-S statistic and
+  p-value (``ks_statistic``, ``ks_pvalue``) and the Anderson-Darling test, and ``risk`` per
+  backend (empirical probabilities of V_min < V_c, alpha_max > alpha_c and of both, with exact
+  Clopper-Pearson intervals and MIL-STD-882 levels);
+* ``compare.md``: the same as Markdown tables;
+* ``overlay.png``: time histories of the first draws on both backends;
+* ``qq.png``: QQ plots of V_min and alpha_max, native quantiles against JSBSim's (the seed
+  paper's Fig. 7 analogue).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from harness import sampling
+from harness import scenario as scenario_mod
+from harness.backend import make_backend
+
+MARKER = ".icerisk-compare"
+VARIABLES = (("v_min_mps", "V_min (m/s)"), ("alpha_max_deg", "alpha_max (deg)"))
+OVERLAY = (
+    ("airspeed_mps", "V (m/s)"),
+    ("alpha_deg", "alpha (deg)"),
+    ("theta_deg", "theta (deg)"),
+    ("altitude_m", "h (m)"),
+    ("q_deg_s", "q (deg/s)"),
+)
+
+
+def prepare_folder(folder: Path) -> None:
+    """Create ``folder`` or reuse a compare folder; refuse any other non-empty folder."""
+    if folder.exists() and not folder.is_dir():
+        raise ValueError(f"--out {folder}: exists and is not a folder")
+    if folder.is_dir() and any(folder.iterdir()) and not (folder / MARKER).is_file():
+        raise ValueError(
+            f"--out {folder}: not empty and not an icerisk compare folder (no "
+            f"{MARKER}); choose a new or empty folder"
+        )
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / MARKER).write_text("icerisk compare folder\n")
+
+
+def risks(records) -> dict:
+    """Empirical risk probabilities of one backend's ``ok`` runs."""
+    from stats.risk import empirical_risk
+
+    rows = [r.to_row() for r in records if r.status == "ok"]
+    if not rows:
+        return {"n_ok": 0}
+    v = np.array([r["v_min_mps"] for r in rows])
+    vc = np.array([r["v_c_mps"] for r in rows])
+    a = np.array([r["alpha_max_deg"] for r in rows])
+    ac = np.array([r["alpha_c_deg"] for r in rows])
+    speed, stall = v < vc, a > ac
+    return {
+        "n_ok": len(rows),
+        "speed": empirical_risk(speed),
+        "stall": empirical_risk(stall),
+        "joint": empirical_risk(speed & stall),
+    }
+
+
+def statistics(jsbsim, native, seed: int) -> dict:
+    """Two-sample tests of the extremes of both backends (``ok`` runs)."""
+    from stats.twosample import compare
+
+    result = {}
+    for name, _ in VARIABLES:
+        a = [r.record.extremes[name] for r in jsbsim if r.record.status == "ok"]
+        b = [r.record.extremes[name] for r in native if r.record.status == "ok"]
+        test = compare(a, b, name, seed=np.random.SeedSequence(seed))
+        result[name] = {
+            "ks_statistic": test["ks"],
+            "ks_pvalue": test["ks_p"],
+            "ad_statistic": test["ad"],
+            "ad_pvalue": test["ad_p"],
+            "n_jsbsim": test["n_a"],
+            "n_native": test["n_b"],
+            "qq_prob": test["qq_prob"],
+            "qq_jsbsim": test["qq_a"],
+            "qq_native": test["qq_b"],
+            "ks_rejects_at_5pct": bool(test["ks_p"] < 0.05),
+        }
+    return result
+
+
+def plot_overlay(path: Path, jsbsim, native, n: int) -> None:
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(OVERLAY), 1, figsize=(9, 10), sharex=True)
+    colours = plt.get_cmap("tab10")
+    for i in range(n):
+        for result, style, label in ((jsbsim[i], "-", "JSBSim"), (native[i], "--", "native")):
+            series = result.timeseries
+            if series is None:
+                continue
+            for axis, (name, ylabel) in zip(axes, OVERLAY, strict=True):
+                axis.plot(
+                    series["time_s"],
+                    series[name],
+                    style,
+                    color=colours(i),
+                    lw=1.0,
+                    label=f"run {result.record.run_index} {label}",
+                )
+                axis.set_ylabel(ylabel)
+    axes[-1].set_xlabel("time (s)")
+    axes[0].legend(fontsize=7, ncol=2, loc="best")
+    axes[0].set_title("JSBSim (solid) and native (dashed) time histories of the same draws")
+    for axis in axes:
+        axis.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_qq(path: Path, tests: dict) -> None:
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
+    for axis, (name, label) in zip(axes, VARIABLES, strict=True):
+        test = tests[name]
+        x, y = np.array(test["qq_jsbsim"]), np.array(test["qq_native"])
+        axis.plot(x, y, "o", ms=3, color="tab:blue", label="empirical quantiles")
+        low, high = min(x.min(), y.min()), max(x.max(), y.max())
+        axis.plot([low, high], [low, high], "k-", lw=0.8, label="y = x")
+        axis.set_xlabel(f"JSBSim {label}")
+        axis.set_ylabel(f"native {label}")
+        axis.set_title(f"{label}: K-S D = {test['ks_statistic']:.3f}, p = {test['ks_pvalue']:.3f}")
+        axis.legend(fontsize=8)
+        axis.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _fmt(value) -> str:
+    if isinstance(value, float):
+        return "nan" if not math.isfinite(value) else f"{value:.4g}"
+    return str(value)
+
+
+def markdown(summary: dict) -> str:
+    """The comparison as Markdown tables."""
+    lines = [
+        "# JSBSim vs native",
+        "",
+        f"Scenario `{summary['scenario']}`, {summary['runs']} draws, root seed {summary['seed']}.",
+        "",
+        "| quantity | n JSBSim | n native | K-S D | K-S p | A-D | A-D p |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for name, _ in VARIABLES:
+        t = summary[name]
+        lines.append(
+            f"| {name} | {t['n_jsbsim']} | {t['n_native']} | {_fmt(t['ks_statistic'])} "
+            f"| {_fmt(t['ks_pvalue'])} | {_fmt(t['ad_statistic'])} "
+            f"| {_fmt(t['ad_pvalue'])} |"
+        )
+    lines += ["", "| risk | backend | P | 95 % interval | level |", "|---|---|---|---|---|"]
+    for event in ("speed", "stall", "joint"):
+        for backend in ("jsbsim", "native"):
+            r = summary["risk"][backend].get(event)
+            if r:
+                lines.append(
+                    f"| {event} | {backend} | {_fmt(r['p'])} | "
+                    f"[{_fmt(r['ci_low'])}, {_fmt(r['ci_high'])}] | {r['level']} |"
+                )
+    lines += [
+        "",
+        f"Wall time: JSBSim {summary['wall_time_s']['jsbsim']:.1f} s, native "
+        f"{summary['wall_time_s']['native']:.1f} s.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Handle ``icerisk compare``."""
+    try:
+        if not 30 <= args.runs <= 100_000:
+            raise ValueError(
+                f"--runs {args.runs}: allowed range is 30..100000 (the two-sample tests need "
+                "at least 30 runs per backend)"
+            )
+        if not 0 <= args.overlay <= 10:
+            raise ValueError(f"--overlay {args.overlay}: allowed range is 0..10")
+        scenario = scenario_mod.load(args.scenario, args.set or [])
+        runs = sampling.resolved_runs(scenario, args.seed, args.runs)
+        folder = Path(args.out)
+        prepare_folder(folder)
+        backends = {"jsbsim": make_backend("jsbsim"), "native": make_backend("native")}
+    except (scenario_mod.ScenarioError, ValueError) as error:
+        print(f"icerisk compare: {error}", file=sys.stderr)
+        return 2
+    flown, wall = {}, {}
+    for name, backend in backends.items():
+        start = time.perf_counter()
+        shown = backend.fly(runs[: args.overlay], timeseries=True) if args.overlay else []
+        flown[name] = shown + backend.fly(runs[args.overlay :])
+        wall[name] = time.perf_counter() - start
+    tests = statistics(flown["jsbsim"], flown["native"], args.seed)
+    summary = {
+        "scenario": scenario.name,
+        "runs": args.runs,
+        "seed": args.seed,
+        **tests,
+        "risk": {name: risks([r.record for r in results]) for name, results in flown.items()},
+        "status": {name: [r.record.status for r in results] for name, results in flown.items()},
+        "wall_time_s": wall,
+    }
+    (folder / "compare.json").write_text(json.dumps(summary, indent=2, default=float) + "\n")
+    (folder / "compare.md").write_text(markdown(summary))
+    if args.overlay:
+        plot_overlay(folder / "overlay.png", flown["jsbsim"], flown["native"], args.overlay)
+    plot_qq(folder / "qq.png", tests)
+    print(markdown(summary))
+    print(f"written to {folder}")
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add the ``compare`` sub-command."""
+    parser = subparsers.add_parser(
+        "compare",
+        help="fly the same draws on JSBSim and the native model and compare",
+        description="Fly N seeded draws of a scenario on both backends; write compare.json, "
+        "compare.md, overlay.png and qq.png into --out.",
+    )
+    parser.add_argument(
+        "scenario",
+        metavar="SCENARIO",
+        help="shipped scenario name (e.g. paper-case) or path to a .toml file",
+    )
+    parser.add_argument(
+        "--set", action="append", metavar="KEY=VALUE", help="override a scenario field (repeatable)"
+    )
+    parser.add_argument("--runs", type=int, required=True, help="number of draws (30..100000)")
+    parser.add_argument("--seed", type=int, default=1, help="root seed of the draws (default 1)")
+    parser.add_argument(
+        "--overlay", type=int, default=3, help="draws shown in overlay.png (0..10, default 3)"
+    )
+    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    parser.set_defaults(handler=run)
