@@ -37,9 +37,10 @@ import numpy as np
 
 from harness import manifest
 from harness import scenario as scenario_mod
+from harness.backend import make_backend
 from harness.campaign import DATABASE
 from harness.native.atmosphere import standard_atmosphere
-from harness.palette import CLASS_NAMES, Palette, PaletteError, load_palette
+from harness.palette import CLASS_NAMES, PARAMETERS, Palette, PaletteError, load_palette
 from harness.paths import xml_hashes
 from harness.progress import Progress
 from harness.store import ResultStore
@@ -400,9 +401,6 @@ class WindowBackend:
     """
 
     def __init__(self, inner: str):
-        from harness.backend import make_backend
-        from harness.palette import PARAMETERS
-
         self.inner = make_backend(inner)
         self.name = f"window[{self.inner.name}]"
         self._channels = tuple(dict.fromkeys((*CONDITION_CHANNELS,
@@ -701,8 +699,7 @@ def example_cells(spec: WindowSpec, cell_list: Sequence[Cell], n: int) -> set[in
     """Indices of the cells whose spectra are drawn: the centre cell of each panel."""
     per_panel = n * n
     centre = (n // 2) * n + n // 2
-    return {p * per_panel + centre for p in range(len(spec.panel_values()))
-            if p * per_panel + centre < len(cell_list)}
+    return {p * per_panel + centre for p in range(len(cell_list) // per_panel)}
 
 
 def _panel_fields(spec: WindowSpec, cell: Cell) -> dict[str, float]:
