@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import tomllib
 
 import numpy as np
@@ -17,6 +18,7 @@ from harness.window_run import (
     WindowSpecError,
     assess_cell,
     cells,
+    held_controls_jsbsim,
     load_spec,
     parse_spec,
     region_of,
@@ -187,3 +189,54 @@ def test_window_command_rejects_a_bad_grid(tmp_path, capsys):
     status = main(["window", "window-case1", "--out", str(tmp_path / "x"), "--grid", "1"])
     assert status == 2
     assert "--grid: grid must be an integer in [2, 101], got 1" in capsys.readouterr().err
+
+
+def test_held_controls_reach_the_aircraft():
+    # Case 2 cell: left elevator jammed at -10 deg, right elevator held at +5 deg, throttle 0.2,
+    # direct law. The recorded surfaces and throttle must show exactly the held values (the
+    # stuck channel sits after the actuator), and the stabilizer must stay at its trim angle.
+    spec = load_spec("window-case2")
+    cell = next(c for c in cells(spec, grid=3, forecast_s=3.0)
+                if c.x == 0.0 and c.y == 0.5 and c.panel == 0)
+    draws = {**cell.scenario.draws, "controls.throttle_norm": 0.2,
+             "faults.elevator_right.value_deg": 5.0}
+    right = dataclasses.replace(cell.scenario.fault("elevator_right"), value_deg=5.0)
+    faults = tuple(right if f.channel == "elevator_right" else f for f in cell.scenario.faults)
+    flown = dataclasses.replace(cell.scenario, faults=faults, draws=draws)
+    result = held_controls_jsbsim().fly([flown], timeseries=True)[0]
+    assert result.record.status == "ok", result.record.reason
+    series = result.timeseries
+    after = series["time_s"] >= 0.5
+    np.testing.assert_allclose(series["elevator_left_deg"][after], -10.0, atol=1e-9)
+    np.testing.assert_allclose(series["elevator_right_deg"][after], 5.0, atol=1e-9)
+    # the engine's throttle position follows the lever within its own lag; by 2 s it is there
+    np.testing.assert_allclose(series["throttle"][series["time_s"] >= 2.0], 0.2, atol=1e-3)
+    stabilizer = series["stabilizer_deg"]
+    assert np.ptp(stabilizer) < 1e-9, "the direct law must leave the stabilizer at its trim"
+
+
+class _StopAfter:
+    """Executor that yields the first ``n`` records of the real one, then stops (a kill)."""
+
+    def __init__(self, inner, n):
+        self.inner, self.n = inner, n
+
+    def run(self, scenarios):
+        for k, record in enumerate(self.inner.run(scenarios)):
+            if k == self.n:
+                raise KeyboardInterrupt
+            yield record
+
+
+def test_interrupted_window_resumes_without_losing_or_repeating_a_cell(tmp_path):
+    spec = _small_window(tmp_path)
+    out = tmp_path / "out"
+    serial = SerialExecutor(WINDOW_BACKENDS["jsbsim"])
+    with pytest.raises(KeyboardInterrupt):
+        run_window(spec, out, _StopAfter(serial, 5), "jsbsim", grid=2, forecast_s=2.0)
+    resumed = run_window(spec, out, serial, "jsbsim", grid=2, forecast_s=2.0)
+    assert (resumed.flown, resumed.skipped) == (12 - 5, 5)
+    assert sorted(resumed.results) == list(range(12))
+    fresh = run_window(spec, tmp_path / "fresh", serial, "jsbsim", grid=2, forecast_s=2.0)
+    assert {i: r.risk for i, r in resumed.results.items()} == {
+        i: r.risk for i, r in fresh.results.items()}  # deterministic flights: same R
