@@ -14,8 +14,18 @@ from collections.abc import Sequence
 from harness.backend import FlightResult
 from harness.scenario import ResolvedScenario
 
-#: Largest number of draws flown as one batch (memory: about 1 MB per draw for a 420 s run).
+#: Largest number of draws flown as one batch.
 MAX_BATCH = 1000
+#: Recorded values (float32, all channels and frames) allowed in one batch: 40e6 = 160 MB,
+#: e.g. 170 draws of the paper's 420 s flight, 1000 draws of a 60 s flight.
+MAX_RECORDED_VALUES = 40_000_000
+RECORDED_CHANNELS = 19
+
+
+def batch_size(duration_s: float, dt_s: float) -> int:
+    """Draws per batch: :data:`MAX_BATCH`, fewer when the recording would exceed the budget."""
+    frames = int(round(duration_s / dt_s)) + 1
+    return max(1, min(MAX_BATCH, MAX_RECORDED_VALUES // (RECORDED_CHANNELS * frames)))
 
 
 class NativeBackend:
@@ -39,9 +49,10 @@ class NativeBackend:
                    s.initial.flaps_deg, s.initial.gear_down, s.icing.shape)  # fmt: skip
             groups.setdefault(key, []).append(index)
         results: list[FlightResult | None] = [None] * len(scenarios)
-        for indices in groups.values():
-            for start in range(0, len(indices), MAX_BATCH):
-                chunk = indices[start : start + MAX_BATCH]
+        for key, indices in groups.items():
+            size = batch_size(key[0], key[1])
+            for start in range(0, len(indices), size):
+                chunk = indices[start : start + size]
                 flown = self.simulator.fly([scenarios[i] for i in chunk], timeseries=timeseries)
                 for i, result in zip(chunk, flown, strict=True):
                     results[i] = result

@@ -338,7 +338,7 @@ class NativeSimulator:
             "gamma_deg",
         )
         names = channels + (details if timeseries else ())
-        data = {name: np.full((n_frames, n), np.nan) for name in names}
+        data = {name: np.full((n_frames, n), np.nan, dtype=np.float32) for name in names}
         pilots = PilotModel(
             [s.pilot.kp_norm_per_deg for s in scenarios],
             [s.pilot.tau_s for s in scenarios],
@@ -482,7 +482,7 @@ class NativeSimulator:
                 )
                 continue
             series = {"time_s": np.arange(stop) * dt}
-            series.update({name: values[:stop, i] for name, values in data.items()})
+            series.update({name: values[:stop, i].astype(float) for name, values in data.items()})
             found = extremes(series, scenario.initial.altitude_m)
             reason = reasons[i]
             try:
