@@ -123,8 +123,12 @@ def main(argv: list[str] | None = None) -> int:
     """Run the benchmark and print aircraft-steps/s and the native/JSBSim ratios."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=250, help="frames per measurement (>= 10)")
-    parser.add_argument("--flight-s", type=float, default=10.0,
-                        help="duration of the benchmark flights (s, 1..420, default 10)")  # fmt: skip
+    parser.add_argument(
+        "--flight-s",
+        type=float,
+        default=10.0,
+        help="duration of the benchmark flights (s, 1..420, default 10)",
+    )
     parser.add_argument("--json", help="write the results to this JSON file")
     args = parser.parse_args(argv)
     if args.frames < 10:

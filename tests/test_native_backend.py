@@ -1,0 +1,69 @@
+"""The native backend through the harness: run parameters, records and ``icerisk compare``."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from harness import sampling, scenario
+from harness.backend import STATUSES, make_backend
+from harness.cli import main
+from harness.native import batch_size
+from harness.native.simulation import engage_properties, run_properties
+
+
+def paper_runs(n: int, duration_s: float = 2.0):
+    sc = scenario.load("paper-case", [f"scenario.duration_s={duration_s}"])
+    return sampling.resolved_runs(sc, 3, n)
+
+
+def test_run_parameters_equal_the_jsbsim_backend():
+    """The native model writes the same run parameters as harness.flight (drift guard)."""
+    from harness import flight
+
+    for run in paper_runs(5):
+        assert run_properties(run) == flight.run_properties(run)
+        assert engage_properties(run) == flight.engage_properties(run)
+
+
+def test_batch_size_respects_the_recording_budget():
+    assert batch_size(420.0, 0.02) == 40_000_000 // (19 * 21001)  # 100 draws of 420 s
+    assert batch_size(10.0, 0.02) == 1000
+    assert batch_size(1e6, 0.02) == 1
+
+
+def test_native_backend_returns_one_record_per_scenario_in_order():
+    runs = paper_runs(3)
+    results = make_backend("native").fly(runs, timeseries=True)
+    assert [r.record.run_index for r in results] == [r.run_index for r in runs]
+    for result in results:
+        row = result.record.to_row()
+        assert row["status"] in STATUSES and row["status"] == "ok"
+        assert math.isfinite(row["v_min_mps"]) and math.isfinite(row["alpha_max_deg"])
+        assert result.timeseries["time_s"].size == round(2.0 / 0.02) + 1
+        # a 2 s flight from a trim at 120 m/s stays within 0.5 m/s of it
+        assert abs(row["v_min_mps"] - 120.0) < 0.5
+
+
+@pytest.mark.slow
+def test_compare_command_end_to_end(tmp_path):
+    out = tmp_path / "cmp"
+    status = main(["compare", "paper-case", "--runs", "30", "--overlay", "1",
+                   "--set", "scenario.duration_s=3", "--out", str(out)])  # fmt: skip
+    assert status == 0
+    summary = json.loads((out / "compare.json").read_text())
+    for name in ("v_min_mps", "alpha_max_deg"):
+        assert 0.0 <= summary[name]["ks_statistic"] <= 1.0
+        assert 0.0 <= summary[name]["ks_pvalue"] <= 1.0
+        # the same draws on two implementations of one model: K-S must not reject at 5 %
+        assert summary[name]["ks_pvalue"] > 0.05, summary[name]
+    assert set(summary["risk"]) == {"jsbsim", "native"}
+    for name in ("compare.md", "qq.png", "overlay.png", ".icerisk-compare"):
+        assert (out / name).is_file()
+
+
+def test_compare_rejects_too_few_runs(tmp_path, capsys):
+    assert main(["compare", "paper-case", "--runs", "5", "--out", str(tmp_path / "x")]) == 2
+    assert "allowed range is 30..100000" in capsys.readouterr().err
