@@ -2,7 +2,7 @@
 
 The reference models below are independent of JSBSim and of the aircraft XML: the numbers are
 typed from /work/shared/reference/transport-747.md (Heffley & Jewell, NASA CR-2144, as
-republished in Caughey's Cornell notes, Table 5.3, conditions 5 and 9; the Etkin & Reid,
+republished in Caughey's Cornell notes, Table 5.3, conditions 2, 5 and 9; the Etkin & Reid,
 *Dynamics of Flight* 3rd ed., lateral set at 40,000 ft / Mach 0.8), the equations are the
 small-perturbation stability-axis equations of level flight, the atmosphere is closed-form ISA.
 Both models neglect the speed dependence of thrust, CD_q, CD_alphadot, CY_p and CY_r (not in
@@ -36,15 +36,20 @@ S_M2 = 5500.0 * FT_M**2
 B_M = 195.68 * FT_M
 CBAR_M = 27.31 * FT_M
 WEIGHT_CRUISE_LBF = 636_636.0
-IYY_CRUISE_KGM2 = 33.1e6 * SLUGFT2_KGM2
 
-#: Heffley & Jewell longitudinal columns: altitude (ft), Mach, CL, CD, derivatives per rad
-#: (rate derivatives on c/2V).
+#: Heffley & Jewell longitudinal columns: altitude (ft; "SL" flown at 100 ft, clear of the
+#: ground, 0.3 % denser), Mach, weight (lbf), Iyy (slug ft^2), CL, CD, derivatives per rad (rate
+#: derivatives on c/2V). Condition 2 is flaps 20, gear up; 5 and 9 are clean.
 HEFFLEY = {
-    5: dict(altitude_ft=20_000.0, mach=0.50, CL=0.680, CD=0.0393, CL_alpha=4.67,
+    2: dict(altitude_ft=100.0, mach=0.25, weight_lbf=564_032.0, iyy_slugft2=32.3e6, CL=1.11,
+            CD=0.102, CL_alpha=5.70, CD_alpha=0.66, Cm_alpha=-1.26, CL_alphadot=6.7,
+            Cm_alphadot=-3.2, CL_q=5.40, Cm_q=-20.8, CL_M=0.0, CD_M=0.0, Cm_M=0.0),
+    5: dict(altitude_ft=20_000.0, mach=0.50, weight_lbf=WEIGHT_CRUISE_LBF, iyy_slugft2=33.1e6,
+            CL=0.680, CD=0.0393, CL_alpha=4.67,
             CD_alpha=0.366, Cm_alpha=-1.146, CL_alphadot=6.53, Cm_alphadot=-3.35, CL_q=5.13,
             Cm_q=-20.7, CL_M=-0.0875, CD_M=0.0, Cm_M=0.121),
-    9: dict(altitude_ft=40_000.0, mach=0.80, CL=0.660, CD=0.0415, CL_alpha=4.92,
+    9: dict(altitude_ft=40_000.0, mach=0.80, weight_lbf=WEIGHT_CRUISE_LBF, iyy_slugft2=33.1e6,
+            CL=0.660, CD=0.0415, CL_alpha=4.92,
             CD_alpha=0.425, Cm_alpha=-1.033, CL_alphadot=5.91, Cm_alphadot=-6.41, CL_q=6.00,
             Cm_q=-24.0, CL_M=0.205, CD_M=0.0275, Cm_M=0.166),
 }
@@ -68,11 +73,12 @@ def isa(altitude_m: float) -> tuple[float, float]:
     return pressure / (r_air * temperature), math.sqrt(1.4 * r_air * temperature)
 
 
-def flight_condition(altitude_ft: float, mach: float) -> tuple[float, float, float]:
-    """True airspeed (m/s), dynamic pressure times wing area (N) and mass (kg) at cruise weight."""
+def flight_condition(altitude_ft: float, mach: float,
+                     weight_lbf: float = WEIGHT_CRUISE_LBF) -> tuple[float, float, float]:
+    """True airspeed (m/s), dynamic pressure times wing area (N) and mass (kg)."""
     rho, sound = isa(altitude_ft * FT_M)
     u0 = mach * sound
-    return u0, 0.5 * rho * u0**2 * S_M2, WEIGHT_CRUISE_LBF * LBF_N / G_MPS2
+    return u0, 0.5 * rho * u0**2 * S_M2, weight_lbf * LBF_N / G_MPS2
 
 
 def longitudinal_matrix(condition: int) -> np.ndarray:
@@ -86,7 +92,8 @@ def longitudinal_matrix(condition: int) -> np.ndarray:
     Cm_q)`` and ``Q = qbar S``.
     """
     d = HEFFLEY[condition]
-    u0, Q, m = flight_condition(d["altitude_ft"], d["mach"])
+    u0, Q, m = flight_condition(d["altitude_ft"], d["mach"], d["weight_lbf"])
+    iyy = d["iyy_slugft2"] * SLUGFT2_KGM2
     c, mach, k = CBAR_M, d["mach"], CBAR_M / (2.0 * u0)
     x_u = -Q * (2.0 * d["CD"] + mach * d["CD_M"]) / u0
     x_a = Q * (d["CL"] - d["CD_alpha"])
@@ -99,7 +106,7 @@ def longitudinal_matrix(condition: int) -> np.ndarray:
     return np.array([
         [x_u / m, x_a / m, 0.0, -G_MPS2],
         alpha_row,
-        (np.array([m_u, m_a, m_q, 0.0]) + m_ad * alpha_row) / IYY_CRUISE_KGM2,
+        (np.array([m_u, m_a, m_q, 0.0]) + m_ad * alpha_row) / iyy,
         [0.0, 0.0, 1.0, 0.0],
     ])
 
@@ -209,35 +216,36 @@ def test_identify_modes_takes_the_blocks_out_of_a_jsbsim_ordered_matrix():
 
 
 # --------------------------------------------- nonlinear model against the linear references
-HEFFLEY_FLIGHT = {5: dict(altitude_ft=20_000.0, mach=0.50),
-                  9: dict(altitude_ft=40_000.0, mach=0.80)}
+HEFFLEY_FLAPS_DEG = {2: 20.0, 5: 0.0, 9: 0.0}
 
 
 @pytest.fixture(scope="module")
 def jsbsim_modes():
-    """Modes of the JSBSim model at Heffley conditions 5 and 9 (cruise weight, clean, CG 0.25)."""
+    """Modes of the JSBSim model at Heffley conditions 2, 5 and 9 (gear up, CG 0.25 MAC)."""
     import harness
 
-    return {condition: harness.modes(**flight, flaps_deg=0.0, weight_lbf=WEIGHT_CRUISE_LBF,
-                                     cg_mac=0.25, gear_down=False)
-            for condition, flight in HEFFLEY_FLIGHT.items()}
+    return {condition: harness.modes(altitude_ft=d["altitude_ft"], mach=d["mach"],
+                                     flaps_deg=HEFFLEY_FLAPS_DEG[condition],
+                                     weight_lbf=d["weight_lbf"], cg_mac=0.25, gear_down=False)
+            for condition, d in HEFFLEY.items()}
 
 
-@pytest.mark.parametrize("condition", [5, 9])
+@pytest.mark.parametrize("condition", [2, 5, 9])
 def test_short_period_matches_the_published_derivatives(jsbsim_modes, condition):
     model, reference = jsbsim_modes[condition]["short_period"], reference_modes(condition)
     reference = reference["short_period"]
     # The model takes Cm_alpha, Cm_q, Cm_alphadot and CL_alpha from the same table, so the
     # differences left are the thrust-line moment, the trim CL (thrust carries ~1.5 % of the
-    # weight), the CL_alphadot sign convention (< 1 % on the short period, transport-747.md)
-    # and the finite-difference linearisation: 3 % on wn, 5 % on zeta.
+    # weight), the CL_alphadot sign convention (< 1 % on the short period, transport-747.md),
+    # the model's Iyy from its mass stations (1.4 % below the published value at condition 2:
+    # 0.7 % on wn) and the finite-difference linearisation: 3 % on wn, 5 % on zeta.
     wn_error = relative_error(model["wn_rad_s"], reference["wn_rad_s"])
     zeta_error = relative_error(model["zeta"], reference["zeta"])
     assert wn_error < 0.03, f"short-period wn off by {wn_error:.1%}"
     assert zeta_error < 0.05, f"short-period zeta off by {zeta_error:.1%}"
 
 
-@pytest.mark.parametrize("condition", [5, 9])
+@pytest.mark.parametrize("condition", [2, 5, 9])
 def test_phugoid_matches_the_published_derivatives(jsbsim_modes, condition):
     model, reference = jsbsim_modes[condition]["phugoid"], reference_modes(condition)["phugoid"]
     # The reference uses constant published CL_M, CD_M, Cm_M, the model piecewise-linear Mach
@@ -247,7 +255,7 @@ def test_phugoid_matches_the_published_derivatives(jsbsim_modes, condition):
     # The reference holds thrust constant; a jet's thrust lapse with speed (up to T/u0 per m/s)
     # adds up to (D / (m u0)) / (2 wn) = g (CD/CL) / u0 / (2 wn) to the damping ratio.
     d = HEFFLEY[condition]
-    u0 = flight_condition(d["altitude_ft"], d["mach"])[0]
+    u0 = flight_condition(d["altitude_ft"], d["mach"], d["weight_lbf"])[0]
     thrust_lapse_bound = G_MPS2 * d["CD"] / d["CL"] / u0 / (2.0 * reference["wn_rad_s"])
     zeta_gap = abs(model["zeta"] - reference["zeta"])
     assert zeta_gap < thrust_lapse_bound, f"phugoid zeta gap {zeta_gap:.4f}"
@@ -275,7 +283,7 @@ def test_spiral_matches_the_etkin_set(jsbsim_modes):
     assert error < 0.20, f"spiral time constant off by {error:.1%}"
 
 
-@pytest.mark.parametrize("condition", [5, 9])
+@pytest.mark.parametrize("condition", [2, 5, 9])
 def test_linearisation_decouples_at_a_symmetric_trim(jsbsim_modes, condition):
     # Wings level, no sideslip: the cross blocks are finite-difference noise. 1e-5 1/s is
     # 1e-3 of the slowest mode modulus used (the spiral, 7e-3 1/s).
