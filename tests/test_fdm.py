@@ -182,6 +182,12 @@ def test_trim_at_the_study_point_is_a_consistent_steady_state():
     lo, hi = aircraft.SURFACE_TRAVEL_DEG["stabilizer"]
     assert lo < result["stabilizer_deg"] < hi
     assert result["weight_lbf"] == pytest.approx(aircraft.STUDY_WEIGHT_LBF, rel=1e-6)
+    fdm = session()  # the reset set every engine running, and they carry the drag
+    assert [fdm.get(f"propulsion/engine[{i}]/set-running") for i in range(4)] == [1.0] * 4
+    thrust_lbf = sum(fdm.get(f"propulsion/engine[{i}]/thrust-lbs") for i in range(4))
+    drag_lbf = result["CD"] * result["qbar_pa"] / 47.88025898 * 5500.0  # CD q S, S = 5500 ft^2
+    # level flight: thrust balances drag up to the thrust-line angle (alpha + 2.5 deg: cos 0.99)
+    assert thrust_lbf == pytest.approx(drag_lbf, rel=0.02)
     assert result["flaps_deg"] == aircraft.STUDY_FLAPS_DEG
 
 
