@@ -455,6 +455,30 @@ class NativeSimulator:
 
     def _results(self, scenarios, data, status, reasons, last_frame, trim, timeseries, wall):
         dt = scenarios[0].dt_s
+        n_frames = next(iter(data.values())).shape[0]
+        valid = np.flatnonzero(trim["converged"] & (last_frame >= 0))
+        found_all, limit_error = {}, None
+        if valid.size:
+            batch = {name: values[:, valid].astype(float) for name, values in data.items()}
+            batch["time_s"] = np.broadcast_to(
+                (np.arange(n_frames) * dt)[:, None], (n_frames, valid.size)
+            )
+            altitude = np.array([scenarios[i].initial.altitude_m for i in valid])
+            found_all = extremes(batch, altitude)
+            first = scenarios[0]
+            try:
+                found_all.update(
+                    stall_limits(
+                        found_all,
+                        np.array([scenarios[i].initial.weight_lbf for i in valid]),
+                        np.array([scenarios[i].initial.flaps_deg for i in valid]),
+                        partial(envelope.stall_alpha_deg, shape=first.icing.shape),
+                        partial(envelope.stall_speed_mps, shape=first.icing.shape),
+                    )
+                )
+            except ValueError as error:  # an extreme outside the envelope model's range
+                limit_error = error
+        column = {int(i): j for j, i in enumerate(valid)}
         results = []
         for i, scenario in enumerate(scenarios):
             trim_info = {
@@ -464,40 +488,34 @@ class NativeSimulator:
                 "residual": float(trim["residual"][i]),
             }
             if not trim["converged"][i]:
+                reason = f"native trim residual {trim['residual'][i]:.2e}"
                 results.append(
-                    FlightResult(
-                        failed_record(
-                            scenario,
-                            "trim_failed",
-                            f"native trim residual {trim['residual'][i]:.2e}",
-                        ),
-                        trim=trim_info,
-                    )
+                    FlightResult(failed_record(scenario, "trim_failed", reason), trim=trim_info)
                 )
                 continue
-            stop = int(last_frame[i]) + 1
-            if stop <= 0:
+            if i not in column:
                 results.append(
                     FlightResult(failed_record(scenario, "non_finite", reasons[i]), trim=trim_info)
                 )
                 continue
-            series = {"time_s": np.arange(stop) * dt}
-            series.update({name: values[:stop, i].astype(float) for name, values in data.items()})
-            found = extremes(series, scenario.initial.altitude_m)
+            found = {name: np.asarray(values)[column[i]] for name, values in found_all.items()}
             reason = reasons[i]
-            try:
-                found.update(
-                    stall_limits(
-                        found,
-                        scenario.initial.weight_lbf,
-                        scenario.initial.flaps_deg,
-                        partial(envelope.stall_alpha_deg, shape=scenario.icing.shape),
-                        partial(envelope.stall_speed_mps, shape=scenario.icing.shape),
+            if limit_error is not None:
+                try:
+                    found.update(
+                        stall_limits(
+                            found,
+                            scenario.initial.weight_lbf,
+                            scenario.initial.flaps_deg,
+                            partial(envelope.stall_alpha_deg, shape=scenario.icing.shape),
+                            partial(envelope.stall_speed_mps, shape=scenario.icing.shape),
+                        )
                     )
-                )
-            except ValueError as error:
-                found.update(alpha_c_deg=math.nan, v_c_mps=math.nan, stall_exceeded=False)
-                reason = "; ".join(filter(None, [reason, f"stall limits not evaluated: {error}"]))
+                except ValueError as error:
+                    found.update(alpha_c_deg=math.nan, v_c_mps=math.nan, stall_exceeded=False)
+                    reason = "; ".join(
+                        filter(None, [reason, f"stall limits not evaluated: {error}"])
+                    )
             record = RunRecord(
                 run_index=scenario.run_index,
                 seed=scenario.seed,
@@ -512,7 +530,12 @@ class NativeSimulator:
                     "non_finite": status[i] == "non_finite",
                 },
             )
-            results.append(
-                FlightResult(record, timeseries=series if timeseries else None, trim=trim_info)
-            )
+            series = None
+            if timeseries:
+                stop = int(last_frame[i]) + 1
+                series = {"time_s": np.arange(stop) * dt}
+                series.update(
+                    {name: values[:stop, i].astype(float) for name, values in data.items()}
+                )
+            results.append(FlightResult(record, timeseries=series, trim=trim_info))
         return results
