@@ -40,20 +40,24 @@ def trimmed(backend: JSBSimBackend, resolved) -> float:
 
 
 def frame_costs(frames: int, repeats: int = 5) -> tuple[float, float]:
-    """Return the best-of-``repeats`` wall time per frame (s): bare stepping, harness loop."""
+    """Return the best-of-``repeats`` CPU time per frame (s): bare stepping, harness loop.
+
+    CPU time of this process (``time.process_time``), so that other jobs on the machine change
+    the figures less than they change wall-clock time.
+    """
     backend = JSBSimBackend()
     resolved = scenario_mod.load("paper-case", [f"scenario.duration_s={frames * 0.02}"]).resolve()
     bare, harness = [], []
     for _ in range(repeats):
         trimmed(backend, resolved)
-        start = time.perf_counter()
+        start = time.process_time()
         backend.fdm.run(frames)
-        bare.append((time.perf_counter() - start) / frames)
+        bare.append((time.process_time() - start) / frames)
         theta = trimmed(backend, resolved)
-        start = time.perf_counter()
+        start = time.process_time()
         rows, status, _ = backend._fly_frames(resolved, theta, CORE_CHANNELS)
         run_extremes(backend._series(rows, CORE_CHANNELS, resolved.dt_s), resolved, status)
-        harness.append((time.perf_counter() - start) / (frames + 1))
+        harness.append((time.process_time() - start) / (frames + 1))
     return min(bare), min(harness)
 
 
@@ -95,9 +99,9 @@ def main() -> None:
     print(f"one paper-case run (420 s simulated) in this process: {cpu:.2f} CPU s -> "
           f"3000 runs on 2 idle cores would take {3000 * cpu / 2 / 60:.1f} min")
     bare, harness = frame_costs(args.frames)
-    print(f"bare JSBSim stepping: {1 / bare:,.0f} frames/s ({bare * 1e6:.1f} us/frame, "
+    print(f"bare JSBSim stepping: {1 / bare:,.0f} frames per CPU s ({bare * 1e6:.1f} us/frame, "
           f"{0.02 / bare:,.0f}x real time at 50 Hz)")
-    print(f"harness per frame: {harness * 1e6:.1f} us/frame = {harness / bare:.3f} x bare "
+    print(f"harness per frame: {harness * 1e6:.1f} CPU us/frame = {harness / bare:.3f} x bare "
           f"(+{(harness / bare - 1) * 100:.1f} %; goal <= +25 %)")
     rates = {}
     with tempfile.TemporaryDirectory() as tmp:
