@@ -39,7 +39,7 @@ def trimmed(backend: JSBSimBackend, resolved) -> float:
     return theta
 
 
-def frame_costs(frames: int, repeats: int = 5) -> tuple[float, float]:
+def frame_costs(frames: int, repeats: int = 9) -> tuple[float, float]:
     """Return the best-of-``repeats`` CPU time per frame (s): bare stepping, harness loop.
 
     CPU time of this process (``time.process_time``), so that other jobs on the machine change
@@ -90,8 +90,8 @@ def main() -> None:
     """Run the benchmark and print the figures."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=16, help="runs per campaign (default 16)")
-    parser.add_argument("--frames", type=int, default=10_000,
-                        help="frames for the per-frame timing (default 10000)")
+    parser.add_argument("--frames", type=int, default=5_000,
+                        help="frames for the per-frame timing (default 5000)")
     args = parser.parse_args()
     print(f"machine: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at start "
           "(other processes share the cores: figures below are then pessimistic)")
