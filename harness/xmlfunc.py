@@ -582,7 +582,38 @@ SUPPORTED_ELEMENTS: frozenset[str] = frozenset(
 )
 
 
-def _compile(element: ET.Element) -> tuple[Expression, set[str]]:
+#: Frame counter of the per-frame cache of frame-constant sub-expressions (see
+#: :meth:`FunctionSet.freeze`): a cached node recomputes when the counter has moved.
+_frame = [0]
+
+
+def new_frame() -> None:
+    """Invalidate every per-frame cached sub-expression."""
+    _frame[0] += 1
+
+
+def _per_frame(expression: Expression) -> Expression:
+    memo: list = [None, None]
+
+    def cached(props: Mapping[str, Value]) -> Value:
+        if memo[0] == _frame[0]:
+            return memo[1]
+        value = expression(props)
+        memo[0], memo[1] = _frame[0], value
+        return value
+
+    return cached
+
+
+def _compile(element: ET.Element, frozen: Callable[[set[str]], bool] | None = None
+             ) -> tuple[Expression, set[str]]:  # fmt: skip
+    expression, names = _compile_node(element, frozen)
+    if frozen is not None and element.tag not in ("property", "p", "value", "v") and frozen(names):
+        return _per_frame(expression), names
+    return expression, names
+
+
+def _compile_node(element: ET.Element, frozen) -> tuple[Expression, set[str]]:
     tag = element.tag
     if tag in ("property", "p"):
         expression, name = _property_expression(element)
@@ -607,7 +638,7 @@ def _compile(element: ET.Element) -> tuple[Expression, set[str]]:
     for child in element:
         if child.tag == "description":
             continue
-        expression, needed = _compile(child)
+        expression, needed = _compile(child, frozen)
         args.append(expression)
         names |= needed
     if len(args) < low or (high is not None and len(args) > high):
@@ -636,6 +667,7 @@ class XmlFunction:
     required_properties: frozenset[str]
     source: str
     expression: Expression
+    element: ET.Element | None = field(default=None, repr=False, compare=False)
 
     def __call__(self, props: Mapping[str, Value]) -> Value:
         """Evaluate the function; a missing property raises ``KeyError`` naming it.
@@ -643,6 +675,7 @@ class XmlFunction:
         Keys written with ``[0]`` indices are accepted (canonicalised on a first miss).
         """
         _next_generation()
+        new_frame()
         try:
             return self.expression(props)
         except KeyError:
@@ -653,7 +686,9 @@ class XmlFunction:
             return self.expression(canonical)
 
 
-def parse_function(element: ET.Element) -> XmlFunction:
+def parse_function(
+    element: ET.Element, frozen: Callable[[set[str]], bool] | None = None
+) -> XmlFunction:
     """Compile a ``<function>`` element (named or not) or a bare expression element.
 
     Parameters
@@ -661,6 +696,9 @@ def parse_function(element: ET.Element) -> XmlFunction:
     element : xml.etree.ElementTree.Element
         A ``<function>`` with exactly one expression child (``<description>`` ignored), or
         directly an operator, ``<table>``, ``<property>`` or ``<value>`` element.
+    frozen : callable, optional
+        ``frozen(names) -> bool``: sub-expressions reading only such names are cached until
+        :func:`new_frame` (see :meth:`FunctionSet.freeze`).
 
     Returns
     -------
@@ -676,17 +714,18 @@ def parse_function(element: ET.Element) -> XmlFunction:
         children = [child for child in element if child.tag != "description"]
         if len(children) != 1:
             raise _fail(element, f"needs exactly one expression element, got {len(children)}")
-        expression, names = _compile(children[0])
+        expression, names = _compile(children[0], frozen)
         name = element.get("name")
         name = canonical_name(name) if name else None
     else:
-        expression, names = _compile(element)
+        expression, names = _compile(element, frozen)
         name = None
     return XmlFunction(
         name=name,
         required_properties=frozenset(names),
         source=_location(element),
         expression=expression,
+        element=element,
     )
 
 
@@ -766,13 +805,34 @@ class FunctionSet:
         self._order = order
         return order
 
-    def evaluate(self, props: Mapping[str, Value]) -> dict[str, Value]:
+    def freeze(self, varying: set[str] | frozenset[str]) -> None:
+        """Cache, per frame, every sub-expression that reads none of ``varying``.
+
+        A function that reads a varying name (directly or through another function) is
+        varying too. Cached values are reused by :meth:`evaluate` with ``same_frame=True``
+        (the stages of one integration step, whose controls are held) and recomputed after
+        any other evaluation. The results are the same numbers: only repeated work is saved.
+        """
+        moving = set(varying)
+        for name in self.evaluation_order():
+            if self.functions[name].required_properties & moving:
+                moving.add(name)
+        for name, function in list(self.functions.items()):
+            if function.element is None:
+                continue
+            compiled = parse_function(function.element, frozen=lambda names: not names & moving)
+            self.functions[name] = replace(compiled, name=name)
+
+    def evaluate(self, props: Mapping[str, Value], same_frame: bool = False) -> dict[str, Value]:
         """Evaluate every function; return ``props`` merged with the function values.
 
         Parameters
         ----------
         props : mapping of str to float or numpy.ndarray
             Values of :attr:`inputs` (canonical names).
+        same_frame : bool
+            Reuse the frame-constant sub-expressions cached by the previous evaluation (after
+            :meth:`freeze`); only valid when no frame-constant input changed since.
 
         Returns
         -------
@@ -781,6 +841,8 @@ class FunctionSet:
         """
         values = dict(props)
         _next_generation()
+        if not same_frame:
+            new_frame()
         functions = self.functions
         for name in self.evaluation_order():
             try:

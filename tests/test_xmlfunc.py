@@ -318,3 +318,24 @@ def test_functions_equal_jsbsim_on_a_grid():
         assert np.all(np.isfinite(theirs) | same_inf), f"{name}: inf mismatch"
         assert error.max(initial=0.0) < ROUND_OFF, f"{name}: max rel. error {error.max():.3e}"
     assert functions.axes["LIFT"] == ("test/lift-a", "test/lift-b")
+
+
+def test_frozen_sub_expressions_are_cached_per_frame_only():
+    text = """<a>
+      <function name="f"><product><p>x</p><sum><v>1</v><product><p>k</p><p>e</p></product></sum>
+        </product></function>
+      <function name="g"><sum><p>f</p><table><independentVar>k</independentVar>
+        <tableData>0 0
+                   1 10</tableData></table></sum></function></a>"""
+    plain = xmlfunc.collect_functions(parse_xml(text))
+    frozen = xmlfunc.collect_functions(parse_xml(text))
+    frozen.freeze({"x"})
+    first = {"x": np.array([1.0, 2.0]), "k": np.array([0.5, 0.2]), "e": np.array([0.1, 0.3])}
+    moved = {**first, "x": np.array([3.0, -1.0])}  # a later stage: only x changes
+    changed = {**moved, "k": np.array([0.9, 0.0])}  # a new frame: k changes too
+    for props, same_frame in ((first, False), (moved, True), (changed, False)):
+        ours = frozen.evaluate(props, same_frame=same_frame)
+        reference = plain.evaluate(props)
+        for name in ("f", "g"):
+            # the cached parts are the same floating-point operations: exact equality
+            assert np.array_equal(ours[name], reference[name]), (name, props)

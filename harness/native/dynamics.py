@@ -122,7 +122,9 @@ class AeroResult:
     values: dict[str, np.ndarray] = field(repr=False)
 
 
-def aerodynamic_loads(airframe: Airframe, props: Mapping[str, np.ndarray]) -> AeroResult:
+def aerodynamic_loads(
+    airframe: Airframe, props: Mapping[str, np.ndarray], same_frame: bool = False
+) -> AeroResult:
     """Evaluate the aerodynamic functions and assemble body forces and CG moments.
 
     Parameters
@@ -131,13 +133,16 @@ def aerodynamic_loads(airframe: Airframe, props: Mapping[str, np.ndarray]) -> Ae
         The aircraft (its ``aero`` function set and reference point).
     props : mapping
         Every input of ``airframe.aero`` (flight condition, surfaces, icing), arrays (B,).
+    same_frame : bool
+        The surfaces, icing and configuration inputs are those of the previous call (a later
+        stage of the same integration step): reuse their cached sub-expressions.
 
     Returns
     -------
     AeroResult
         Forces (3, B), moments (3, B) and every evaluated function value.
     """
-    values = airframe.aero.evaluate(props)
+    values = airframe.aero.evaluate(props, same_frame=same_frame)
     drag = airframe.aero.axis_sum("DRAG", values) if "DRAG" in airframe.aero.axes else 0.0
     side = airframe.aero.axis_sum("SIDE", values) if "SIDE" in airframe.aero.axes else 0.0
     lift = airframe.aero.axis_sum("LIFT", values) if "LIFT" in airframe.aero.axes else 0.0

@@ -72,6 +72,9 @@ class NativeAircraft:
         self.mass_slug = airframe.mass_slug
         self.inertia = airframe.inertia_slugft2
         self.inertia_inverse = np.linalg.inv(self.inertia)
+        # sub-expressions of the controls, icing and configuration only are computed once a
+        # frame (the RK4 stages hold them); the flight condition varies at every stage
+        airframe.aero.freeze(set(dynamics.STATE_PROPERTIES))
 
     # ---------------------------------------------------------------- one evaluation
     def _gravity(self, rigid: np.ndarray):
@@ -86,11 +89,15 @@ class NativeAircraft:
         thrust_force: np.ndarray,
         thrust_moment: np.ndarray,
         alphadot_rad_s,
+        same_frame: bool = False,
     ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-        """State derivative (13, B) and the flight-condition/aero values at ``rigid``."""
+        """State derivative (13, B) and the flight-condition/aero values at ``rigid``.
+
+        ``same_frame``: ``controls`` are those of the previous call (a later RK4 stage).
+        """
         props = dynamics.flight_condition(self.airframe, rigid, alphadot_rad_s)
         props.update(controls)
-        aero = dynamics.aerodynamic_loads(self.airframe, props)
+        aero = dynamics.aerodynamic_loads(self.airframe, props, same_frame)
         xdot = eom.rigid_body_derivative(
             rigid,
             aero.force_body_lbf + thrust_force,
@@ -142,7 +149,9 @@ class NativeAircraft:
         first: dict[str, np.ndarray] = {}
 
         def f(x: np.ndarray) -> np.ndarray:
-            xdot, values = self.derivative(x, controls, force, moment, frame.alphadot_rad_s)
+            xdot, values = self.derivative(
+                x, controls, force, moment, frame.alphadot_rad_s, same_frame=bool(first)
+            )
             if not first:
                 first.update(values)
                 first["xdot"] = xdot
