@@ -339,3 +339,9 @@ def test_frozen_sub_expressions_are_cached_per_frame_only():
         for name in ("f", "g"):
             # the cached parts are the same floating-point operations: exact equality
             assert np.array_equal(ours[name], reference[name]), (name, props)
+    # misuse on purpose: a frame-constant input changed but same_frame=True keeps the cached
+    # (1 + k e) of the last frame, which shows the cache is really used (any evaluation
+    # without same_frame, of any function set, starts a new frame)
+    frozen.evaluate(changed)
+    stale = frozen.evaluate({**changed, "k": np.array([0.0, 0.0])}, same_frame=True)
+    assert np.array_equal(stale["f"], changed["x"] * (1 + changed["k"] * changed["e"]))
