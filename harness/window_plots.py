@@ -73,9 +73,9 @@ def plot_spectrum(
     time_s = np.asarray(time_s, dtype=float)
     fig, axes = plt.subplots(len(rows), 1, figsize=(9, 0.55 * len(rows) + 2.1), sharex=True)
     for ax, (label, shades) in zip(axes, rows, strict=True):
-        ax.pcolormesh(
-            _edges(time_s), [0.0, 1.0], np.asarray(shades)[None, :], cmap=cmap, norm=norm
-        )
+        edges = _edges(time_s)
+        ax.imshow(np.asarray(shades)[None, :], cmap=cmap, norm=norm, aspect="auto",
+                  interpolation="nearest", extent=(edges[0], edges[-1], 0.0, 1.0))
         ax.set_yticks([])
         ax.set_ylabel(label, rotation=0, ha="right", va="center", fontsize=9)
     axes[-1].set_xlabel("time (s)")

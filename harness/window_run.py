@@ -514,6 +514,8 @@ class CellTable:
 
     def __init__(self, path: Path):
         self._db = sqlite3.connect(path)
+        self._db.execute("PRAGMA journal_mode=WAL")  # as the store: one commit per cell
+        self._db.execute("PRAGMA synchronous=NORMAL")
         columns = ", ".join(f"{c} REAL" for c in CELL_COLUMNS)
         self._db.execute(
             f"CREATE TABLE IF NOT EXISTS {CELL_TABLE} (run_index INTEGER PRIMARY KEY, {columns})"
