@@ -61,6 +61,29 @@ def frame_costs(frames: int, repeats: int = 9) -> tuple[float, float]:
     return min(bare), min(harness)
 
 
+def harness_only_cost(frames: int, repeats: int = 9) -> float:
+    """Return the CPU time per frame (s) of the harness's own work, JSBSim's step left out.
+
+    The frame loop runs with the step replaced by a no-op (the property reads, the pilot, the
+    column write, the recording and the checks cost the same), plus the extremes at the end.
+    This isolates the harness's cost from the run-to-run noise of the stepping itself.
+    """
+    backend = JSBSimBackend()
+    resolved = scenario_mod.load("paper-case", [f"scenario.duration_s={frames * 0.02}"]).resolve()
+    costs = []
+    for _ in range(repeats):
+        theta = trimmed(backend, resolved)
+        backend.fdm.step = lambda: True  # instance attribute shadows FDMSession.step
+        try:
+            start = time.process_time()
+            rows, status, _ = backend._fly_frames(resolved, theta, CORE_CHANNELS)
+            run_extremes(backend._series(rows, CORE_CHANNELS, resolved.dt_s), resolved, status)
+            costs.append((time.process_time() - start) / (frames + 1))
+        finally:
+            del backend.fdm.step
+    return min(costs)
+
+
 def cpu_per_run(repeats: int = 3) -> float:
     """Return the CPU time (s) of one full paper-case flight in this process (best of a few)."""
     backend = JSBSimBackend()
@@ -103,6 +126,9 @@ def main() -> None:
           f"{0.02 / bare:,.0f}x real time at 50 Hz)")
     print(f"harness per frame: {harness * 1e6:.1f} CPU us/frame = {harness / bare:.3f} x bare "
           f"(+{(harness / bare - 1) * 100:.1f} %; goal <= +25 %)")
+    own = harness_only_cost(args.frames)
+    print(f"harness's own work (step left out): {own * 1e6:.2f} CPU us/frame = "
+          f"+{own / bare * 100:.1f} % over bare stepping")
     rates = {}
     with tempfile.TemporaryDirectory() as tmp:
         for workers in (1, 2):
