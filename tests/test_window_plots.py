@@ -1,0 +1,44 @@
+"""Safety window figures: the R colour scale is anchored at the gains; figures are written."""
+
+import numpy as np
+import pytest
+from matplotlib.colors import to_rgba
+
+from harness.palette import CLASS_HEX, GREEN, RED_DARK, YELLOW_LIGHT, load_palette
+from harness.window import Spectrum
+from harness.window_plots import (
+    MapPanel,
+    class_thresholds,
+    plot_risk_maps,
+    plot_spectrum,
+    risk_colormap,
+)
+
+GAINS = {"green": 0.0, "yellow": 0.2, "red": 0.6, "black": 1.0}
+
+
+def test_risk_colour_scale_passes_through_each_class_colour_at_its_gain():
+    cmap = risk_colormap(GAINS)
+    for gain, colour in zip(GAINS.values(), CLASS_HEX, strict=True):
+        # a 256-entry table: a colour is hit within one step (1/255) of its anchor
+        np.testing.assert_allclose(cmap(gain), to_rgba(colour), atol=1.5 / 255)
+
+
+def test_region_borders_lie_halfway_between_gains():
+    assert class_thresholds(GAINS) == pytest.approx([0.1, 0.4, 0.8], rel=1e-12)
+
+
+def test_figures_are_written(tmp_path):
+    palette = load_palette("default")
+    shades = {p.name: np.array([GREEN, YELLOW_LIGHT, RED_DARK], dtype=np.int8)
+              for p in palette.parameters}
+    spectrum = Spectrum(shades=shades, integrated=np.array([GREEN, YELLOW_LIGHT, RED_DARK]),
+                        fractions={"green": 1 / 3, "yellow": 1 / 3, "red": 1 / 3, "black": 0.0},
+                        risk=1 / 3)
+    strip = plot_spectrum(np.array([0.0, 1.0, 2.0]), spectrum, palette, "test", tmp_path / "s.png")
+    x = np.array([0.0, 1.0, 2.0])
+    risk = np.array([[0.0, 0.5, 1.0], [0.2, 0.4, np.nan], [0.1, 0.3, 0.9]])
+    maps = plot_risk_maps([MapPanel("a", x, x, risk), MapPanel("b", x, x, risk[::-1])], GAINS,
+                          "x (deg)", "y (deg)", "test", tmp_path / "m.png")
+    for path in (strip, maps):
+        assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
