@@ -29,8 +29,8 @@ def test_run_parameters_equal_the_jsbsim_backend():
 
 
 def test_batch_size_respects_the_recording_budget():
-    assert batch_size(420.0, 0.02) == 40_000_000 // (19 * 21001)  # 100 draws of 420 s
-    assert batch_size(10.0, 0.02) == 1000
+    assert batch_size(420.0, 0.02) == 1000  # 250e6 values / (11 channels * 21001 frames)
+    assert batch_size(420.0, 0.02, timeseries=True) == 250_000_000 // (19 * 21001)
     assert batch_size(1e6, 0.02) == 1
 
 

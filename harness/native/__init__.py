@@ -16,22 +16,27 @@ from harness.scenario import ResolvedScenario
 
 #: Largest number of draws flown as one batch.
 MAX_BATCH = 1000
-#: Recorded values (float32, all channels and frames) allowed in one batch: 40e6 = 160 MB,
-#: e.g. 170 draws of the paper's 420 s flight, 1000 draws of a 60 s flight.
-MAX_RECORDED_VALUES = 40_000_000
-RECORDED_CHANNELS = 19
+#: Recorded values (float32, all channels and frames) allowed in one batch: 250e6 = 1 GB,
+#: e.g. 1000 draws of the paper's 420 s flight (11 channels), 620 with the 19 time-series ones.
+MAX_RECORDED_VALUES = 250_000_000
+CORE_CHANNELS = 11
+TIMESERIES_CHANNELS = 19
 
 
-def batch_size(duration_s: float, dt_s: float) -> int:
+def batch_size(duration_s: float, dt_s: float, timeseries: bool = False) -> int:
     """Draws per batch: :data:`MAX_BATCH`, fewer when the recording would exceed the budget."""
     frames = int(round(duration_s / dt_s)) + 1
-    return max(1, min(MAX_BATCH, MAX_RECORDED_VALUES // (RECORDED_CHANNELS * frames)))
+    channels = TIMESERIES_CHANNELS if timeseries else CORE_CHANNELS
+    return max(1, min(MAX_BATCH, MAX_RECORDED_VALUES // (channels * frames)))
 
 
 class NativeBackend:
     """The native backend: groups scenarios of one configuration and flies each group batched."""
 
     name = "native"
+    #: Runs per ``fly`` call a campaign sends (``harness.campaign``): large enough to amortise
+    #: the per-operation cost over the batch, small enough to lose little on a stop.
+    preferred_batch_size = 500
 
     def __init__(self, simulator=None):
         if simulator is None:
@@ -50,7 +55,7 @@ class NativeBackend:
             groups.setdefault(key, []).append(index)
         results: list[FlightResult | None] = [None] * len(scenarios)
         for key, indices in groups.items():
-            size = batch_size(key[0], key[1])
+            size = batch_size(key[0], key[1], timeseries)
             for start in range(0, len(indices), size):
                 chunk = indices[start : start + size]
                 flown = self.simulator.fly([scenarios[i] for i in chunk], timeseries=timeseries)
