@@ -67,3 +67,17 @@ def test_compare_command_end_to_end(tmp_path):
 def test_compare_rejects_too_few_runs(tmp_path, capsys):
     assert main(["compare", "paper-case", "--runs", "5", "--out", str(tmp_path / "x")]) == 2
     assert "allowed range is 30..100000" in capsys.readouterr().err
+
+
+def test_window_held_controls_are_applied_after_the_trim():
+    """controls.throttle_norm (a safety-window cell field) holds full throttle from the trim."""
+    import dataclasses
+
+    nominal = paper_runs(1, duration_s=4.0)[0]
+    full = dataclasses.replace(nominal, draws={"controls.throttle_norm": 1.0})
+    flown = make_backend("native").fly([nominal, full], timeseries=True)
+    v_nominal, v_full = (r.timeseries["airspeed_mps"][-1] for r in flown)
+    # trim throttle is about 0.54: full throttle adds roughly 2x the thrust, about
+    # 0.1 g of excess thrust, i.e. more than 1 m/s in 4 s
+    assert v_full - v_nominal > 1.0, (v_nominal, v_full)
+    assert flown[1].trim == flown[0].trim  # the same trim, the control is held after it

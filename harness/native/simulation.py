@@ -312,6 +312,7 @@ class NativeSimulator:
         theta_trim_deg = trim["alpha_rad"] * RAD_TO_DEG
         for name, _ in engage_properties(first).items():
             props[name] = np.array([engage_properties(s)[name] for s in scenarios], dtype=float)
+        self._hold_controls(scenarios, props)
 
         n_frames = int(round(first.duration_s / first.dt_s)) + 1
         channels = (
@@ -406,6 +407,19 @@ class NativeSimulator:
             frame = FrameState(keep, new.n2_pct, np.nan_to_num(new.alphadot_rad_s), new.time_s)
         wall = (time.perf_counter() - start) / n
         return self._results(scenarios, data, status, reasons, last_frame, trim, timeseries, wall)
+
+    def _hold_controls(self, scenarios, props) -> None:
+        """Controls a safety-window cell holds from the end of the trim (its draws
+        ``controls.direct_law`` and ``controls.throttle_norm``, as harness.window_run's JSBSim
+        window backend writes them)."""
+        direct = np.array([s.draws.get("controls.direct_law", 0.0) >= 0.5 for s in scenarios])
+        if direct.any():
+            props["fcs/fbw/engaged"] = np.where(direct, 0.0, props["fcs/fbw/engaged"])
+        held = np.array([s.draws.get("controls.throttle_norm", np.nan) for s in scenarios])
+        if np.isfinite(held).any():
+            for i in range(len(self.airframe.engines)):
+                name = "fcs/throttle-cmd-norm" + (f"[{i}]" if i else "")
+                props[name] = np.where(np.isfinite(held), held, props[name])
 
     @staticmethod
     def _nz(model, frame, values):
