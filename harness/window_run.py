@@ -10,8 +10,8 @@ A window spec (``harness/windows/<name>.toml``, found by name like scenarios) ho
   (with unit): the two commands of the map, each sampled at N equally spaced values;
 * ``[panels]``: optional ``rows`` and ``columns``, each ``{field, values, label}``: the
   further dimensions of the domain, drawn as a rows x columns array of 2-D slices;
-* ``[controls]``: optional held controls (:data:`CONTROL_FIELDS`), applied by the JSBSim
-  window backend right after the trim. An axis or a panel may also vary a control field.
+* ``[controls]``: optional held controls (:data:`CONTROL_FIELDS`), applied by the backend
+  right after the trim. An axis or a panel may also vary a control field.
 
 Each cell is one flight of the resolved scenario from the same trimmed start; its time history
 over the forecast interval is coloured with the palette and gives the cell's colour fractions
@@ -38,7 +38,7 @@ import numpy as np
 from harness import manifest
 from harness import scenario as scenario_mod
 from harness.backend import make_backend
-from harness.campaign import DATABASE
+from harness.campaign import DATABASE, batch_size_of
 from harness.native.atmosphere import standard_atmosphere
 from harness.palette import CLASS_NAMES, PARAMETERS, Palette, PaletteError, load_palette
 from harness.paths import xml_hashes
@@ -103,11 +103,6 @@ class WindowSpec:
     rows: PanelAxis | None
     columns: PanelAxis | None
     controls: Mapping[str, float]
-
-    def uses_controls(self) -> bool:
-        """Whether the window holds or varies a control of :data:`CONTROL_FIELDS`."""
-        fields = [a.field for a in (self.x, self.y, self.rows, self.columns) if a is not None]
-        return bool(self.controls) or any(f in CONTROL_FIELDS for f in fields)
 
     def panel_values(self) -> list[tuple[int, int, dict[str, float]]]:
         """Return ``(row, column, {field: value})`` of every panel, row-major."""
@@ -444,14 +439,28 @@ def jsbsim_window_backend() -> WindowBackend:
     return WindowBackend("harness.window_run:held_controls_jsbsim")
 
 
-def native_window_backend() -> WindowBackend:
-    """Factory of the window backend over the native model."""
-    return WindowBackend("native")
+class _InnerBatchSize:
+    """Class attribute giving the wrapped backend's ``preferred_batch_size`` when it is read."""
+
+    def __init__(self, inner: str):
+        self.inner = inner
+
+    def __get__(self, obj, owner) -> int:
+        return batch_size_of(self.inner)
+
+
+class NativeWindowBackend(WindowBackend):
+    """Window backend over the native model; the executors pass it batches of its size."""
+
+    preferred_batch_size = _InnerBatchSize("native")
+
+    def __init__(self):
+        super().__init__("native")
 
 
 WINDOW_BACKENDS = {
     "jsbsim": "harness.window_run:jsbsim_window_backend",
-    "native": "harness.window_run:native_window_backend",
+    "native": "harness.window_run:NativeWindowBackend",
 }
 
 
@@ -637,9 +646,6 @@ def run_window(
     n = spec.grid if grid is None else grid
     duration = spec.forecast_s if forecast_s is None else float(forecast_s)
     cell_list = cells(spec, n, duration)
-    if spec.uses_controls() and backend == "native":
-        raise WindowSpecError(f"{spec.source}: held controls ({', '.join(CONTROL_FIELDS)}) are "
-                              "applied by the JSBSim backend only; use --backend jsbsim")
     check_palette_at_start(spec, cell_list)
     out_dir = Path(out_dir)
     palette_data = tomllib.loads(Path(spec.palette.source).read_text())
