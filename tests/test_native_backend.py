@@ -50,8 +50,12 @@ def test_native_backend_returns_one_record_per_scenario_in_order():
 @pytest.mark.slow
 def test_compare_command_end_to_end(tmp_path):
     out = tmp_path / "cmp"
+    # faults at 4 s so the extremes spread over the draws (a flight without them only shows
+    # trim-level differences, where the two Earth models, not the draws, separate the samples)
     status = main(["compare", "paper-case", "--runs", "30", "--overlay", "1",
-                   "--set", "scenario.duration_s=3", "--out", str(out)])  # fmt: skip
+                   "--set", "scenario.duration_s=10", "--set", "icing.tmax_s=5",
+                   "--set", "faults.aoa.onset_s=4", "--set", "faults.elevator_left.onset_s=4",
+                   "--out", str(out)])  # fmt: skip
     assert status == 0
     summary = json.loads((out / "compare.json").read_text())
     for name in ("v_min_mps", "alpha_max_deg"):
