@@ -240,3 +240,24 @@ def test_interrupted_window_resumes_without_losing_or_repeating_a_cell(tmp_path)
     fresh = run_window(spec, tmp_path / "fresh", serial, "jsbsim", grid=2, forecast_s=2.0)
     assert {i: r.risk for i, r in resumed.results.items()} == {
         i: r.risk for i, r in fresh.results.items()}  # deterministic flights: same R
+
+
+@pytest.mark.slow
+@pytest.mark.dask
+def test_window_on_dask_equals_the_process_pool(tmp_path):
+    # The same window on a Dask LocalCluster and on the pool: every cell's R and fractions equal
+    # to the last digit (deterministic flights; only the executor differs).
+    distributed = pytest.importorskip("distributed")
+    from harness.campaign import DaskExecutor, PoolExecutor
+
+    spec = _small_window(tmp_path)
+    backend = WINDOW_BACKENDS["jsbsim"]
+    pool = run_window(spec, tmp_path / "pool", PoolExecutor(backend, 2), "jsbsim", grid=2,
+                      forecast_s=2.0)
+    assert pool.flown == 12
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        dask = run_window(spec, tmp_path / "dask", DaskExecutor(backend, cluster.scheduler_address),
+                          "jsbsim", grid=2, forecast_s=2.0)
+    assert dask.flown == 12
+    assert _read(tmp_path / "dask" / "window.csv") == _read(tmp_path / "pool" / "window.csv")
