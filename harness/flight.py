@@ -9,7 +9,8 @@ One flight
    status ``trim_failed``.
 3. The normal law (``fcs/fbw/engaged`` = 1) and, if asked, the autopilot are engaged; then every
    frame: record the state, let the pilot read the displayed attitude ``sensors/theta-deg`` and
-   write ``pilot/column-norm``, step JSBSim.
+   write ``pilot/column-norm`` (and, with ``pilot.roll_kp_norm_per_deg`` > 0, hold the wings
+   level on the displayed bank ``sensors/phi-deg`` with ``pilot/wheel-norm``), step JSBSim.
 4. JSBSim flies on through the ground and through NaN, so the run ends with status
    ``ground_impact`` when the altitude above ground reaches 0 and ``non_finite`` when the state
    stops being finite. The extremes are taken from the frames flown.
@@ -49,6 +50,7 @@ CORE_CHANNELS = (
     ("mach", "velocities/mach", 1.0),
     ("eta", "icing/eta", 1.0),
     ("theta_sensed_deg", "sensors/theta-deg", 1.0),
+    ("phi_sensed_deg", "sensors/phi-deg", 1.0),
 )
 #: Further channels of ``icerisk fly`` (``timeseries.csv``).
 DETAIL_CHANNELS = (
@@ -59,6 +61,7 @@ DETAIL_CHANNELS = (
     ("stabilizer_deg", "fcs/stabilizer-pos-deg", 1.0),
     ("throttle", "fcs/throttle-pos-norm[0]", 1.0),
     ("column", "pilot/column-norm", 1.0),
+    ("wheel", "pilot/wheel-norm", 1.0),
     ("gamma_deg", "flight-path/gamma-deg", 1.0),
 )
 
@@ -161,24 +164,27 @@ class JSBSimBackend:
         """
         n_frames = int(round(scenario.duration_s / scenario.dt_s)) + 1
         (g_vt, g_alpha, g_theta, g_q, g_nz, g_phi, g_h, g_agl, g_mach, g_eta,
-         g_theta_sensed) = (self._fast_getter(prop) for _, prop, _ in CORE_CHANNELS)
+         g_theta_sensed, g_phi_sensed) = (self._fast_getter(prop) for _, prop, _ in CORE_CHANNELS)
         details = [self._fast_getter(prop) for _, prop, _ in channels[len(CORE_CHANNELS):]]
         rows: list = [None] * n_frames
-        set_column = self.fdm.exec.get_property_manager().get_node(
-            "pilot/column-norm").set_double_value
+        nodes = self.fdm.exec.get_property_manager()
+        set_column = nodes.get_node("pilot/column-norm").set_double_value
+        set_wheel = nodes.get_node("pilot/wheel-norm").set_double_value
         step = self.fdm.step
         p = scenario.pilot
         flying = p.task != "none"
         pilot_step = ScalarPilot(p.kp_norm_per_deg, p.tau_s, p.tn_s, scenario.dt_s).step
+        rolling = flying and p.roll_kp_norm_per_deg > 0.0
+        roll_step = ScalarPilot(p.roll_kp_norm_per_deg, p.tau_s, p.tn_s, scenario.dt_s).step
         target = theta_trim_deg
         altitude_task = p.task == "altitude"
         h0_ft = scenario.initial.altitude_m * FT_PER_M
         status, reason, k = "ok", "", 0
         for k in range(n_frames):
             vt, alpha, theta, h, agl = g_vt(), g_alpha(), g_theta(), g_h(), g_agl()
-            theta_sensed = g_theta_sensed()
+            theta_sensed, phi_sensed = g_theta_sensed(), g_phi_sensed()
             row = (vt, alpha, theta, g_q(), g_nz(), g_phi(), h, agl, g_mach(), g_eta(),
-                   theta_sensed)
+                   theta_sensed, phi_sensed)
             if details:
                 row += tuple(get() for get in details)
             rows[k] = row
@@ -196,6 +202,8 @@ class JSBSimBackend:
                                                  (h0_ft - h) * M_PER_FT,
                                                  p.altitude_gain_deg_per_m, p.theta_limit_deg)
                 set_column(pilot_step(target - theta_sensed))
+                if rolling:
+                    set_wheel(roll_step(-phi_sensed))  # wings level: bank target 0
             step()
         return np.array(rows[:k + 1], dtype=float), status, reason
 

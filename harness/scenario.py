@@ -102,6 +102,8 @@ def _fields() -> dict[str, FieldSpec]:
         "pilot.tau_s": FieldSpec("float", 0.2, 0.0, 1.0, unit="s"),
         "pilot.tn_s": FieldSpec("float", 0.15, 0.01, 1.0, unit="s"),
         "pilot.task": FieldSpec("str", "attitude", choices=("attitude", "altitude", "none")),
+        "pilot.roll_kp_norm_per_deg": FieldSpec("float", 0.0, 0.0, 1.0,
+                                                unit="wheel-norm/deg"),
         "pilot.altitude_gain_deg_per_m": FieldSpec("float", 0.02, 0.0, 1.0, unit="deg/m"),
         "pilot.theta_limit_deg": FieldSpec("float", 5.0, 0.0, 30.0, unit="deg"),
         "autopilot.engaged": FieldSpec("bool", False),
@@ -233,12 +235,18 @@ class Fault:
 
 @dataclass(frozen=True)
 class PilotSettings:
-    """Pilot model parameters and task (column-norm/deg, s, s, task, deg/m, deg)."""
+    """Pilot model parameters and task (column-norm/deg, s, s, task, wheel-norm/deg, deg/m, deg).
+
+    ``roll_kp_norm_per_deg`` is the gain of the pilot's second channel, which holds the wings
+    level on the displayed bank angle with the wheel (same delay and lag; 0: hands off the
+    wheel).
+    """
 
     kp_norm_per_deg: float
     tau_s: float
     tn_s: float
     task: str
+    roll_kp_norm_per_deg: float
     altitude_gain_deg_per_m: float
     theta_limit_deg: float
 

@@ -152,20 +152,41 @@ def test_pilot_holds_the_displayed_attitude(backend):
 
 
 def test_sampled_pilot_gain_range_is_stable_at_the_slowest_pilot(backend):
+    # The pitch loop alone: a 2 deg step of the pitch-attitude sensor bias (no lateral
+    # excitation) on the iced aircraft, flown by the slowest pilot at the top of the sampled
+    # gain range. The loop keeps a limit cycle of degrees at 0.2 /deg (docs/harness.md); a
+    # stable one is down to hundredths of a degree 40 s after the step.
     from harness import scenario as sc
 
     kp_max = sc.load("paper-case").distributions["pilot.kp_norm_per_deg"].params["high"]
     result = fly(backend, ["scenario.duration_s=80", "icing.eta_final=0.3", "icing.tmax_s=5",
-                           "faults.aoa.onset_s=10", "faults.elevator_left.onset_s=10",
-                           "faults.elevator_left.value_deg=-15", f"pilot.kp_norm_per_deg={kp_max}",
+                           "faults.aoa.mode=none", "faults.elevator_left.mode=none",
+                           "faults.theta.mode=bias", "faults.theta.value_deg=2",
+                           "faults.theta.onset_s=10", f"pilot.kp_norm_per_deg={kp_max}",
                            "pilot.tau_s=0.3", "pilot.tn_s=0.2"])
     ts = result.timeseries
     late = ts["time_s"] > 50.0
-    # A pilot-law loop near its stability limit keeps a limit cycle of degrees (it does at
-    # twice this gain, docs/harness.md); a stable one is down to hundredths of a degree 40 s
-    # after the jam.
-    assert np.std(ts["theta_deg"][late]) < 0.05
-    assert np.std(ts["column"][late]) < 0.01
+    assert np.ptp(ts["theta_deg"][late]) < 0.05
+    assert np.ptp(ts["column"][late]) < 0.01
+
+
+def test_wings_level_channel_holds_the_bank_of_a_one_sided_jam(backend):
+    # Ice-free, a one-sided elevator jam rolls the aircraft (the jammed half's lift); hands off
+    # the wheel the bank passes 20 deg; the pilot's wings-level channel (same delay and lag)
+    # keeps it within 10 deg. Being proportional, it holds a steady bank whose wheel is
+    # K_roll times the bank error: in the steady state wheel = -K_roll * displayed bank, to
+    # 1 % (what is left of the transients after 100 s).
+    sets = ["scenario.duration_s=120", "icing.eta_final=0.0", "faults.aoa.mode=none",
+            "faults.elevator_left.onset_s=10", "faults.elevator_left.value_deg=-15"]
+    hands_off = fly(backend, sets).timeseries
+    holding = fly(backend, [*sets, "pilot.roll_kp_norm_per_deg=0.03"]).timeseries
+    assert np.max(np.abs(hands_off["phi_deg"])) > 20.0
+    assert np.max(np.abs(holding["phi_deg"])) < 10.0
+    late = holding["time_s"] > 100.0
+    assert np.ptp(holding["phi_deg"][late]) < 0.5
+    wheel, bank = np.mean(holding["wheel"][late]), np.mean(holding["phi_deg"][late])
+    assert wheel == pytest.approx(-0.03 * bank, rel=0.01)
+    assert np.max(np.abs(hands_off["wheel"])) == 0.0 < np.max(np.abs(holding["wheel"]))
 
 
 def test_same_run_twice_on_one_session_is_identical(backend):
