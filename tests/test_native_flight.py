@@ -99,12 +99,14 @@ def test_paper_case_flight_agrees_over_the_whole_flight(jsbsim_flight):
     assert native.record.status == "ok"
     n = min(ours["time_s"].size, theirs["time_s"].size)
     assert n == round(30 / 0.02) + 1
-    # the jam at 10 s drives a transient of several deg of alpha and theta and ~1 m/s of
-    # airspeed; the tolerances are 2-3 % of each signal's excursion, the size of the
-    # integrator differences (AB3 vs RK4) and the one-frame ordering of JSBSim's auxiliary
-    # values over a pilot-in-the-loop flight
-    tolerances = {"airspeed_mps": 0.15, "alpha_deg": 0.06, "theta_deg": 0.1, "altitude_m": 2.0,
-                  "q_deg_s": 0.15}  # fmt: skip
+    # the jam at 10 s drives a transient of 3.5 deg of alpha, 2.2 deg/s of q and 3.7 m/s of
+    # airspeed. What remains once the gravity is matched is the integrator (JSBSim's AB3
+    # against RK4 at 20 ms) acting on that pilot-in-the-loop transient: measured 0.005 m/s,
+    # 0.018 deg, 0.018 deg, 0.06 m and 0.06 deg/s; the tolerances are 2-3 times that (0.5-2 %
+    # of each excursion), so a one-frame shift of the fault onset or of the pilot (which
+    # doubles them) fails
+    tolerances = {"airspeed_mps": 0.015, "alpha_deg": 0.04, "theta_deg": 0.04,
+                  "altitude_m": 0.15, "q_deg_s": 0.12}  # fmt: skip
     report = {}
     for name, tolerance in tolerances.items():
         difference = np.max(np.abs(ours[name][:n] - theirs[name][:n]))

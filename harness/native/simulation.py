@@ -364,13 +364,13 @@ class NativeSimulator:
             props.update(self._state_inputs(frame.rigid))
             props.update(auxiliary)
             props["pilot/column-norm"] = column
-            props["simulation/sim-time-sec"] = np.full(n, (k + 1) * first.dt_s)
+            props["simulation/sim-time-sec"] = np.full(n, k * first.dt_s)  # time of x_k
             system.run(props, first.dt_s)
             throttle = self._throttle(props)
             controls = {name: props[name] for name in self.aero_controls}
             with np.errstate(all="ignore"):
                 new, values = model.step(frame, controls, throttle)
-            condition = {key: values[key] for key in dynamics.STATE_PROPERTIES if key in values}
+            condition = values  # flight condition and aerodynamic values at x_k
             xdot = values["xdot"]
             nz = self._nz(model, frame, values)
             row = self._row(frame.rigid, condition, props, nz, throttle, column, xdot, timeseries)
@@ -452,9 +452,7 @@ class NativeSimulator:
             row.update(
                 {
                     "alpha_sensed_deg": props["sensors/alpha-deg"],
-                    "alpha_stall_deg": props.get(
-                        "aero/alpha-stall-deg", np.full(altitude_m.shape, np.nan)
-                    ),
+                    "alpha_stall_deg": condition["aero/alpha-stall-deg"],
                     "elevator_left_deg": props["fcs/elevator-left-pos-deg"],
                     "elevator_right_deg": props["fcs/elevator-right-pos-deg"],
                     "stabilizer_deg": props["fcs/stabilizer-pos-deg"],
