@@ -60,12 +60,13 @@ def _json_safe(value):
 
 
 def plot_flight(path: Path, series: dict[str, np.ndarray], record: dict, title: str) -> None:
-    """Draw the flight like the seed paper's Fig. 6: speed, AOA, altitude, surfaces, attitude."""
+    """Draw the flight like the seed paper's Fig. 6 (speed, AOA, altitude, surfaces, attitude),
+    plus the pilot's inputs, the bank angle and the load factor."""
     import matplotlib.pyplot as plt
 
     t = series["time_s"]
-    fig, axes = plt.subplots(3, 2, figsize=(11, 9), sharex=True, constrained_layout=True)
-    (a, b), (c, d), (e, f) = axes
+    fig, axes = plt.subplots(4, 2, figsize=(11, 11.5), sharex=True, constrained_layout=True)
+    (a, b), (c, d), (e, f), (g, h) = axes
     a.plot(t, series["airspeed_mps"], color="C0", label="true airspeed")
     if math.isfinite(record.get("v_c_mps") or math.nan):
         a.axhline(record["v_c_mps"], color="k", ls="--", lw=1,
@@ -84,11 +85,16 @@ def plot_flight(path: Path, series: dict[str, np.ndarray], record: dict, title: 
     d.set(ylabel="deflection (deg, + trailing edge down)", title="(d) pitch surfaces")
     e.plot(t, series["theta_deg"], color="C0", label="true pitch attitude")
     e.plot(t, series["theta_sensed_deg"], color="C1", ls="--", label="displayed pitch attitude")
-    e.set(ylabel="pitch attitude (deg)", xlabel="time (s)", title="(e) pitch attitude")
+    e.set(ylabel="pitch attitude (deg)", title="(e) pitch attitude")
     f.plot(t, series["column"], color="C4", label="pilot column (+1 aft)")
     f.plot(t, series["eta"] / 0.4, color="C5", ls="--", label="icing eta / 0.4")
-    f.set(ylabel="column (norm), eta / 0.4 (-)", xlabel="time (s)",
-          title="(f) pilot column and icing severity")
+    f.set(ylabel="column (norm), eta / 0.4 (-)", title="(f) pilot column and icing severity")
+    g.plot(t, series["phi_deg"], color="C0", label="true bank angle")
+    g.plot(t, series["phi_sensed_deg"], color="C1", ls="--", label="displayed bank angle")
+    g.set(ylabel="bank angle (deg, + right)", xlabel="time (s)", title="(g) bank angle")
+    h.plot(t, series["nz_g"], color="C0", label="load factor n_z")
+    h.plot(t, series["wheel"], color="C4", ls="--", label="pilot wheel (+1 right)")
+    h.set(ylabel="n_z (g), wheel (norm)", xlabel="time (s)", title="(h) load factor and wheel")
     for ax in axes.flat:
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize=8)
