@@ -205,6 +205,16 @@ class _Axis:
 _AXES: dict[tuple[float, ...], _Axis] = {}
 
 
+def _uniform(x: Value) -> float | None:
+    """The common value of a key that is the same for the whole batch, else None."""
+    if np.ndim(x) == 0:
+        return float(x)
+    first = x.flat[0]
+    if x.min() == first == x.max():
+        return float(first)
+    return None
+
+
 def _axis(keys: np.ndarray) -> _Axis:
     """The shared :class:`_Axis` of a breakpoint vector."""
     key = tuple(np.asarray(keys, dtype=float).tolist())
@@ -245,6 +255,7 @@ class Table:
         self._flat = np.ascontiguousarray(grid).ravel()
         self._row_stride = grid.shape[2]
         self._table_stride = grid.shape[1] * grid.shape[2]
+        self._slices: dict[float, np.ndarray] = {}
 
     def lookup(self, row: Value, column: Value | None = None, table: Value | None = None) -> Value:
         """Interpolate the table at the given keys (floats or arrays that broadcast).
@@ -259,10 +270,14 @@ class Table:
         float or numpy.ndarray
             The linearly interpolated, end-clamped value.
         """
-        r, rf = self._rows.bracket(row)
         if self.dimension == 1:
-            y0 = self._flat[r]
-            return rf * (self._flat[r + 1] - y0) + y0
+            # numpy's interp clamps at the ends and interpolates linearly like FGTable
+            return np.interp(row, self._rows.keys, self._flat)
+        if self.dimension == 2:
+            uniform = _uniform(column)
+            if uniform is not None:  # one column key for the whole batch (e.g. the flaps)
+                return np.interp(row, self._rows.keys, self._row_slice(uniform))
+        r, rf = self._rows.bracket(row)
         c, cf = self._columns.bracket(column)
         index = r * self._row_stride + c
         if self.dimension == 2:
@@ -272,6 +287,20 @@ class Table:
         lower = self._interpolate_2d(index, rf, cf)
         upper = self._interpolate_2d(index + self._table_stride, rf, cf)
         return kf * (upper - lower) + lower
+
+    def _row_slice(self, column: float) -> np.ndarray:
+        """The table interpolated at one column key: values over the row breakpoints."""
+        cached = self._slices.get(column)
+        if cached is None:
+            c, cf = self._columns.bracket(column)
+            rows = self._rows.size
+            start = np.arange(rows) * self._row_stride + c
+            y0, y1 = self._flat[start], self._flat[start + 1]
+            cached = cf * (y1 - y0) + y0
+            if len(self._slices) > 64:
+                self._slices.clear()
+            self._slices[column] = cached
+        return cached
 
     def _interpolate_2d(self, index: np.ndarray, rf: np.ndarray, cf: np.ndarray) -> np.ndarray:
         # rows first, then columns, in FGTable's order of operations

@@ -345,3 +345,14 @@ def test_frozen_sub_expressions_are_cached_per_frame_only():
     frozen.evaluate(changed)
     stale = frozen.evaluate({**changed, "k": np.array([0.0, 0.0])}, same_frame=True)
     assert np.array_equal(stale["f"], changed["x"] * (1 + changed["k"] * changed["e"]))
+
+
+def test_uniform_column_key_path_equals_the_general_path():
+    """A batch with one column value (e.g. the flaps) takes a pre-sliced 1-D path."""
+    f = compile_text(TABLE_2D)
+    rows = np.array([-1.0, 0.0, 0.3, 0.77, 1.0, 2.0])
+    uniform = f({"r": rows, "c": np.full(rows.size, 3.7)})
+    mixed = f({"r": np.append(rows, 0.5), "c": np.append(np.full(rows.size, 3.7), 9.0)})
+    # bilinear interpolation in another order of operations: round-off of O(1) values
+    assert_close(uniform, mixed[:-1], rtol=1e-14, atol=1e-14)
+    assert_close(mixed[-1], f({"r": 0.5, "c": 9.0}), rtol=1e-14, atol=1e-14)
