@@ -22,6 +22,7 @@ campaign records only the channels the extremes need,
 
 from __future__ import annotations
 
+import gc
 import math
 import time
 from collections.abc import Sequence
@@ -157,6 +158,17 @@ class JSBSimBackend:
         return self.fdm.exec.get_property_manager().get_node(name).get_double_value
 
     def _fly_frames(self, scenario: ResolvedScenario, theta_trim_deg: float, channels):
+        """Fly the frames with the garbage collector paused (the loop makes no cycles; a
+        collection pass costs about 5 % of a frame); see :meth:`_frames`."""
+        collecting = gc.isenabled()
+        gc.disable()
+        try:
+            return self._frames(scenario, theta_trim_deg, channels)
+        finally:
+            if collecting:
+                gc.enable()
+
+    def _frames(self, scenario: ResolvedScenario, theta_trim_deg: float, channels):
         """Fly the frames; return the recorded rows (array ``(n, channels)``), status, reason.
 
         The core channels are read by explicit calls and kept as tuples in a preallocated list
