@@ -34,7 +34,7 @@ from harness.extremes import extremes, stall_limits
 from harness.native import dynamics, eom
 from harness.native.airframe import load_airframe
 from harness.native.atmosphere import standard_atmosphere_ft
-from harness.native.fcs import ControlSystem, load_systems
+from harness.native.fcs import ControlSystem, SystemFileError, load_systems
 from harness.native.model import FrameState, NativeAircraft
 from harness.pilot import PilotModel
 from harness.scenario import SENSOR_CHANNELS, ResolvedScenario
@@ -45,6 +45,16 @@ G0_FPS2 = 9.80665 / M_PER_FT
 RAD_TO_DEG = 180.0 / math.pi
 _SEA_LEVEL = standard_atmosphere_ft(0.0)
 
+#: The control system's inputs from JSBSim's auxiliary model, read one frame late.
+AUXILIARY_INPUTS = (
+    "aero/alpha-deg",
+    "aero/beta-deg",
+    "velocities/mach",
+    "velocities/vt-fps",
+    "velocities/vc-fps",
+    "velocities/vc-kts",
+    "accelerations/Nz",
+)
 #: The control system's inputs from the state of this frame (JSBSim propagates first).
 STATE_INPUTS = (
     "attitude/phi-deg",
@@ -136,9 +146,44 @@ class NativeSimulator:
         self.aero_controls = sorted(
             name for name in self.airframe.aero.inputs if name not in dynamics.STATE_PROPERTIES
         )
-        self.auxiliary_inputs = ("aero/alpha-stall-clean-deg",)
+        self.auxiliary_inputs = self._check_system_inputs()
 
     # ------------------------------------------------------------------ helpers
+    def _check_system_inputs(self) -> tuple[str, ...]:
+        """Find what the system files read from outside themselves; return the aerodynamic
+        function values among them (read one frame late, like the auxiliary values).
+
+        Raises
+        ------
+        harness.native.fcs.SystemFileError
+            If a system file reads a property the native model does not compute, so a new
+            input fails here instead of reading a silent 0.
+        """
+
+        class Reads(dict):
+            def __missing__(self, key):
+                self.setdefault("__missing__", set()).add(key)
+                return np.zeros(1)
+
+        system = self._new_system()
+        probe = Reads({name: np.full(1, value) for name, value in system.defaults.items()})
+        system.run(probe, 0.02, first=True)
+        read = probe.get("__missing__", set()) - system.outputs
+        supplied = {*STATE_INPUTS, *AUXILIARY_INPUTS, "simulation/sim-time-sec"}
+        configuration = {xmlfunc.canonical_name(n) for n in aircraft.configuration_properties()}
+        commands = {"fcs/pitch-trim-cmd-norm"} | {
+            xmlfunc.canonical_name(f"fcs/throttle-cmd-norm[{i}]")
+            for i in range(len(self.airframe.engines))
+        }
+        functions = read & set(self.airframe.aero.functions)
+        unknown = read - supplied - configuration - commands - functions
+        if unknown:
+            raise SystemFileError(
+                f"{', '.join(map(str, self.system_files))}: the native model does not compute "
+                f"{sorted(unknown)} read by the control system"
+            )
+        return tuple(sorted(functions))
+
     def _new_system(self) -> ControlSystem:
         return load_systems(self.system_files)
 
