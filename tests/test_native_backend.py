@@ -85,3 +85,27 @@ def test_window_held_controls_are_applied_after_the_trim():
     # 0.1 g of excess thrust, i.e. more than 1 m/s in 4 s
     assert v_full - v_nominal > 1.0, (v_nominal, v_full)
     assert flown[1].trim == flown[0].trim  # the same trim, the control is held after it
+
+
+def test_a_system_input_the_native_model_does_not_compute_fails_at_load(tmp_path):
+    import shutil
+
+    from harness import paths
+    from harness.native.fcs import SystemFileError
+    from harness.native.simulation import NativeSimulator
+
+    root = paths.jsbsim_root()
+    shutil.copytree(root / "aircraft", tmp_path / "aircraft")
+    shutil.copytree(root / "systems", tmp_path / "systems")
+    sensors = tmp_path / "systems" / "sensors.xml"
+    text = sensors.read_text()
+    assert "<property>attitude/theta-deg</property>" in text
+    sensors.write_text(
+        text.replace(
+            "<property>attitude/theta-deg</property>",
+            "<property>velocities/h-dot-fps</property>",
+            1,
+        )  # fmt: skip
+    )
+    with pytest.raises(SystemFileError, match=r"does not compute \['velocities/h-dot-fps'\]"):
+        NativeSimulator(root=tmp_path)

@@ -156,8 +156,8 @@ class NativeSimulator:
         Raises
         ------
         harness.native.fcs.SystemFileError
-            If a system file reads a property the native model does not compute, so a new
-            input fails here instead of reading a silent 0.
+            If a system file or the aerodynamics read a property the native model does not
+            compute, so a new input fails here instead of reading a silent 0.
         """
 
         class Reads(dict):
@@ -181,6 +181,12 @@ class NativeSimulator:
             raise SystemFileError(
                 f"{', '.join(map(str, self.system_files))}: the native model does not compute "
                 f"{sorted(unknown)} read by the control system"
+            )
+        aero_unknown = set(self.aero_controls) - system.outputs - set(system.defaults)
+        if aero_unknown:
+            raise SystemFileError(
+                f"{self.airframe.source}: the aerodynamics read {sorted(aero_unknown)}, which "
+                "neither the native flight condition nor the system files compute"
             )
         return tuple(sorted(functions))
 
