@@ -422,9 +422,8 @@ class NativeSimulator:
             with np.errstate(all="ignore"):
                 new, values = model.step(frame, controls, throttle)
             condition = values  # flight condition and aerodynamic values at x_k
-            xdot = values["xdot"]
             nz = self._nz(model, frame, values)
-            row = self._row(frame.rigid, condition, props, nz, throttle, column, xdot, timeseries)
+            row = self._row(frame.rigid, condition, props, nz, throttle, column, timeseries)
             for name in names:
                 data[name][k] = np.where(active, row[name], np.nan)
             finite = np.all(np.isfinite(frame.rigid), axis=0) & np.isfinite(row["theta_sensed_deg"])
@@ -481,7 +480,7 @@ class NativeSimulator:
         coriolis = eom.cross(rigid[eom.RATES], rigid[eom.VELOCITY])
         return -(xdot[5] - gravity[2] + coriolis[2]) / G0_FPS2
 
-    def _row(self, rigid, condition, props, nz, throttle, column, xdot, timeseries):
+    def _row(self, rigid, condition, props, nz, throttle, column, timeseries):
         phi, theta, _ = eom.euler_from_quaternion(rigid[eom.QUATERNION])
         altitude_m = -rigid[2] * M_PER_FT
         row = {
