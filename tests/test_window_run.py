@@ -228,6 +228,7 @@ class _StopAfter:
             yield record
 
 
+@pytest.mark.slow
 def test_interrupted_window_resumes_without_losing_or_repeating_a_cell(tmp_path):
     spec = _small_window(tmp_path)
     out = tmp_path / "out"
