@@ -90,10 +90,12 @@ def plot_flight(path: Path, series: dict[str, np.ndarray], record: dict, title: 
     f.plot(t, series["eta"] / 0.4, color="C5", ls="--", label="icing eta / 0.4")
     f.set(ylabel="column (norm), eta / 0.4 (-)", title="(f) pilot column and icing severity")
     g.plot(t, series["phi_deg"], color="C0", label="true bank angle")
-    g.plot(t, series["phi_sensed_deg"], color="C1", ls="--", label="displayed bank angle")
+    if "phi_sensed_deg" in series:  # optional channels: not every backend records them
+        g.plot(t, series["phi_sensed_deg"], color="C1", ls="--", label="displayed bank angle")
     g.set(ylabel="bank angle (deg, + right)", xlabel="time (s)", title="(g) bank angle")
     h.plot(t, series["nz_g"], color="C0", label="load factor n_z")
-    h.plot(t, series["wheel"], color="C4", ls="--", label="pilot wheel (+1 right)")
+    if "wheel" in series:
+        h.plot(t, series["wheel"], color="C4", ls="--", label="pilot wheel (+1 right)")
     h.set(ylabel="n_z (g), wheel (norm)", xlabel="time (s)", title="(h) load factor and wheel")
     for ax in axes.flat:
         ax.grid(True, alpha=0.3)
