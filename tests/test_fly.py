@@ -257,3 +257,15 @@ def test_altitude_task_holds_height_better_than_attitude_task(backend):
     theta_trim = altitude.trim["theta_deg"]
     assert altitude.record.extremes["theta_max_deg"] > attitude.record.extremes["theta_max_deg"]
     assert altitude.record.extremes["theta_max_deg"] < theta_trim + 4.0 + 0.5
+
+
+def test_flight_figure_without_optional_channels(tmp_path):
+    # A backend that records no displayed bank angle and no wheel still gets its figure.
+    from harness.commands.fly import plot_flight
+
+    series = synthetic(200)
+    for name in ("alpha_sensed_deg", "alpha_stall_deg", "elevator_left_deg",
+                 "elevator_right_deg", "stabilizer_deg", "theta_sensed_deg", "column"):
+        series[name] = np.zeros(200)
+    plot_flight(tmp_path / "f.png", series, {"v_c_mps": 80.0}, "synthetic")
+    assert (tmp_path / "f.png").stat().st_size > 20_000
