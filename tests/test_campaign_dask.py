@@ -42,3 +42,23 @@ def test_dask_jsbsim_campaign_equals_process_pool(tmp_path):
     keys = scenario.random_keys()
     assert rows_without_wall_time(tmp_path / "dask", keys) == \
         rows_without_wall_time(tmp_path / "pool", keys)
+
+
+@pytest.mark.slow
+@pytest.mark.dask
+def test_dask_run_that_kills_its_worker_is_recorded_and_the_rest_fly(tmp_path, monkeypatch):
+    # allowed-failures 0: Dask gives up on a task at the first worker it kills. The batch that
+    # held the culprit is split and flown run by run, so only the culprit is worker_died.
+    import dask
+    from test_campaign import TOY_BATCHED
+
+    monkeypatch.setenv("TOY_DIE_RUNS", "5")
+    scenario = toy_scenario()
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}), \
+            distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                     host="127.0.0.1", dashboard_address=None) as cluster:
+        summary = run_campaign(scenario, 10, 4, tmp_path / "dask",
+                               DaskExecutor(TOY_BATCHED, cluster.scheduler_address), TOY_BATCHED)
+    assert summary.counts == {"ok": 9, "worker_died": 1}
+    rows = {r["run_index"]: r for r in rows_without_wall_time(tmp_path / "dask")}
+    assert rows[5]["status"] == "worker_died" and "KilledWorker" in rows[5]["reason"]
