@@ -69,6 +69,7 @@ def apparent_gravity_fps2(jsbsim_gravity, altitude_m, airspeed_mps):
     return jsbsim_gravity - OMEGA_EARTH_RAD_S**2 * radius - speed**2 / radius
 
 
+@pytest.mark.slow
 def test_trims_agree(jsbsim_flight):
     # the trim does not depend on the duration: fly two frames only
     run = scenario.load("paper-case", [*OVERRIDES, "scenario.duration_s=0.04"]).resolve()
