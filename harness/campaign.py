@@ -10,8 +10,10 @@ Executors
   recorded as ``worker_died``; every other run is flown normally.
 - :class:`DaskExecutor`: a Dask ``distributed`` cluster (``--scheduler tcp://host:port``). Each
   worker process builds its backend on first use and flies one run at a time (a lock serialises
-  threads, so start workers with ``--nthreads 1``). A run whose worker dies is retried by Dask on
-  another worker; after Dask's ``allowed-failures`` it is recorded as ``worker_died``.
+  threads, so start workers with ``--nthreads 1``). A task whose worker dies is retried by Dask;
+  after Dask's ``allowed-failures`` its runs are flown again one at a time with nothing else in
+  flight (tasks queued on a dying worker fail with it), and a run that still kills its worker is
+  recorded as ``worker_died``.
 
 Runs are sent in batches of the backend's ``preferred_batch_size`` (a class attribute; 1 when
 absent, as for JSBSim; the batched native model flies a batch as arrays). A batch whose ``fly``
@@ -189,7 +191,7 @@ class DaskExecutor:
     def run(self, scenarios: Sequence[ResolvedScenario]) -> Iterator[RunRecord]:
         """Yield the record of each scenario as its batch completes."""
         try:
-            from distributed import Client, as_completed
+            from distributed import Client, wait
         except ImportError as error:
             raise RuntimeError("--scheduler needs dask distributed (pip install "
                                "'icerisk[dask]')") from error
@@ -197,31 +199,34 @@ class DaskExecutor:
         try:
             workers = max(1, len(client.scheduler_info()["workers"]))
             pending = _chunks(scenarios, batch_size_of(self.backend))
-            batches = {}
-            queue = as_completed()
+            suspects: deque[tuple] = deque()  # single runs of a task that killed its worker
+            in_flight: dict = {}  # future -> (batch, flown alone)
 
-            def submit(batch):
+            def submit(batch, alone):
                 future = client.submit(fly_batch, self.backend, batch, pure=False)
-                batches[future.key] = batch
-                queue.add(future)
+                in_flight[future] = (batch, alone)
 
-            while pending and len(batches) < 2 * workers:
-                submit(pending.popleft())
-            for future in queue:
-                batch = batches.pop(future.key)
-                try:
-                    yield from future.result()
-                except Exception as error:
-                    died = type(error).__name__ == "KilledWorker"
-                    if died and len(batch) > 1:  # find the run that kills its worker
-                        pending.extendleft((scenario,) for scenario in reversed(batch))
-                    else:
+            while pending or suspects or in_flight:
+                if suspects:
+                    if not in_flight:  # a suspect flies alone: a dead worker is then its own
+                        submit(suspects.popleft(), True)
+                else:
+                    while pending and len(in_flight) < 2 * workers:
+                        submit(pending.popleft(), False)
+                done = wait(list(in_flight), return_when="FIRST_COMPLETED").done
+                for future in done:
+                    batch, alone = in_flight.pop(future)
+                    try:
+                        yield from future.result()
+                    except Exception as error:
+                        died = type(error).__name__ == "KilledWorker"
+                        if died and not alone:  # queued on a dying worker, or the culprit
+                            suspects.extend((scenario,) for scenario in batch)
+                            continue
                         status = "worker_died" if died else "error"
                         for scenario in batch:
                             yield failed_record(scenario, status,
                                                 f"{type(error).__name__}: {error}")
-                if pending:
-                    submit(pending.popleft())
         finally:
             if client is not self.address:
                 client.close()
