@@ -14,6 +14,7 @@ import sys
 #: Sub-command modules, in the order ``icerisk --help`` lists them.
 COMMAND_MODULES: tuple[str, ...] = (
     "trim", "modes", "fly", "campaign", "export", "analyze", "window", "hud", "compare",
+    "study", "factors",
 )
 
 

@@ -1,0 +1,83 @@
+"""``icerisk study``: scenario -> campaign -> statistics -> risk -> safety windows -> report."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from harness.manifest import CampaignFolderError
+from harness.scenario import ScenarioError
+from harness.study import (
+    DEFAULT_WINDOWS,
+    StudyFolderError,
+    StudyOptions,
+    run_study,
+    summary_lines,
+)
+from harness.window_run import WindowSpecError
+
+
+def add_execution_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add --backend, --workers / --scheduler and --seed (shared with ``factors``)."""
+    parser.add_argument("--backend", default="jsbsim", choices=("jsbsim", "native"),
+                        help="flight model (default jsbsim)")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, metavar="W",
+                       help="process-pool size (default: CPU count)")
+    where.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                       help="run on a Dask distributed cluster instead of a process pool")
+    parser.add_argument("--seed", type=int, default=1, metavar="S",
+                        help="root seed of every random stream (default 1)")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a scenario field (repeatable)")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``study`` sub-command."""
+    parser = subparsers.add_parser(
+        "study", help="the whole study: campaign, statistics, risk, windows, HTML report",
+        description="Run the study of a scenario end to end into --out (resumable): "
+        "Monte-Carlo campaign, extreme-value and copula statistics, risk with MIL-STD-882 "
+        "level, factor combinations, flight safety windows, icing display, report.html.")
+    parser.add_argument("scenario", metavar="SCENARIO", help="scenario name or TOML path")
+    parser.add_argument("--runs", type=int, default=200, metavar="N",
+                        help="Monte-Carlo runs (default 200; 3000 is the paper's size)")
+    add_execution_arguments(parser)
+    parser.add_argument("--factor-runs", type=int, default=0, metavar="M",
+                        help="runs per combination of unfavourable factors (default 0: none)")
+    parser.add_argument("--compare-runs", type=int, default=0, metavar="K",
+                        help="runs of the JSBSim-vs-native comparison (default 0: none)")
+    parser.add_argument("--window", action="append", metavar="SPEC",
+                        help=f"safety window spec to draw (repeatable; default "
+                             f"{', '.join(DEFAULT_WINDOWS)}); --window none draws none")
+    parser.add_argument("--window-grid", type=int, metavar="N",
+                        help="N x N cells per window panel (default: each spec's)")
+    parser.add_argument("--boot", type=int, default=199, metavar="B",
+                        help="bootstrap size of the goodness-of-fit p-values (default 199)")
+    parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="study folder")
+    parser.set_defaults(handler=run)
+
+
+def windows_option(values: list[str] | None) -> tuple[str, ...]:
+    """Window specs from the repeated --window option."""
+    if not values:
+        return DEFAULT_WINDOWS
+    return () if values == ["none"] else tuple(values)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Handle ``icerisk study``."""
+    options = StudyOptions(
+        scenario=args.scenario, overrides=tuple(args.set), runs=args.runs, seed=args.seed,
+        backend=args.backend, workers=args.workers, scheduler=args.scheduler,
+        windows=windows_option(args.window), window_grid=args.window_grid,
+        factor_runs=args.factor_runs, compare_runs=args.compare_runs, n_boot_gof=args.boot)
+    try:
+        outcome = run_study(options, args.out)
+    except (ValueError, ScenarioError, WindowSpecError, StudyFolderError,
+            CampaignFolderError) as error:
+        print(f"icerisk study: {error}", file=sys.stderr)
+        return 2
+    print("\n".join(summary_lines(outcome)))
+    return 0
