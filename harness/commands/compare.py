@@ -95,6 +95,26 @@ def statistics(jsbsim, native, seed: int) -> dict:
     return result
 
 
+def fly_all(backend, runs, overlay: int) -> list:
+    """Fly ``runs``; the first ``overlay`` keep their time series.
+
+    A batched backend flies everything in one call with time series when the batch fits its
+    recording budget (a separate small batch would forgo the batching), then drops the series
+    it does not show; a run-by-run backend flies the shown draws apart.
+    """
+    from harness.native import batch_size
+
+    first = runs[0]
+    batched = getattr(backend, "preferred_batch_size", 1) > 1
+    if overlay and batched and len(runs) <= batch_size(first.duration_s, first.dt_s, True):
+        results = backend.fly(runs, timeseries=True)
+        for result in results[overlay:]:
+            result.timeseries = None
+        return results
+    shown = backend.fly(runs[:overlay], timeseries=True) if overlay else []
+    return shown + backend.fly(runs[overlay:])
+
+
 def plot_overlay(path: Path, jsbsim, native, n: int) -> None:
     import matplotlib.pyplot as plt
 
@@ -207,8 +227,7 @@ def run(args: argparse.Namespace) -> int:
     flown, wall = {}, {}
     for name, backend in backends.items():
         start = time.perf_counter()
-        shown = backend.fly(runs[: args.overlay], timeseries=True) if args.overlay else []
-        flown[name] = shown + backend.fly(runs[args.overlay :])
+        flown[name] = fly_all(backend, runs, args.overlay)
         wall[name] = time.perf_counter() - start
     tests = statistics(flown["jsbsim"], flown["native"], args.seed)
     summary = {
