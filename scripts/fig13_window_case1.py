@@ -1,0 +1,21 @@
+"""Paper Fig. 13: flight safety window of the autopilot tracking (theta_c, phi_c), clean and iced.
+
+Usage: python scripts/fig13_window_case1.py OUT [--grid N] [--workers W] [--backend jsbsim|native]
+Writes OUT/window-case1/{window.csv, window.png, spectrum-*.png}.
+"""
+
+from paper_common import parser
+
+from harness import campaign
+from harness.window_run import WINDOW_BACKENDS, load_spec, run_window
+
+if __name__ == "__main__":
+    p = parser(__doc__.splitlines()[0])
+    p.add_argument("--grid", type=int, help="N x N cells per panel (default: the spec's)")
+    args = p.parse_args()
+    executor = campaign.make_executor(WINDOW_BACKENDS[args.backend], args.workers)
+    spec = load_spec("window-case1")
+    outcome = run_window(spec, args.out / "window-case1", executor, args.backend, grid=args.grid)
+    print(f"{len(outcome.cells)} cells in {outcome.wall_time_s:.1f} s")
+    for path in outcome.files:
+        print(path)
