@@ -198,6 +198,11 @@ def check_range(name: str, value: float, where: str = "initial conditions") -> f
     return value
 
 
+#: Controls that FGTrim adjusts from their current positions (with the throttles).
+TRIM_CONTROLS = ("fcs/pitch-trim-cmd-norm", "fcs/elevator-cmd-norm", "fcs/aileron-cmd-norm",
+                 "fcs/rudder-cmd-norm")
+
+
 class FDMSession:
     """One JSBSim executive with the aircraft loaded once, reused across runs.
 
@@ -258,6 +263,10 @@ class FDMSession:
         self._set_integrators()
         self.engine_count = self._fdm.get_propulsion().get_num_engines()
         self._ic: dict[str, float] = {}
+        controls = [*TRIM_CONTROLS, *(f"fcs/throttle-cmd-norm[{i}]"
+                                      for i in range(self.engine_count))]
+        self._fresh_controls = {name: self.get(name) for name in controls
+                                if self.has_property(name)}
 
     def _set_integrators(self) -> None:
         for name in INTEGRATOR_PROPERTIES:
@@ -381,6 +390,9 @@ class FDMSession:
         self._fdm.reset_to_initial_conditions(2)  # bit 2: reset models, skip RunIC
         self._set_integrators()  # a reset restores JSBSim's default integrators
         self._write_ic()
+        # FGTrim starts from the current control positions, which a reset leaves where the
+        # previous run put them: start every run's trim from a fresh session's values.
+        self.set_properties(self._fresh_controls)
         self.set_properties(properties)
         if not self._fdm.run_ic():
             raise FDMError("reset: JSBSim run_ic failed")
