@@ -3,18 +3,17 @@
 Both fly the same resolved scenario through the same XML (aircraft, engines, systems) and the
 same pilot model. Differences come from
 
-* the Earth: JSBSim flies a rotating WGS84 Earth, the native model a flat, still one. At the
-  study point (equator, heading north, 120 m/s) JSBSim's apparent gravity is lower than the
-  native inverse-square g(h) by the centrifugal term omega^2 r = 0.111 ft/s^2, the J2 term and
-  the curvature term V^2 / r = 0.007 ft/s^2: 0.30 % of the weight, i.e. 0.30 % of the trim
-  lift coefficient, 0.025 deg of trim alpha at CL_alpha = 4.6 /rad and CL = 0.74;
+* the Earth: JSBSim flies a rotating WGS84 Earth, the native model a flat one with the WGS84
+  normal gravity of the equator (JSBSim's initial latitude), which contains the centrifugal
+  part of the rotation. Left out: the curvature term V^2 / r = 0.007 ft/s^2 at 120 m/s (0.02 %
+  of the weight: 0.002 deg of trim alpha) and Coriolis (zero flying north on the equator);
 * the integrator: JSBSim's 3rd-order Adams-Bashforth against classical RK4 at 20 ms (both
   within 0.005 deg of alpha of a 0.5 ms reference on this aircraft, see harness/fdm.py);
 * the atmosphere constants (US 1976 here, JSBSim's own): < 2e-5 in density.
 
-The flight comparison runs the native model with JSBSim's apparent gravity at the trim point,
-which removes the first, systematic item, so the remaining tolerances bound integrator and
-round-off differences accumulated over the flight.
+The flight comparison gives the native model JSBSim's apparent gravity at the trim point
+(curvature included), so the remaining tolerances bound the integrator and round-off
+differences accumulated over the flight.
 """
 
 from __future__ import annotations
@@ -48,7 +47,9 @@ backend = JSBSimBackend()
 result = backend.fly(runs, timeseries=True)[0]
 gravity = backend.fdm.get("accelerations/gravity-ft_sec2")
 series = {k: list(map(float, v)) for k, v in result.timeseries.items()}
+pitch_trim = backend.fdm.get("fcs/pitch-trim-cmd-norm")
 print(json.dumps({"series": series, "trim": result.trim, "gravity": gravity,
+                  "pitch_trim": pitch_trim,
                   "extremes": {k: float(v) for k, v in result.record.extremes.items()}}))
 """
 
@@ -75,19 +76,11 @@ def test_trims_agree(jsbsim_flight):
     run = scenario.load("paper-case", [*OVERRIDES, "scenario.duration_s=0.04"]).resolve()
     native = NativeSimulator().fly([run])[0].trim
     jsb = jsbsim_flight["trim"]
-    # flat-earth gravity is 0.30 % above JSBSim's apparent gravity (module docstring): trim
-    # alpha 0.025 deg higher, throttle and stabilizer slightly higher; allow twice that
-    assert abs(native["alpha_deg"] - jsb["alpha_deg"]) < 0.05
-    assert abs(native["throttle"] - jsb["throttle"]) < 0.005
-    native_trimmed = (
-        NativeSimulator(gravity_fps2=apparent_gravity_fps2(jsbsim_flight["gravity"], 3000.0, 120.0))
-        .fly([run])[0]
-        .trim
-    )
-    # with the same apparent gravity, only the atmosphere constants (2e-5) and JSBSim's trim
-    # tolerance (1e-3 ft/s^2 in wdot, i.e. 3e-5 g) remain: 0.003 deg of alpha
-    assert abs(native_trimmed["alpha_deg"] - jsb["alpha_deg"]) < 0.003
-    assert abs(native_trimmed["throttle"] - jsb["throttle"]) < 5e-4
+    # left: the curvature term (0.02 % of the weight, 0.002 deg of alpha), the atmosphere
+    # constants (2e-5) and JSBSim's trim tolerance (1e-3 ft/s^2 in wdot, 3e-5 g)
+    assert abs(native["alpha_deg"] - jsb["alpha_deg"]) < 0.003
+    assert abs(native["throttle"] - jsb["throttle"]) < 3e-4
+    assert abs(native["pitch_trim_norm"] - jsbsim_flight["pitch_trim"]) < 3e-4
 
 
 @pytest.mark.slow

@@ -10,9 +10,10 @@ as FGAerodynamics does:
   + ``r_AERORP x F_aero`` (the arm from the CG to the reference point);
 * thrust of each engine along its thruster axis at its location.
 
-Still air, a flat non-rotating Earth and gravity ``g(h) = g0 (R / (R + h))^2`` (R the WGS84
-equatorial radius) are assumed; the differences with JSBSim's rotating WGS84 Earth are stated
-where the two models are compared.
+Still air, a flat non-rotating Earth and gravity ``g(h) = g_n(lat) (R / (R + h))^2`` are
+assumed, with ``g_n`` the WGS84 normal gravity (which includes the centrifugal part of the
+Earth's rotation) and R the equatorial radius; what the flat Earth leaves out (Coriolis, the
+curvature term V^2 / R) is stated where the two models are compared.
 """
 
 from __future__ import annotations
@@ -26,7 +27,6 @@ from harness.native import eom
 from harness.native.airframe import Airframe
 from harness.native.atmosphere import standard_atmosphere_ft
 
-G0_FPS2 = 9.80665 / 0.3048
 EARTH_RADIUS_FT = 6_378_137.0 / 0.3048
 RAD_TO_DEG = 180.0 / np.pi
 
@@ -44,10 +44,23 @@ STATE_PROPERTIES = (
 )  # fmt: skip
 
 
-def gravity_fps2(altitude_ft) -> np.ndarray:
-    """Gravity (ft/s^2) at a geometric altitude (ft): inverse-square from g0 at sea level."""
+def normal_gravity_fps2(latitude_rad=0.0) -> np.ndarray:
+    """WGS84 normal gravity at sea level (ft/s^2), Somigliana's formula.
+
+    It is the gravity a plumb line measures on the ellipsoid: attraction plus the centrifugal
+    acceleration of the Earth's rotation (9.7803 m/s^2 at the equator, 9.8322 at the poles).
+    """
+    s2 = np.sin(latitude_rad) ** 2
+    return (
+        9.7803253359 * (1.0 + 0.00193185265241 * s2) / np.sqrt(1.0 - 0.00669437999013 * s2) / 0.3048
+    )
+
+
+def gravity_fps2(altitude_ft, latitude_rad=0.0) -> np.ndarray:
+    """Gravity (ft/s^2) at a geometric altitude (ft): normal gravity at the latitude, scaled
+    by the inverse square of the distance from the Earth's centre."""
     ratio = EARTH_RADIUS_FT / (EARTH_RADIUS_FT + np.asarray(altitude_ft, dtype=float))
-    return G0_FPS2 * ratio * ratio
+    return normal_gravity_fps2(latitude_rad) * ratio * ratio
 
 
 def flight_condition(

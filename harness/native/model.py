@@ -10,8 +10,9 @@ aircraft whose surface positions, icing state and throttles are given for the fr
 3. the angle-of-attack rate used by the aerodynamics is the one of the previous frame's state
    derivative, as in JSBSim (its auxiliary model runs before the accelerations are known).
 
-Gravity is flat-earth ``g`` along NED down (:func:`harness.native.dynamics.gravity_fps2` of the
-altitude by default, or a given value); the Earth does not rotate.
+Gravity is flat-earth ``g`` along NED down (:func:`harness.native.dynamics.gravity_fps2`: WGS84
+normal gravity at the equator, the JSBSim backend's initial latitude, reduced with altitude; or a
+given value); the Earth does not rotate.
 """
 
 from __future__ import annotations
@@ -60,7 +61,8 @@ class NativeAircraft:
     dt_s : float
         Frame time (s), in (0, 0.1].
     gravity_fps2 : float or None
-        Constant gravity (ft/s^2); None uses the inverse-square law of the altitude.
+        Constant gravity (ft/s^2); None: normal gravity at the equator, inverse-square in the
+        altitude (:func:`harness.native.dynamics.gravity_fps2`).
     """
 
     def __init__(self, airframe: Airframe, dt_s: float = DEFAULT_DT_S, gravity_fps2=None):

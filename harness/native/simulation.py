@@ -128,7 +128,8 @@ class NativeSimulator:
     aircraft_name : str
         Aircraft folder and file name.
     gravity_fps2 : float or None
-        Constant gravity; None: inverse-square gravity of the altitude (flat, still Earth).
+        Constant gravity; None: normal gravity at the equator (the JSBSim backend's initial
+        latitude), inverse-square in the altitude (flat, still Earth).
     """
 
     def __init__(
