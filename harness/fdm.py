@@ -265,8 +265,11 @@ class FDMSession:
         self._ic: dict[str, float] = {}
         controls = [*TRIM_CONTROLS, *(f"fcs/throttle-cmd-norm[{i}]"
                                       for i in range(self.engine_count))]
-        self._fresh_controls = {name: self.get(name) for name in controls
-                                if self.has_property(name)}
+        #: Load-time value of every property a run may leave changed: the trim controls and
+        #: anything written through :meth:`set` / :meth:`set_properties` (recorded at its first
+        #: write). :meth:`reset` restores them all, so no run depends on its predecessor.
+        self._fresh_values = {name: self.get(name) for name in controls
+                              if self.has_property(name)}
 
     def _set_integrators(self) -> None:
         for name in INTEGRATOR_PROPERTIES:
@@ -304,13 +307,20 @@ class FDMSession:
         return self.handle(name).get()
 
     def set(self, name: str, value: float) -> None:
-        """Write an existing property (``KeyError`` if it does not exist)."""
-        self.handle(name).set(value)
+        """Write an existing property (``KeyError`` if it does not exist).
+
+        The property's value before its first write is remembered and restored by
+        :meth:`reset`.
+        """
+        handle = self.handle(name)
+        self._fresh_values.setdefault(name, handle.get())
+        handle.set(value)
 
     def set_properties(self, values: Mapping[str, float]) -> None:
         """Write several existing properties; all names are checked before any is written."""
-        handles = [(self.handle(name), value) for name, value in values.items()]
-        for handle, value in handles:
+        handles = [(name, self.handle(name), value) for name, value in values.items()]
+        for name, handle, value in handles:
+            self._fresh_values.setdefault(name, handle.get())
             handle.set(value)
 
     @property
@@ -388,11 +398,13 @@ class FDMSession:
         for name in properties:
             self.handle(name)
         self._fdm.reset_to_initial_conditions(2)  # bit 2: reset models, skip RunIC
+        # A reset restores XML-declared properties only; FGTrim starts from the current control
+        # positions, and JSBSim's own inputs (fuel freeze, throttles, ...) keep what the last
+        # run wrote: put back every value a fresh session had.
+        for name, value in self._fresh_values.items():
+            self._handles[name].set(value)
         self._set_integrators()  # a reset restores JSBSim's default integrators
         self._write_ic()
-        # FGTrim starts from the current control positions, which a reset leaves where the
-        # previous run put them: start every run's trim from a fresh session's values.
-        self.set_properties(self._fresh_controls)
         self.set_properties(properties)
         if not self._fdm.run_ic():
             raise FDMError("reset: JSBSim run_ic failed")

@@ -156,6 +156,7 @@ def test_reset_reuse_flies_exactly_like_a_fresh_session():
                "icing/eta-final": 0.2, "icing/tmax-s": 0.0})
     fdm.trim()
     fdm.set("pilot/column-norm", -0.5)
+    fdm.set("propulsion/fuel_freeze", 1.0)  # a JSBSim input that a reset does not restore
     fdm.run(300)
     fdm.set_initial_conditions(3000.0, 40.0)
     fdm.reset()
