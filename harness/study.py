@@ -79,7 +79,7 @@ class StudyOptions:
     scenario: str
     overrides: tuple[str, ...] = ()
     runs: int = 200
-    seed: int = 1
+    seed: int = 0
     backend: str = "jsbsim"
     workers: int | None = None
     scheduler: str | None = None

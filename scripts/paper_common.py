@@ -27,7 +27,7 @@ def parser(description: str) -> argparse.ArgumentParser:
     p.add_argument("--scenario", default="paper-case", help="scenario (default paper-case)")
     p.add_argument("--runs", type=int, default=300,
                    help="Monte-Carlo runs (default 300; the paper flies 3000)")
-    p.add_argument("--seed", type=int, default=1, help="root seed (default 1)")
+    p.add_argument("--seed", type=int, default=0, help="root seed (default 0)")
     p.add_argument("--workers", type=int, help="process-pool size (default: CPU count)")
     p.add_argument("--backend", default="jsbsim", choices=("jsbsim", "native"))
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",

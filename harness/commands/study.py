@@ -27,8 +27,8 @@ def add_execution_arguments(parser: argparse.ArgumentParser) -> None:
                        help="process-pool size (default: CPU count)")
     where.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                        help="run on a Dask distributed cluster instead of a process pool")
-    parser.add_argument("--seed", type=int, default=1, metavar="S",
-                        help="root seed of every random stream (default 1)")
+    parser.add_argument("--seed", type=int, default=0, metavar="S",
+                        help="root seed of every random stream (default 0)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override a scenario field (repeatable)")
 
