@@ -29,12 +29,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from harness import aircraft
 from harness.backend import FlightResult, RunRecord, failed_record
 from harness.extremes import run_extremes
 from harness.fdm import FT_PER_M, FDMSession, session
 from harness.pilot import ScalarPilot, attitude_target_deg
-from harness.scenario import SENSOR_CHANNELS, ResolvedScenario
+from harness.run_properties import engage_properties, run_properties
+from harness.scenario import ResolvedScenario
 
 M_PER_FT = 1.0 / FT_PER_M
 
@@ -65,48 +65,6 @@ DETAIL_CHANNELS = (
     ("wheel", "pilot/wheel-norm", 1.0),
     ("gamma_deg", "flight-path/gamma-deg", 1.0),
 )
-
-
-def run_properties(scenario: ResolvedScenario) -> dict[str, float]:
-    """Return every property written after the reset, for this run (docs/interfaces.md names)."""
-    init = scenario.initial
-    props = {
-        **aircraft.configuration_properties(init.weight_lbf, init.cg_mac, init.flaps_deg,
-                                            init.gear_down),
-        "icing/t0-s": scenario.icing.t0_s,
-        "icing/tmax-s": scenario.icing.tmax_s,
-        "icing/eta-final": scenario.icing.eta_final,
-        "icing/shape": float(scenario.icing.shape_index()),
-        "fcs/fbw/engaged": 0.0,
-        "fcs/ap/engaged": 0.0,
-        "pilot/column-norm": 0.0,
-        "pilot/wheel-norm": 0.0,
-        "pilot/pedal-norm": 0.0,
-        "propulsion/fuel_freeze": 1.0,
-    }
-    for fault in scenario.faults:
-        prefix = f"fault/{fault.jsbsim_channel}"
-        props[f"{prefix}/mode"] = float(fault.mode_code())
-        props[f"{prefix}/onset-s"] = fault.onset_s
-        if fault.channel in SENSOR_CHANNELS:
-            props[f"{prefix}/stuck-deg"] = fault.value_deg if fault.mode == "stuck" else 0.0
-            props[f"{prefix}/bias-deg"] = fault.value_deg if fault.mode == "bias" else 0.0
-            props[f"{prefix}/scale"] = fault.factor if fault.mode == "scale" else 1.0
-        else:
-            props[f"{prefix}/stuck-deg"] = fault.value_deg if fault.mode == "stuck" else 0.0
-            props[f"{prefix}/effectiveness"] = fault.factor if fault.mode == "loss" else 1.0
-    return props
-
-
-def engage_properties(scenario: ResolvedScenario) -> dict[str, float]:
-    """Return the properties written after the trim (normal law, autopilot)."""
-    ap = scenario.autopilot
-    props = {"fcs/fbw/engaged": 1.0, "fcs/ap/engaged": 1.0 if ap.engaged else 0.0}
-    if ap.engaged:
-        props.update({"fcs/ap/airspeed-cmd-mps": ap.airspeed_cmd_mps,
-                      "fcs/ap/theta-cmd-deg": ap.theta_cmd_deg,
-                      "fcs/ap/phi-cmd-deg": ap.phi_cmd_deg})
-    return props
 
 
 class JSBSimBackend:

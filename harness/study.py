@@ -249,7 +249,7 @@ def run_study(options: StudyOptions, out_dir: Path, stream: TextIO | None = None
             outcome.windows[name] = _window(name, out_dir, options, stream)
     if options.compare_runs:
         with _timed(outcome, "JSBSim vs native", stream):
-            outcome.compare = _compare(options, out_dir / "compare", stream)
+            outcome.compare = _compare(options, out_dir / "compare")
     outcome.report = {k: str(v) for k, v in build_report(outcome, scenario, options).items()}
     return outcome
 
@@ -266,15 +266,14 @@ def _window(name: str, out_dir: Path, options: StudyOptions, stream: TextIO) -> 
             "wall_time_s": result.wall_time_s, "folder": str(out_dir / name)}
 
 
-def _compare(options: StudyOptions, out_dir: Path, stream: TextIO) -> dict | None:
-    """JSBSim against the native model on the same draws, when the native model exists."""
-    try:
-        from harness.native import compare
-    except ImportError as error:
-        print(f"[study] comparison skipped: {error}", file=stream)
-        return None
-    return compare.run_compare(options.scenario, list(options.overrides), options.compare_runs,
-                               options.seed, out_dir, workers=options.workers, stream=stream)
+def _compare(options: StudyOptions, out_dir: Path) -> dict:
+    """JSBSim against the native model on the same draws (``icerisk compare``)."""
+    from harness.commands.compare import run_compare
+
+    summary = run_compare(options.scenario, options.overrides, options.compare_runs,
+                          options.seed, out_dir)
+    figures = [str(p) for p in (out_dir / "qq.png", out_dir / "overlay.png") if p.is_file()]
+    return {**summary, "figures": figures}
 
 
 def summary_lines(outcome: StudyOutcome) -> Sequence[str]:

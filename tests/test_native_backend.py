@@ -11,21 +11,11 @@ from harness import sampling, scenario
 from harness.backend import STATUSES, make_backend
 from harness.cli import main
 from harness.native import batch_size
-from harness.native.simulation import engage_properties, run_properties
 
 
 def paper_runs(n: int, duration_s: float = 2.0):
     sc = scenario.load("paper-case", [f"scenario.duration_s={duration_s}"])
     return sampling.resolved_runs(sc, 3, n)
-
-
-def test_run_parameters_equal_the_jsbsim_backend():
-    """The native model writes the same run parameters as harness.flight (drift guard)."""
-    from harness import flight
-
-    for run in paper_runs(5):
-        assert run_properties(run) == flight.run_properties(run)
-        assert engage_properties(run) == flight.engage_properties(run)
 
 
 def test_batch_size_respects_the_recording_budget():

@@ -19,7 +19,7 @@ from harness.report import format_cell
 TINY = ("scenario.duration_s=40", "icing.tmax_s=20", "faults.aoa.onset_s=20",
         "faults.elevator_left.onset_s=20")
 SECTIONS = {"scenario", "runs", "fig6", "marginals", "copulas", "risk", "factors", "windows",
-            "hud", "timing"}
+            "hud", "compare", "timing"}
 
 
 def _icerisk(*args, check=True):
@@ -38,7 +38,8 @@ def _set_args():
 def study(tmp_path_factory):
     out = tmp_path_factory.mktemp("study") / "paper-case"
     _icerisk("study", "paper-case", "--runs", "30", "--factor-runs", "30", "--window-grid", "3",
-             "--boot", "19", "--workers", "2", *_set_args(), "--out", str(out))
+             "--compare-runs", "30", "--boot", "19", "--workers", "2", *_set_args(),
+             "--out", str(out))
     return out
 
 
@@ -47,11 +48,13 @@ def test_study_writes_every_stage(study):
     for path in ("study.json", ".icerisk-study", "campaign/results.sqlite",
                  "campaign/manifest.json", "analysis/analysis.json", "fig6/flight.png",
                  "hud/hud.html", "factors/factors.json", "factors/factors.png",
-                 "window-case1/window.csv", "window-case2/window.png", "report.html",
-                 "report.md"):
+                 "window-case1/window.csv", "window-case2/window.png", "compare/compare.json",
+                 "compare/qq.png", "report.html", "report.md"):
         assert (study / path).exists(), path
     analysis = json.loads((study / "analysis" / "analysis.json").read_text())
     assert analysis["n"] == 30
+    compare = json.loads((study / "compare" / "compare.json").read_text())
+    assert {compare["risk"][b]["n_ok"] for b in ("jsbsim", "native")} == {30}
 
 
 def _md_row(report: str, first_cell: str) -> list[str]:
@@ -94,7 +97,8 @@ def test_report_loads_in_a_browser_with_every_section(study):
 def test_rerun_resumes_and_other_seed_is_refused(study):
     before = (study / "analysis" / "analysis.json").read_text()
     _icerisk("study", "paper-case", "--runs", "30", "--factor-runs", "30", "--window-grid", "3",
-             "--boot", "19", "--workers", "2", *_set_args(), "--out", str(study))
+             "--compare-runs", "30", "--boot", "19", "--workers", "2", *_set_args(),
+             "--out", str(study))
     assert (study / "analysis" / "analysis.json").read_text() == before
     refused = _icerisk("study", "paper-case", "--runs", "30", "--seed", "7", *_set_args(),
                        "--out", str(study), check=False)

@@ -4,8 +4,8 @@ Output folder (created; refused if it holds files and is not an icerisk compare 
 
 * ``compare.json``: for ``v_min_mps`` and ``alpha_max_deg`` the two-sample K-S statistic and
   p-value (``ks_statistic``, ``ks_pvalue``) and the Anderson-Darling test, and ``risk`` per
-  backend (empirical probabilities of V_min < V_c, alpha_max > alpha_c and of both, with exact
-  Clopper-Pearson intervals and MIL-STD-882 levels);
+  backend (empirical probabilities of V_min < V_c, of alpha_max > alpha_c and of either, the
+  risk event, with exact Clopper-Pearson intervals and MIL-STD-882 levels);
 * ``compare.md``: the same as Markdown tables;
 * ``overlay.png``: time histories of the first draws on both backends;
 * ``qq.png``: QQ plots of V_min and alpha_max, native quantiles against JSBSim's (the seed
@@ -67,7 +67,8 @@ def risks(records) -> dict:
         "n_ok": len(rows),
         "speed": empirical_risk(speed),
         "stall": empirical_risk(stall),
-        "joint": empirical_risk(speed & stall),
+        # the flight-risk event of the seed paper's Eq. (9): either limit exceeded
+        "joint": empirical_risk(speed | stall),
     }
 
 
@@ -206,34 +207,55 @@ def markdown(summary: dict) -> str:
     return "\n".join(lines)
 
 
-def run(args: argparse.Namespace) -> int:
-    """Handle ``icerisk compare``."""
-    try:
-        if not 30 <= args.runs <= 100_000:
-            raise ValueError(
-                f"--runs {args.runs}: allowed range is 30..100000 (the two-sample tests need "
-                "at least 30 runs per backend)"
-            )
-        if not 0 <= args.overlay <= 10:
-            raise ValueError(f"--overlay {args.overlay}: allowed range is 0..10")
-        scenario = scenario_mod.load(args.scenario, args.set or [])
-        runs = sampling.resolved_runs(scenario, args.seed, args.runs)
-        folder = Path(args.out)
-        prepare_folder(folder)
-        backends = {"jsbsim": make_backend("jsbsim"), "native": make_backend("native")}
-    except (scenario_mod.ScenarioError, ValueError) as error:
-        print(f"icerisk compare: {error}", file=sys.stderr)
-        return 2
+def run_compare(scenario_name: str, overrides, runs: int, seed: int, out_dir: Path,
+                overlay: int = 3) -> dict:
+    """Fly the same draws on both backends and write the comparison into ``out_dir``.
+
+    Parameters
+    ----------
+    scenario_name : str
+        Shipped scenario name or TOML path.
+    overrides : sequence of str
+        ``KEY=VALUE`` scenario overrides.
+    runs : int
+        Draws flown on each backend, 30..100000.
+    seed : int
+        Root seed of the draws.
+    out_dir : pathlib.Path
+        Output folder (see the module docstring).
+    overlay : int
+        Draws shown in the time-history overlay, 0..10.
+
+    Returns
+    -------
+    dict
+        The content of ``compare.json``.
+
+    Raises
+    ------
+    ValueError
+        For an option out of its range, a bad scenario or an unusable folder.
+    """
+    if not 30 <= runs <= 100_000:
+        raise ValueError(f"--runs {runs}: allowed range is 30..100000 (the two-sample tests "
+                         "need at least 30 runs per backend)")
+    if not 0 <= overlay <= 10:
+        raise ValueError(f"--overlay {overlay}: allowed range is 0..10")
+    scenario = scenario_mod.load(scenario_name, list(overrides))
+    draws = sampling.resolved_runs(scenario, seed, runs)
+    folder = Path(out_dir)
+    prepare_folder(folder)
+    backends = {"jsbsim": make_backend("jsbsim"), "native": make_backend("native")}
     flown, wall = {}, {}
     for name, backend in backends.items():
         start = time.perf_counter()
-        flown[name] = fly_all(backend, runs, args.overlay)
+        flown[name] = fly_all(backend, draws, overlay)
         wall[name] = time.perf_counter() - start
-    tests = statistics(flown["jsbsim"], flown["native"], args.seed)
+    tests = statistics(flown["jsbsim"], flown["native"], seed)
     summary = {
         "scenario": scenario.name,
-        "runs": args.runs,
-        "seed": args.seed,
+        "runs": runs,
+        "seed": seed,
         **tests,
         "risk": {name: risks([r.record for r in results]) for name, results in flown.items()},
         "status": {name: [r.record.status for r in results] for name, results in flown.items()},
@@ -241,11 +263,22 @@ def run(args: argparse.Namespace) -> int:
     }
     (folder / "compare.json").write_text(json.dumps(summary, indent=2, default=float) + "\n")
     (folder / "compare.md").write_text(markdown(summary))
-    if args.overlay:
-        plot_overlay(folder / "overlay.png", flown["jsbsim"], flown["native"], args.overlay)
+    if overlay:
+        plot_overlay(folder / "overlay.png", flown["jsbsim"], flown["native"], overlay)
     plot_qq(folder / "qq.png", tests)
+    return summary
+
+
+def run(args: argparse.Namespace) -> int:
+    """Handle ``icerisk compare``."""
+    try:
+        summary = run_compare(args.scenario, args.set or [], args.runs, args.seed, args.out,
+                              args.overlay)
+    except (scenario_mod.ScenarioError, ValueError) as error:
+        print(f"icerisk compare: {error}", file=sys.stderr)
+        return 2
     print(markdown(summary))
-    print(f"written to {folder}")
+    print(f"written to {args.out}")
     return 0
 
 

@@ -37,7 +37,8 @@ from harness.native.atmosphere import standard_atmosphere_ft
 from harness.native.fcs import ControlSystem, SystemFileError, load_systems
 from harness.native.model import FrameState, NativeAircraft
 from harness.pilot import PilotModel
-from harness.scenario import SENSOR_CHANNELS, ResolvedScenario
+from harness.run_properties import engage_properties, run_properties
+from harness.scenario import ResolvedScenario
 
 M_PER_FT = 0.3048
 KTS_PER_FPS = 1.0 / 1.6878098571011957
@@ -63,52 +64,6 @@ STATE_INPUTS = (
     "velocities/q-rad_sec",
     "velocities/r-rad_sec",
 )
-
-
-def run_properties(scenario: ResolvedScenario) -> dict[str, float]:
-    """Every run parameter written after a reset (the same values as ``harness.flight``)."""
-    init = scenario.initial
-    props = {
-        **aircraft.configuration_properties(
-            init.weight_lbf, init.cg_mac, init.flaps_deg, init.gear_down
-        ),
-        "icing/t0-s": scenario.icing.t0_s,
-        "icing/tmax-s": scenario.icing.tmax_s,
-        "icing/eta-final": scenario.icing.eta_final,
-        "icing/shape": float(scenario.icing.shape_index()),
-        "fcs/fbw/engaged": 0.0,
-        "fcs/ap/engaged": 0.0,
-        "pilot/column-norm": 0.0,
-        "pilot/wheel-norm": 0.0,
-        "pilot/pedal-norm": 0.0,
-        "propulsion/fuel_freeze": 1.0,
-    }
-    for fault in scenario.faults:
-        prefix = f"fault/{fault.jsbsim_channel}"
-        props[f"{prefix}/mode"] = float(fault.mode_code())
-        props[f"{prefix}/onset-s"] = fault.onset_s
-        props[f"{prefix}/stuck-deg"] = fault.value_deg if fault.mode == "stuck" else 0.0
-        if fault.channel in SENSOR_CHANNELS:
-            props[f"{prefix}/bias-deg"] = fault.value_deg if fault.mode == "bias" else 0.0
-            props[f"{prefix}/scale"] = fault.factor if fault.mode == "scale" else 1.0
-        else:
-            props[f"{prefix}/effectiveness"] = fault.factor if fault.mode == "loss" else 1.0
-    return props
-
-
-def engage_properties(scenario: ResolvedScenario) -> dict[str, float]:
-    """The properties written after the trim (normal law, autopilot), as ``harness.flight``."""
-    ap = scenario.autopilot
-    props = {"fcs/fbw/engaged": 1.0, "fcs/ap/engaged": 1.0 if ap.engaged else 0.0}
-    if ap.engaged:
-        props.update(
-            {
-                "fcs/ap/airspeed-cmd-mps": ap.airspeed_cmd_mps,
-                "fcs/ap/theta-cmd-deg": ap.theta_cmd_deg,
-                "fcs/ap/phi-cmd-deg": ap.phi_cmd_deg,
-            }
-        )
-    return props
 
 
 def calibrated_airspeed_fps(mach, pressure_psf):
