@@ -261,7 +261,7 @@ def test_altitude_task_holds_height_better_than_attitude_task(backend):
 
 def test_flight_figure_without_optional_channels(tmp_path):
     # A backend that records no displayed bank angle and no wheel still gets its figure.
-    from harness.commands.fly import plot_flight
+    from harness.flyout import plot_flight
 
     series = synthetic(200)
     for name in ("alpha_sensed_deg", "alpha_stall_deg", "elevator_left_deg",
