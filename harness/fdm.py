@@ -313,15 +313,21 @@ class FDMSession:
         :meth:`reset`.
         """
         handle = self.handle(name)
-        self._fresh_values.setdefault(name, handle.get())
+        self._remember_fresh(name, handle)
         handle.set(value)
 
     def set_properties(self, values: Mapping[str, float]) -> None:
         """Write several existing properties; all names are checked before any is written."""
         handles = [(name, self.handle(name), value) for name, value in values.items()]
         for name, handle, value in handles:
-            self._fresh_values.setdefault(name, handle.get())
+            self._remember_fresh(name, handle)
             handle.set(value)
+
+    def _remember_fresh(self, name: str, handle: PropertyHandle) -> None:
+        """Keep the value a property had before its first write (initial-condition
+        properties excepted: :meth:`reset` writes the stored initial conditions itself)."""
+        if name not in self._fresh_values and not name.startswith("ic/"):
+            self._fresh_values[name] = handle.get()
 
     @property
     def sim_time_s(self) -> float:

@@ -144,11 +144,8 @@ def test_initial_condition_errors_name_the_field_and_range(kwargs, message):
         session().set_initial_conditions(**kwargs)
 
 
-@pytest.mark.slow
-def test_reset_reuse_flies_exactly_like_a_fresh_session():
-    with ProcessPoolExecutor(max_workers=1,
-                             mp_context=multiprocessing.get_context("spawn")) as pool:
-        fresh = pool.submit(_fresh_flight, 0.2).result()
+def _dirty_then_fly(column: float) -> np.ndarray:
+    """Use a session for other runs through its API, then fly the reference pulse."""
     fdm = session()
     # dirty the session: another configuration, a strong opposite input, a failed trim
     fdm.set_initial_conditions(6000.0, mach=0.6)
@@ -161,7 +158,17 @@ def test_reset_reuse_flies_exactly_like_a_fresh_session():
     fdm.set_initial_conditions(3000.0, 40.0)
     fdm.reset()
     fdm.trim(strict=False)
-    reused = _fly_pulse(fdm, 0.2)
+    return _fly_pulse(fdm, column)
+
+
+@pytest.mark.slow
+def test_reset_reuse_flies_exactly_like_a_fresh_session():
+    """Each flight in its own new process, so the rest of the test session cannot leak in."""
+    spawn = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=1, mp_context=spawn) as pool:
+        fresh = pool.submit(_fresh_flight, 0.2).result()
+    with ProcessPoolExecutor(max_workers=1, mp_context=spawn) as pool:
+        reused = pool.submit(_dirty_then_fly, 0.2).result()
     assert np.ptp(reused[:, 0]) > 0.5  # the pulse really moved alpha (deg)
     # Same binary, same inputs: any difference at all is state leaking through the reset.
     np.testing.assert_array_equal(reused, fresh)
