@@ -116,3 +116,14 @@ def test_bad_options_fail_before_any_flight(tmp_path):
                     check=False)
     assert done.returncode == 2 and "not an icerisk study folder" in done.stderr
     assert (tmp_path / "user" / "notes.txt").read_text() == "mine"
+
+
+@pytest.mark.slow
+def test_study_on_the_native_backend(tmp_path):
+    out = tmp_path / "native"
+    _icerisk("study", "paper-case", "--backend", "native", "--runs", "30", "--window", "none",
+             "--boot", "19", "--workers", "2", *_set_args(), "--out", str(out))
+    analysis = json.loads((out / "analysis" / "analysis.json").read_text())
+    manifest = json.loads((out / "campaign" / "manifest.json").read_text())
+    assert analysis["n"] == 30 and manifest["backend"] == "native"
+    assert "Flight risk" in (out / "report.md").read_text()
