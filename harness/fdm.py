@@ -270,6 +270,13 @@ class FDMSession:
         #: write). :meth:`reset` restores them all, so no run depends on its predecessor.
         self._fresh_values = {name: self.get(name) for name in controls
                               if self.has_property(name)}
+        #: Every property's value right after loading, the source of those fresh values.
+        self._load_values = {
+            name: self._manager.get_node(name).get_double_value()
+            for name in (line.split(" ")[0] for line in
+                         self._fdm.query_property_catalog("/").splitlines())
+            if name and not name.startswith("ic/")
+        }
 
     def _set_integrators(self) -> None:
         for name in INTEGRATOR_PROPERTIES:
@@ -324,10 +331,11 @@ class FDMSession:
             handle.set(value)
 
     def _remember_fresh(self, name: str, handle: PropertyHandle) -> None:
-        """Keep the value a property had before its first write (initial-condition
-        properties excepted: :meth:`reset` writes the stored initial conditions itself)."""
+        """Keep the value a property had after loading, to be restored by :meth:`reset`
+        (initial-condition properties excepted: :meth:`reset` writes the stored initial
+        conditions itself)."""
         if name not in self._fresh_values and not name.startswith("ic/"):
-            self._fresh_values[name] = handle.get()
+            self._fresh_values[name] = self._load_values.get(name, handle.get())
 
     @property
     def sim_time_s(self) -> float:
@@ -370,6 +378,9 @@ class FDMSession:
         else:
             ic["ic/mach"] = check_range("mach", mach)
         ic.update({
+            # FGTrim leaves its trimmed alpha in the initial conditions: start every run's
+            # trim from alpha 0, as a fresh session does
+            "ic/alpha-deg": 0.0,
             "ic/gamma-deg": check_range("gamma_deg", gamma_deg),
             "ic/psi-true-deg": check_range("heading_deg", heading_deg),
             "ic/beta-deg": 0.0, "ic/phi-deg": 0.0,
@@ -509,9 +520,11 @@ class FDMSession:
         its inputs are the JSBSim standard commands ``ThtlCmd, DaCmd, DeCmd, DrCmd``. The
         transport747 surfaces follow the ``pilot/*`` inceptors through actuators whose lag is
         not a JSBSim state, so only the throttle column of ``B`` is non-zero; use ``A`` for
-        the modes. The state is left as found up to round-off (relative 1e-12).
+        the modes. The state is left as found up to round-off (relative 1e-12); JSBSim's
+        linearisation leaves the frame time at 0, so it is set back to ``dt_s``.
         """
         lin = jsbsim.FGLinearization(self._fdm)
+        self._fdm.set_dt(self.dt_s)
         A, B, C, D = (np.array(m, dtype=float) for m in lin.state_space)
         return LinearModel(A=A, B=B, C=C, D=D,
                            state_names=tuple(lin.x_names), state_units=tuple(lin.x_units),

@@ -5,6 +5,8 @@ from __future__ import annotations
 import csv
 import json
 import math
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
 
 import pytest
 
@@ -48,9 +50,15 @@ def test_fly_command_refuses_a_bad_scenario_before_flying(tmp_path, capsys):
     assert "faults.elevator_left.value_deg" in capsys.readouterr().err
 
 
-def test_pool_campaign_equals_in_process_flights_and_exports(tmp_path, capsys):
+def _fly_reversed(seed: int, n: int) -> dict:
     from harness.flight import JSBSimBackend
 
+    scenario = sc.load("paper-case", SHORT[1::2])
+    runs = sampling.resolved_runs(scenario, seed, n)[::-1]
+    return {r.record.run_index: r.record.to_row() for r in JSBSimBackend().fly(runs)}
+
+
+def test_pool_campaign_equals_in_process_flights_and_exports(tmp_path, capsys):
     out = tmp_path / "c"
     assert main(["campaign", "paper-case", "--runs", "5", "--seed", "3", "--workers", "2",
                  *SHORT, "--out", str(out)]) == 0
@@ -59,11 +67,13 @@ def test_pool_campaign_equals_in_process_flights_and_exports(tmp_path, capsys):
     with open(tmp_path / "runs.csv") as handle:
         rows = list(csv.DictReader(handle))
     assert [int(r["run_index"]) for r in rows] == list(range(5))
-    # The same draws flown here, in reverse order, on this process's session: every worker's
-    # reused, reset session must give the same numbers to the last digit.
-    scenario = sc.load("paper-case", SHORT[1::2])
-    runs = sampling.resolved_runs(scenario, 3, 5)[::-1]
-    records = {r.record.run_index: r.record.to_row() for r in JSBSimBackend().fly(runs)}
+    # The same draws flown in reverse order on one new process's session: every worker's
+    # reused, reset session must give the same numbers to the last digit. (A new process: this
+    # one's session has trimmed at other flight conditions in other tests, which changes a
+    # trim in its last bit; see docs/harness.md.)
+    spawn = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=1, mp_context=spawn) as pool:
+        records = pool.submit(_fly_reversed, 3, 5).result()
     for row in rows:
         mine = records[int(row["run_index"])]
         for key in ("v_min_mps", "alpha_max_deg", "altitude_loss_m", "nz_max_g", "seed",

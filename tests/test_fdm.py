@@ -264,3 +264,15 @@ def test_full_trim_agrees_with_the_longitudinal_trim_of_a_symmetric_aircraft():
     assert abs(fdm.get("attitude/phi-deg")) < 1e-6 and abs(fdm.get("aero/beta-deg")) < 1e-6
     with pytest.raises(ValueError, match="mode = 'sideways' is not one of"):
         fdm.trim("sideways")
+
+
+def test_linearisation_leaves_the_frame_time_and_the_next_flight_alone():
+    """JSBSim's FGLinearization sets dt to 0; the session must put the frame back."""
+    harness.modes()
+    fdm = session()
+    assert fdm.exec.get_delta_t() == fdm.dt_s
+    fdm.set_initial_conditions(3000.0, 120.0)
+    fdm.reset()
+    fdm.trim()
+    fdm.run(50)
+    assert fdm.sim_time_s == pytest.approx(50 * fdm.dt_s, rel=1e-12)
