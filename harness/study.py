@@ -20,7 +20,8 @@ from __future__ import annotations
 import json
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import TextIO
@@ -179,21 +180,14 @@ def analyze_campaign(folder: Path, out_dir: Path, seed: int, n_boot_gof: int,
     return json.loads((Path(out_dir) / "analysis.json").read_text())
 
 
-def _timed(outcome: StudyOutcome, stage: str, stream: TextIO):
-    """Context manager recording the wall time of a stage and announcing it."""
-
-    class _Stage:
-        def __enter__(self):
-            print(f"[study] {stage} ...", file=stream, flush=True)
-            self.start = time.perf_counter()
-
-        def __exit__(self, *exc):
-            outcome.stage_wall_s[stage] = time.perf_counter() - self.start
-            print(f"[study] {stage} done in {outcome.stage_wall_s[stage]:.1f} s", file=stream,
-                  flush=True)
-            return False
-
-    return _Stage()
+@contextmanager
+def _timed(outcome: StudyOutcome, stage: str, stream: TextIO) -> Iterator[None]:
+    """Announce a stage and record its wall time (s) in ``outcome.stage_wall_s``."""
+    print(f"[study] {stage} ...", file=stream, flush=True)
+    start = time.perf_counter()
+    yield
+    outcome.stage_wall_s[stage] = time.perf_counter() - start
+    print(f"[study] {stage} done in {outcome.stage_wall_s[stage]:.1f} s", file=stream, flush=True)
 
 
 def run_study(options: StudyOptions, out_dir: Path, stream: TextIO | None = None) -> StudyOutcome:
