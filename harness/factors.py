@@ -144,16 +144,17 @@ def monotonicity(records: Sequence[dict]) -> dict:
 
     For each risk measure, every combination with k factors is compared with every combination
     with fewer factors that it contains; the finding holds when no such pair has the larger set
-    at a lower point estimate. ``separated`` additionally asks the intervals not to overlap.
+    at a lower point estimate, ``strict`` when every such pair has it at a higher one, and
+    ``separated`` when, in addition, the intervals do not overlap.
 
     Returns
     -------
     dict
-        ``{measure: {"holds": bool, "separated": bool, "violations": [...]}}``.
+        ``{measure: {"holds": bool, "strict": bool, "separated": bool, "violations": [...]}}``.
     """
     out = {}
     for key in RISK_KEYS:
-        violations, separated = [], True
+        violations, separated, strict = [], True, True
         for big in records:
             for small in records:
                 if not (set(small["factors"]) < set(big["factors"])):
@@ -163,9 +164,12 @@ def monotonicity(records: Sequence[dict]) -> dict:
                     continue
                 if p_big < p_small:
                     violations.append(f"{big['name']} {p_big:.4g} < {small['name']} {p_small:.4g}")
+                if p_big <= p_small:
+                    strict = False
                 if big["risk"][key]["ci_low"] <= small["risk"][key]["ci_high"]:
                     separated = False
-        out[key] = {"holds": not violations, "separated": separated and not violations,
+        out[key] = {"holds": not violations, "strict": strict and not violations,
+                    "separated": separated and strict and not violations,
                     "violations": violations}
     return out
 

@@ -145,10 +145,15 @@ def _factors_section(outcome: StudyOutcome) -> Section | None:
     verdict = outcome.factors["monotone"]
     lines = []
     for key, v in verdict.items():
-        if v["holds"]:
-            extra = " with non-overlapping intervals" if v["separated"] else \
-                " (point estimates; some intervals overlap)"
-            lines.append(f"{key}: the risk grows with the number of factors here{extra}.")
+        if v["separated"]:
+            lines.append(f"{key}: the risk grows with the number of factors here, with "
+                         "non-overlapping intervals.")
+        elif v["strict"]:
+            lines.append(f"{key}: the risk grows with the number of factors here (point "
+                         "estimates; some intervals overlap).")
+        elif v["holds"]:
+            lines.append(f"{key}: the risk does not decrease as factors are added, but some "
+                         "combinations are equal, so it does not strictly grow here.")
         else:
             lines.append(f"{key}: the paper's finding does NOT hold here: "
                          + "; ".join(v["violations"]) + ".")

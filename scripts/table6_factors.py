@@ -15,5 +15,6 @@ if __name__ == "__main__":
     result = run_factors(args.scenario, args.set, args.runs, args.seed, args.out / "factors",
                          executor, args.backend, n_boot_gof=args.boot)
     for key, verdict in result["monotone"].items():
-        print(f"risk grows with the number of factors ({key}): {verdict['holds']}")
+        print(f"risk grows with the number of factors ({key}): strictly {verdict['strict']}, "
+              f"never decreases {verdict['holds']}")
     print(args.out / "factors" / "table6_factors.md")

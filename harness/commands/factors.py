@@ -52,7 +52,8 @@ def run(args: argparse.Namespace) -> int:
             print(f"{row[0]:36s} {row[1]:9s} p = {text} [{row[3]:.4g}, {row[4]:.4g}] "
                   f"level {row[5]}")
     for key, verdict in result["monotone"].items():
-        print(f"risk grows with the number of factors ({key}): "
-              f"{'yes' if verdict['holds'] else 'no: ' + '; '.join(verdict['violations'])}")
+        answer = ("yes" if verdict["strict"] else "never decreases, but not strictly"
+                  if verdict["holds"] else "no: " + "; ".join(verdict["violations"]))
+        print(f"risk grows with the number of factors ({key}): {answer}")
     print(f"written to {args.out}")
     return 0
