@@ -8,7 +8,7 @@ shipped as the package ``icerisk_jsbsim``.
 from __future__ import annotations
 
 import hashlib
-from importlib import resources
+import importlib.util
 from pathlib import Path
 
 AIRCRAFT_NAME = "transport747"
@@ -25,7 +25,14 @@ def jsbsim_root() -> Path:
     source_root = Path(__file__).resolve().parent.parent
     if (source_root / "aircraft" / AIRCRAFT_NAME).is_dir():
         return source_root
-    return Path(str(resources.files("icerisk_jsbsim")))
+    # ``icerisk_jsbsim`` is a namespace package (data folders only): take its folder on disk.
+    spec = importlib.util.find_spec("icerisk_jsbsim")
+    for location in (spec.submodule_search_locations or []) if spec else []:
+        if (Path(location) / "aircraft" / AIRCRAFT_NAME).is_dir():
+            return Path(location)
+    raise FileNotFoundError(
+        f"no JSBSim data: neither {source_root / 'aircraft' / AIRCRAFT_NAME} nor an installed "
+        "icerisk_jsbsim package holds the aircraft; reinstall icerisk")
 
 
 def xml_files(root: Path | None = None) -> list[Path]:
