@@ -43,9 +43,7 @@ from harness import manifest, sampling
 from harness.backend import Backend, RunRecord, failed_record, make_backend, resolve_factory
 from harness.progress import Progress
 from harness.scenario import ResolvedScenario, Scenario
-from harness.store import ResultStore
-
-DATABASE = "results.sqlite"
+from harness.store import DATABASE, ResultStore
 
 _worker_backends: dict[str, Backend] = {}
 _worker_lock = threading.Lock()

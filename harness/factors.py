@@ -24,7 +24,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from harness import campaign  # noqa: E402
+from harness import campaign, store  # noqa: E402
 from harness import scenario as scenario_mod
 from stats import risk as risk_mod  # noqa: E402
 from stats.describe import SampleError  # noqa: E402
@@ -64,9 +64,7 @@ RISK_KEYS = ("v_min", "alpha_max", "joint", "empirical")
 
 def _empirical_only(folder: Path) -> dict:
     """Exceedance fraction with its interval when the model-based statistics cannot be fitted."""
-    from harness.commands.analyze import read_campaign
-
-    data = read_campaign(folder)
+    data = store.read_ok_extremes(folder)
     v = np.asarray(data["v_min_mps"], dtype=float)
     a = np.asarray(data["alpha_max_deg"], dtype=float)
     events = (v < np.asarray(data["v_c_mps"])) | (a > np.asarray(data["alpha_c_deg"]))

@@ -17,6 +17,12 @@ from typing import Any
 
 from harness.backend import EXTREME_FIELDS, FLAG_FIELDS, RunRecord
 
+#: File name of a campaign's results database inside its folder.
+DATABASE = "results.sqlite"
+#: Extremes the statistics need from every run, and the per-run limits they may use.
+EXTREME_COLUMNS = ("v_min_mps", "alpha_max_deg")
+LIMIT_COLUMNS = ("v_c_mps", "alpha_c_deg")
+
 
 def columns(draw_keys: Iterable[str]) -> list[tuple[str, str]]:
     """Return ``[(column, SQL type)]`` of the runs table for the given random fields."""
@@ -169,3 +175,44 @@ def export_parquet(database: Path, parquet_path: Path) -> int:
     table = pa.table({name: [row[j] for row in rows] for j, name in enumerate(names)})
     pq.write_table(table, parquet_path)
     return len(rows)
+
+
+def read_ok_extremes(folder: Path) -> dict[str, list[float]]:
+    """Read the extremes (and per-run limits) of the runs with status ``ok`` of a campaign.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        Campaign folder holding :data:`DATABASE`.
+
+    Returns
+    -------
+    dict of str to list of float
+        :data:`EXTREME_COLUMNS` and those of :data:`LIMIT_COLUMNS` the campaign recorded, in
+        run order (a limit column that is NULL for every run is left out).
+
+    Raises
+    ------
+    ValueError
+        If the folder holds no database, or its ``runs`` table lacks a needed column.
+    """
+    db_path = Path(folder) / DATABASE
+    if not db_path.is_file():
+        raise ValueError(f"{folder}: no {DATABASE} (not a campaign folder)")
+    db, names = open_existing(db_path)
+    try:
+        for name in EXTREME_COLUMNS + ("status",):
+            if name not in names:
+                raise ValueError(f"{db_path}: table 'runs' has no column '{name}'")
+        present = [c for c in EXTREME_COLUMNS + LIMIT_COLUMNS if c in names]
+        query = (f"SELECT {', '.join(present)} FROM runs WHERE status = 'ok' "
+                 "ORDER BY run_index")
+        rows = db.execute(query).fetchall()
+    finally:
+        db.close()
+    data = {c: [math.nan if r[j] is None else float(r[j]) for r in rows]
+            for j, c in enumerate(present)}
+    for c in LIMIT_COLUMNS:  # a campaign without a limit model stores NULL critical values
+        if c in data and all(math.isnan(v) for v in data[c]):
+            del data[c]
+    return data

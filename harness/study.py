@@ -26,7 +26,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import TextIO
 
-from harness import campaign, hud, manifest, window_run
+from harness import campaign, hud, manifest, store, window_run
 from harness import scenario as scenario_mod
 from harness.flyout import fly_to_folder
 from harness.study_report import build_report
@@ -169,9 +169,7 @@ def analyze_campaign(folder: Path, out_dir: Path, seed: int, n_boot_gof: int,
     stats.describe.SampleError
         If the sample is too small or degenerate for the statistics (the message says why).
     """
-    from harness.commands.analyze import read_campaign
-
-    data = read_campaign(folder)
+    data = store.read_ok_extremes(folder)
     result = analysis.analyze(
         data["v_min_mps"], data["alpha_max_deg"], data.get("v_c_mps"), data.get("alpha_c_deg"),
         n_boot_gof=n_boot_gof, n_boot_risk=n_boot_risk, seed=seed, compare=compare,

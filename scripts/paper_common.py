@@ -15,8 +15,7 @@ from pathlib import Path
 os.environ.setdefault("JSBSIM_DEBUG", "0")
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-from harness import campaign, scenario  # noqa: E402
-from harness.commands.analyze import read_campaign  # noqa: E402
+from harness import campaign, scenario, store  # noqa: E402
 from stats import analysis  # noqa: E402
 
 
@@ -48,10 +47,10 @@ def campaign_folder(args: argparse.Namespace, backend: str | None = None) -> Pat
 
 def analysis_result(args: argparse.Namespace, compare_backend: str | None = None):
     """Return the statistics of the campaign (with a second backend's sample to compare)."""
-    data = read_campaign(campaign_folder(args))
+    data = store.read_ok_extremes(campaign_folder(args))
     compare = None
     if compare_backend is not None:
-        other = read_campaign(campaign_folder(args, compare_backend))
+        other = store.read_ok_extremes(campaign_folder(args, compare_backend))
         compare = {k: other[k] for k in ("v_min_mps", "alpha_max_deg")}
     return analysis.analyze(data["v_min_mps"], data["alpha_max_deg"], data.get("v_c_mps"),
                             data.get("alpha_c_deg"), n_boot_gof=args.boot, seed=args.seed,

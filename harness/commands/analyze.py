@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import math
 import sys
 from pathlib import Path
 
@@ -17,9 +16,8 @@ from harness import store
 from stats import analysis, gof
 from stats.describe import SampleError
 
-REQUIRED = ("v_min_mps", "alpha_max_deg")
-OPTIONAL = ("v_c_mps", "alpha_c_deg")
-DATABASE = "results.sqlite"
+REQUIRED = store.EXTREME_COLUMNS
+OPTIONAL = store.LIMIT_COLUMNS
 
 
 def register(subparsers) -> None:
@@ -28,7 +26,7 @@ def register(subparsers) -> None:
         "analyze", help="fit marginals and copulas to run extremes and compute the flight risk",
         description="Statistics of run extremes: Tables 1-5, Figs 7-10 and the flight risk.")
     p.add_argument("source", type=Path, metavar="SOURCE",
-                   help=f"campaign folder (with {DATABASE}) or CSV file of run extremes")
+                   help=f"campaign folder (with {store.DATABASE}) or CSV file of run extremes")
     p.add_argument("--out", type=Path, required=True, metavar="DIR",
                    help="folder for the tables (CSV, Markdown) and figures (PNG)")
     p.add_argument("--json", type=Path, metavar="FILE",
@@ -75,34 +73,10 @@ def read_csv(path: Path) -> dict[str, list[float]]:
     return data
 
 
-def read_campaign(folder: Path) -> dict[str, list[float]]:
-    """Read the extremes of the runs with status ``ok`` from a campaign's results database."""
-    db_path = folder / DATABASE
-    if not db_path.is_file():
-        raise SampleError(f"{folder}: no {DATABASE} (not a campaign folder)")
-    db, names = store.open_existing(db_path)
-    try:
-        for name in REQUIRED + ("status",):
-            if name not in names:
-                raise SampleError(f"{db_path}: table 'runs' has no column '{name}'")
-        present = [c for c in REQUIRED + OPTIONAL if c in names]
-        query = (f"SELECT {', '.join(present)} FROM runs WHERE status = 'ok' "
-                 "ORDER BY run_index")
-        rows = db.execute(query).fetchall()
-    finally:
-        db.close()
-    data = {c: [math.nan if r[j] is None else float(r[j]) for r in rows]
-            for j, c in enumerate(present)}
-    for c in OPTIONAL:  # a campaign without a limit model stores NULL critical values
-        if c in data and all(math.isnan(v) for v in data[c]):
-            del data[c]
-    return data
-
-
 def load(source: Path) -> dict[str, list[float]]:
     """Columns of a campaign folder or CSV file."""
     if source.is_dir():
-        return read_campaign(source)
+        return store.read_ok_extremes(source)
     if source.is_file():
         return read_csv(source)
     raise SampleError(f"{source}: no such file or folder")
