@@ -62,7 +62,7 @@ def write_table(args: argparse.Namespace, name: str) -> list[Path]:
     result = analysis_result(args)
     header, rows = analysis.tables(result.summary)[name]
     args.out.mkdir(parents=True, exist_ok=True)
-    paths = analysis._write_table(args.out / name, header, rows)
+    paths = analysis.write_table(args.out / name, header, rows)
     for path in paths:
         print(path)
     return paths

@@ -303,7 +303,8 @@ def tables(summary: dict) -> dict[str, tuple[list[str], list[list]]]:
     return out
 
 
-def _write_table(path_stem: Path, header, rows) -> list[Path]:
+def write_table(path_stem: Path, header, rows) -> list[Path]:
+    """Write one table as ``path_stem.csv`` and ``path_stem.md``; return both paths."""
     csv_path = path_stem.with_suffix(".csv")
     with csv_path.open("w", newline="") as fh:
         writer = csv.writer(fh)
@@ -349,7 +350,7 @@ def write_outputs(result: AnalysisResult, out_dir, json_path=None) -> list[Path]
     out.mkdir(parents=True, exist_ok=True)
     written = []
     for name, (header, rows) in tables(result.summary).items():
-        written += _write_table(out / name, header, rows)
+        written += write_table(out / name, header, rows)
     written += plots.all_figures(result, out)
     jp = Path(json_path) if json_path is not None else out / "analysis.json"
     jp.parent.mkdir(parents=True, exist_ok=True)
