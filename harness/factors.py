@@ -26,6 +26,7 @@ import numpy as np  # noqa: E402
 
 from harness import campaign, store  # noqa: E402
 from harness import scenario as scenario_mod
+from stats import analysis  # noqa: E402
 from stats import risk as risk_mod  # noqa: E402
 from stats.describe import SampleError  # noqa: E402
 
@@ -190,15 +191,7 @@ def table_rows(records: Sequence[dict]) -> tuple[list[str], list[list]]:
 
 def write_table(records: Sequence[dict], out_dir: Path) -> None:
     """Write ``table6_factors.csv`` and ``table6_factors.md``."""
-    from harness.report import format_cell
-
-    header, rows = table_rows(records)
-    lines = [",".join(header)]
-    lines += [",".join(str(v) for v in row) for row in rows]
-    (out_dir / "table6_factors.csv").write_text("\n".join(lines) + "\n")
-    md = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    md += ["| " + " | ".join(format_cell(v) for v in row) + " |" for row in rows]
-    (out_dir / "table6_factors.md").write_text("\n".join(md) + "\n")
+    analysis.write_table(Path(out_dir) / "table6_factors", *table_rows(records))
 
 
 def plot_factors(records: Sequence[dict], path: Path) -> None:
