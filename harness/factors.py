@@ -66,10 +66,9 @@ RISK_KEYS = ("v_min", "alpha_max", "joint", "empirical")
 def _empirical_only(folder: Path) -> dict:
     """Exceedance fraction with its interval when the model-based statistics cannot be fitted."""
     data = store.read_ok_extremes(folder)
-    v = np.asarray(data["v_min_mps"], dtype=float)
-    a = np.asarray(data["alpha_max_deg"], dtype=float)
-    events = (v < np.asarray(data["v_c_mps"])) | (a > np.asarray(data["alpha_c_deg"]))
-    return risk_mod.empirical_risk(events)
+    speed, stall = risk_mod.limit_events(data["v_min_mps"], data["v_c_mps"],
+                                         data["alpha_max_deg"], data["alpha_c_deg"])
+    return risk_mod.empirical_risk(speed | stall)
 
 
 def run_factors(scenario: str, overrides: Sequence[str], runs: int, seed: int, out_dir: Path,

@@ -81,6 +81,27 @@ def joint_risk_raw(raw_copula_cdf: Callable, p_v_low, f_a) -> np.ndarray:
     return 1.0 - (f_a - np.asarray(raw_copula_cdf(p_v_low, f_a), float))
 
 
+def limit_events(v_min_mps, v_c_mps, alpha_max_deg, alpha_c_deg) -> tuple[np.ndarray, np.ndarray]:
+    """Per-run exceedances of the risk definition (seed paper Eq. 9).
+
+    Parameters
+    ----------
+    v_min_mps, v_c_mps : array_like
+        Minimum airspeed of each run and its critical speed (m/s).
+    alpha_max_deg, alpha_c_deg : array_like
+        Maximum angle of attack of each run and its stall angle of attack (deg).
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        Boolean arrays ``V_min < V_c`` and ``alpha_max > alpha_c``; the risk event of a run is
+        their union.
+    """
+    speed = np.asarray(v_min_mps, dtype=float) < np.asarray(v_c_mps, dtype=float)
+    stall = np.asarray(alpha_max_deg, dtype=float) > np.asarray(alpha_c_deg, dtype=float)
+    return speed, stall
+
+
 def empirical_risk(events, confidence: float = 0.95) -> dict:
     """Exceedance fraction of a sample of run outcomes with Wilson and Clopper-Pearson intervals.
 

@@ -53,16 +53,13 @@ def prepare_folder(folder: Path) -> None:
 
 def risks(records) -> dict:
     """Empirical risk probabilities of one backend's ``ok`` runs."""
-    from stats.risk import empirical_risk
+    from stats.risk import empirical_risk, limit_events
 
     rows = [r.to_row() for r in records if r.status == "ok"]
     if not rows:
         return {"n_ok": 0}
-    v = np.array([r["v_min_mps"] for r in rows])
-    vc = np.array([r["v_c_mps"] for r in rows])
-    a = np.array([r["alpha_max_deg"] for r in rows])
-    ac = np.array([r["alpha_c_deg"] for r in rows])
-    speed, stall = v < vc, a > ac
+    speed, stall = limit_events(*([r[key] for r in rows] for key in
+                                  ("v_min_mps", "v_c_mps", "alpha_max_deg", "alpha_c_deg")))
     return {
         "n_ok": len(rows),
         "speed": empirical_risk(speed),
