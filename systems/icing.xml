@@ -25,6 +25,11 @@
   CD_de, CY_p, CY_r, Cl_r, Cm_0, Cm_flap, Cm_alphadot, Cn_p, Cn_da_*) still carry a
   factor property, declared here with K = 0: a study may write its own value after each reset.
   The stall AOA loss per unit eta (icing/k-alpha-stall-deg) is declared in interface.xml.
+
+  The K of a set are constants: the "icing factors" channel runs (JSBSim channel attribute
+  execute) only in a frame where icing/shape differs from the set selected last,
+  icing/shape-selected. A reset restores that declared property to -1, so the first frame after
+  each reset (JSBSim's run_ic) selects the set of the run.
 -->
 <system name="icing">
   <channel name="severity">
@@ -67,6 +72,19 @@
       </test>
       <output>icing/eta</output>
     </switch>
+    <fcs_function name="icing/k-select">
+      <description>1 when icing/shape is not the set selected last (the K are then selected)</description>
+      <function>
+        <ifthen>
+          <eq>
+            <property>icing/shape</property>
+            <property>icing/shape-selected</property>
+          </eq>
+          <value>0</value>
+          <value>1</value>
+        </ifthen>
+      </function>
+    </fcs_function>
   </channel>
 
   <property value="0.0"> icing/k/CL_0 </property>
@@ -86,7 +104,9 @@
   <property value="0.0"> icing/k/Cn_p </property>
   <property value="0.0"> icing/k/Cn_da_left </property>
   <property value="0.0"> icing/k/Cn_da_right </property>
-  <channel name="icing factors">
+  <property value="-1"> icing/shape-selected </property>
+  <property value="0"> icing/k-select </property>
+  <channel name="icing factors" execute="icing/k-select">
     <fcs_function name="icing/k/CL_alpha">
       <function>
         <table>
@@ -399,5 +419,10 @@
         </table>
       </function>
     </fcs_function>
+    <pure_gain name="icing/shape-selected">
+      <description>the set just selected</description>
+      <input>icing/shape</input>
+      <gain>1</gain>
+    </pure_gain>
   </channel>
 </system>

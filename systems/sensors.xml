@@ -15,6 +15,10 @@
   The fault/aoa/* properties are declared in interface.xml; the other channels' fault properties
   are declared here (defaults: mode 0, scale 1, stuck and bias 0, onset 0).
   A mode outside 0..3 behaves as mode 0; the harness validates modes before a run.
+  Channels: the healthy outputs and the signals without a fault channel, then the fault
+  candidates of each faulted channel (scaled, biased), computed only while its mode is non-zero
+  (JSBSim channel attribute execute: with mode 0 the switch never selects them), then the
+  sensed signals (the switches).
 -->
 <system name="sensors">
  <property value="0">fault/theta/mode</property>
@@ -44,161 +48,26 @@
    <description>healthy aoa sensor output y_in (deg): ideal, equal to the true value</description>
    <function><property>aero/alpha-deg</property></function>
   </fcs_function>
-  <fcs_function name="sensors/aoa/scaled-deg">
-   <description>scale fault candidate: y = k1 * y_in</description>
-   <function><product><property>fault/aoa/scale</property><property>sensors/aoa/healthy-deg</property></product></function>
-  </fcs_function>
-  <summer name="sensors/aoa/biased-deg">
-   <description>bias fault candidate: y = y_in + Delta</description>
-   <input>sensors/aoa/healthy-deg</input>
-   <input>fault/aoa/bias-deg</input>
-  </summer>
-  <switch name="sensors/alpha-deg">
-   <description>sensed aoa after the fault channel: y_in before the onset time or with mode 0;
-    from the onset time on, mode 1 stuck y = a, mode 2 scale y = k1 y_in, mode 3 bias y = y_in + Delta</description>
-   <default value="sensors/aoa/healthy-deg"/>
-   <test logic="AND" value="fault/aoa/stuck-deg">
-    simulation/sim-time-sec GE fault/aoa/onset-s
-    fault/aoa/mode EQ 1
-   </test>
-   <test logic="AND" value="sensors/aoa/scaled-deg">
-    simulation/sim-time-sec GE fault/aoa/onset-s
-    fault/aoa/mode EQ 2
-   </test>
-   <test logic="AND" value="sensors/aoa/biased-deg">
-    simulation/sim-time-sec GE fault/aoa/onset-s
-    fault/aoa/mode EQ 3
-   </test>
-  </switch>
-
   <!-- ===== theta: pitch attitude from the inertial reference ===== -->
   <fcs_function name="sensors/theta/healthy-deg">
    <description>healthy theta sensor output y_in (deg): ideal, equal to the true value</description>
    <function><property>attitude/theta-deg</property></function>
   </fcs_function>
-  <fcs_function name="sensors/theta/scaled-deg">
-   <description>scale fault candidate: y = k1 * y_in</description>
-   <function><product><property>fault/theta/scale</property><property>sensors/theta/healthy-deg</property></product></function>
-  </fcs_function>
-  <summer name="sensors/theta/biased-deg">
-   <description>bias fault candidate: y = y_in + Delta</description>
-   <input>sensors/theta/healthy-deg</input>
-   <input>fault/theta/bias-deg</input>
-  </summer>
-  <switch name="sensors/theta-deg">
-   <description>sensed theta after the fault channel: y_in before the onset time or with mode 0;
-    from the onset time on, mode 1 stuck y = a, mode 2 scale y = k1 y_in, mode 3 bias y = y_in + Delta</description>
-   <default value="sensors/theta/healthy-deg"/>
-   <test logic="AND" value="fault/theta/stuck-deg">
-    simulation/sim-time-sec GE fault/theta/onset-s
-    fault/theta/mode EQ 1
-   </test>
-   <test logic="AND" value="sensors/theta/scaled-deg">
-    simulation/sim-time-sec GE fault/theta/onset-s
-    fault/theta/mode EQ 2
-   </test>
-   <test logic="AND" value="sensors/theta/biased-deg">
-    simulation/sim-time-sec GE fault/theta/onset-s
-    fault/theta/mode EQ 3
-   </test>
-  </switch>
-
   <!-- ===== q: body pitch rate gyro ===== -->
   <fcs_function name="sensors/q/healthy-deg_sec">
    <description>healthy q sensor output y_in (deg_sec): ideal, equal to the true value</description>
    <function><product><property>velocities/q-rad_sec</property><value>57.29577951308232</value></product></function>
   </fcs_function>
-  <fcs_function name="sensors/q/scaled-deg_sec">
-   <description>scale fault candidate: y = k1 * y_in</description>
-   <function><product><property>fault/q/scale</property><property>sensors/q/healthy-deg_sec</property></product></function>
-  </fcs_function>
-  <summer name="sensors/q/biased-deg_sec">
-   <description>bias fault candidate: y = y_in + Delta</description>
-   <input>sensors/q/healthy-deg_sec</input>
-   <input>fault/q/bias-deg_sec</input>
-  </summer>
-  <switch name="sensors/q-deg_sec">
-   <description>sensed q after the fault channel: y_in before the onset time or with mode 0;
-    from the onset time on, mode 1 stuck y = a, mode 2 scale y = k1 y_in, mode 3 bias y = y_in + Delta</description>
-   <default value="sensors/q/healthy-deg_sec"/>
-   <test logic="AND" value="fault/q/stuck-deg_sec">
-    simulation/sim-time-sec GE fault/q/onset-s
-    fault/q/mode EQ 1
-   </test>
-   <test logic="AND" value="sensors/q/scaled-deg_sec">
-    simulation/sim-time-sec GE fault/q/onset-s
-    fault/q/mode EQ 2
-   </test>
-   <test logic="AND" value="sensors/q/biased-deg_sec">
-    simulation/sim-time-sec GE fault/q/onset-s
-    fault/q/mode EQ 3
-   </test>
-  </switch>
-
   <!-- ===== nz: normal accelerometer at the CG (1 in level flight, positive up) ===== -->
   <fcs_function name="sensors/nz/healthy-g">
    <description>healthy nz sensor output y_in (g): ideal, equal to the true value</description>
    <function><property>accelerations/Nz</property></function>
   </fcs_function>
-  <fcs_function name="sensors/nz/scaled-g">
-   <description>scale fault candidate: y = k1 * y_in</description>
-   <function><product><property>fault/nz/scale</property><property>sensors/nz/healthy-g</property></product></function>
-  </fcs_function>
-  <summer name="sensors/nz/biased-g">
-   <description>bias fault candidate: y = y_in + Delta</description>
-   <input>sensors/nz/healthy-g</input>
-   <input>fault/nz/bias-g</input>
-  </summer>
-  <switch name="sensors/nz-g">
-   <description>sensed nz after the fault channel: y_in before the onset time or with mode 0;
-    from the onset time on, mode 1 stuck y = a, mode 2 scale y = k1 y_in, mode 3 bias y = y_in + Delta</description>
-   <default value="sensors/nz/healthy-g"/>
-   <test logic="AND" value="fault/nz/stuck-g">
-    simulation/sim-time-sec GE fault/nz/onset-s
-    fault/nz/mode EQ 1
-   </test>
-   <test logic="AND" value="sensors/nz/scaled-g">
-    simulation/sim-time-sec GE fault/nz/onset-s
-    fault/nz/mode EQ 2
-   </test>
-   <test logic="AND" value="sensors/nz/biased-g">
-    simulation/sim-time-sec GE fault/nz/onset-s
-    fault/nz/mode EQ 3
-   </test>
-  </switch>
-
   <!-- ===== airspeed: true airspeed from the air data computer ===== -->
   <fcs_function name="sensors/airspeed/healthy-mps">
    <description>healthy airspeed sensor output y_in (mps): ideal, equal to the true value</description>
    <function><product><property>velocities/vt-fps</property><value>0.3048</value></product></function>
   </fcs_function>
-  <fcs_function name="sensors/airspeed/scaled-mps">
-   <description>scale fault candidate: y = k1 * y_in</description>
-   <function><product><property>fault/airspeed/scale</property><property>sensors/airspeed/healthy-mps</property></product></function>
-  </fcs_function>
-  <summer name="sensors/airspeed/biased-mps">
-   <description>bias fault candidate: y = y_in + Delta</description>
-   <input>sensors/airspeed/healthy-mps</input>
-   <input>fault/airspeed/bias-mps</input>
-  </summer>
-  <switch name="sensors/airspeed-mps">
-   <description>sensed airspeed after the fault channel: y_in before the onset time or with mode 0;
-    from the onset time on, mode 1 stuck y = a, mode 2 scale y = k1 y_in, mode 3 bias y = y_in + Delta</description>
-   <default value="sensors/airspeed/healthy-mps"/>
-   <test logic="AND" value="fault/airspeed/stuck-mps">
-    simulation/sim-time-sec GE fault/airspeed/onset-s
-    fault/airspeed/mode EQ 1
-   </test>
-   <test logic="AND" value="sensors/airspeed/scaled-mps">
-    simulation/sim-time-sec GE fault/airspeed/onset-s
-    fault/airspeed/mode EQ 2
-   </test>
-   <test logic="AND" value="sensors/airspeed/biased-mps">
-    simulation/sim-time-sec GE fault/airspeed/onset-s
-    fault/airspeed/mode EQ 3
-   </test>
-  </switch>
-
   <!-- ===== signals without a fault channel ===== -->
   <fcs_function name="sensors/phi-deg">
    <description>bank angle (deg) from the inertial reference</description>
@@ -224,5 +93,153 @@
    <description>Mach number</description>
    <function><property>velocities/mach</property></function>
   </fcs_function>
+ </channel>
+
+ <channel name="aoa fault candidates" execute="fault/aoa/mode">
+  <fcs_function name="sensors/aoa/scaled-deg">
+   <description>scale fault candidate: y = k1 * y_in</description>
+   <function><product><property>fault/aoa/scale</property><property>sensors/aoa/healthy-deg</property></product></function>
+  </fcs_function>
+  <summer name="sensors/aoa/biased-deg">
+   <description>bias fault candidate: y = y_in + Delta</description>
+   <input>sensors/aoa/healthy-deg</input>
+   <input>fault/aoa/bias-deg</input>
+  </summer>
+ </channel>
+
+ <channel name="theta fault candidates" execute="fault/theta/mode">
+  <fcs_function name="sensors/theta/scaled-deg">
+   <description>scale fault candidate: y = k1 * y_in</description>
+   <function><product><property>fault/theta/scale</property><property>sensors/theta/healthy-deg</property></product></function>
+  </fcs_function>
+  <summer name="sensors/theta/biased-deg">
+   <description>bias fault candidate: y = y_in + Delta</description>
+   <input>sensors/theta/healthy-deg</input>
+   <input>fault/theta/bias-deg</input>
+  </summer>
+ </channel>
+
+ <channel name="q fault candidates" execute="fault/q/mode">
+  <fcs_function name="sensors/q/scaled-deg_sec">
+   <description>scale fault candidate: y = k1 * y_in</description>
+   <function><product><property>fault/q/scale</property><property>sensors/q/healthy-deg_sec</property></product></function>
+  </fcs_function>
+  <summer name="sensors/q/biased-deg_sec">
+   <description>bias fault candidate: y = y_in + Delta</description>
+   <input>sensors/q/healthy-deg_sec</input>
+   <input>fault/q/bias-deg_sec</input>
+  </summer>
+ </channel>
+
+ <channel name="nz fault candidates" execute="fault/nz/mode">
+  <fcs_function name="sensors/nz/scaled-g">
+   <description>scale fault candidate: y = k1 * y_in</description>
+   <function><product><property>fault/nz/scale</property><property>sensors/nz/healthy-g</property></product></function>
+  </fcs_function>
+  <summer name="sensors/nz/biased-g">
+   <description>bias fault candidate: y = y_in + Delta</description>
+   <input>sensors/nz/healthy-g</input>
+   <input>fault/nz/bias-g</input>
+  </summer>
+ </channel>
+
+ <channel name="airspeed fault candidates" execute="fault/airspeed/mode">
+  <fcs_function name="sensors/airspeed/scaled-mps">
+   <description>scale fault candidate: y = k1 * y_in</description>
+   <function><product><property>fault/airspeed/scale</property><property>sensors/airspeed/healthy-mps</property></product></function>
+  </fcs_function>
+  <summer name="sensors/airspeed/biased-mps">
+   <description>bias fault candidate: y = y_in + Delta</description>
+   <input>sensors/airspeed/healthy-mps</input>
+   <input>fault/airspeed/bias-mps</input>
+  </summer>
+ </channel>
+
+ <channel name="sensed signals">
+  <switch name="sensors/alpha-deg">
+   <description>sensed aoa after the fault channel: y_in before the onset time or with mode 0;
+    from the onset time on, mode 1 stuck y = a, mode 2 scale y = k1 y_in, mode 3 bias y = y_in + Delta</description>
+   <default value="sensors/aoa/healthy-deg"/>
+   <test logic="AND" value="fault/aoa/stuck-deg">
+    simulation/sim-time-sec GE fault/aoa/onset-s
+    fault/aoa/mode EQ 1
+   </test>
+   <test logic="AND" value="sensors/aoa/scaled-deg">
+    simulation/sim-time-sec GE fault/aoa/onset-s
+    fault/aoa/mode EQ 2
+   </test>
+   <test logic="AND" value="sensors/aoa/biased-deg">
+    simulation/sim-time-sec GE fault/aoa/onset-s
+    fault/aoa/mode EQ 3
+   </test>
+  </switch>
+  <switch name="sensors/theta-deg">
+   <description>sensed theta after the fault channel: y_in before the onset time or with mode 0;
+    from the onset time on, mode 1 stuck y = a, mode 2 scale y = k1 y_in, mode 3 bias y = y_in + Delta</description>
+   <default value="sensors/theta/healthy-deg"/>
+   <test logic="AND" value="fault/theta/stuck-deg">
+    simulation/sim-time-sec GE fault/theta/onset-s
+    fault/theta/mode EQ 1
+   </test>
+   <test logic="AND" value="sensors/theta/scaled-deg">
+    simulation/sim-time-sec GE fault/theta/onset-s
+    fault/theta/mode EQ 2
+   </test>
+   <test logic="AND" value="sensors/theta/biased-deg">
+    simulation/sim-time-sec GE fault/theta/onset-s
+    fault/theta/mode EQ 3
+   </test>
+  </switch>
+  <switch name="sensors/q-deg_sec">
+   <description>sensed q after the fault channel: y_in before the onset time or with mode 0;
+    from the onset time on, mode 1 stuck y = a, mode 2 scale y = k1 y_in, mode 3 bias y = y_in + Delta</description>
+   <default value="sensors/q/healthy-deg_sec"/>
+   <test logic="AND" value="fault/q/stuck-deg_sec">
+    simulation/sim-time-sec GE fault/q/onset-s
+    fault/q/mode EQ 1
+   </test>
+   <test logic="AND" value="sensors/q/scaled-deg_sec">
+    simulation/sim-time-sec GE fault/q/onset-s
+    fault/q/mode EQ 2
+   </test>
+   <test logic="AND" value="sensors/q/biased-deg_sec">
+    simulation/sim-time-sec GE fault/q/onset-s
+    fault/q/mode EQ 3
+   </test>
+  </switch>
+  <switch name="sensors/nz-g">
+   <description>sensed nz after the fault channel: y_in before the onset time or with mode 0;
+    from the onset time on, mode 1 stuck y = a, mode 2 scale y = k1 y_in, mode 3 bias y = y_in + Delta</description>
+   <default value="sensors/nz/healthy-g"/>
+   <test logic="AND" value="fault/nz/stuck-g">
+    simulation/sim-time-sec GE fault/nz/onset-s
+    fault/nz/mode EQ 1
+   </test>
+   <test logic="AND" value="sensors/nz/scaled-g">
+    simulation/sim-time-sec GE fault/nz/onset-s
+    fault/nz/mode EQ 2
+   </test>
+   <test logic="AND" value="sensors/nz/biased-g">
+    simulation/sim-time-sec GE fault/nz/onset-s
+    fault/nz/mode EQ 3
+   </test>
+  </switch>
+  <switch name="sensors/airspeed-mps">
+   <description>sensed airspeed after the fault channel: y_in before the onset time or with mode 0;
+    from the onset time on, mode 1 stuck y = a, mode 2 scale y = k1 y_in, mode 3 bias y = y_in + Delta</description>
+   <default value="sensors/airspeed/healthy-mps"/>
+   <test logic="AND" value="fault/airspeed/stuck-mps">
+    simulation/sim-time-sec GE fault/airspeed/onset-s
+    fault/airspeed/mode EQ 1
+   </test>
+   <test logic="AND" value="sensors/airspeed/scaled-mps">
+    simulation/sim-time-sec GE fault/airspeed/onset-s
+    fault/airspeed/mode EQ 2
+   </test>
+   <test logic="AND" value="sensors/airspeed/biased-mps">
+    simulation/sim-time-sec GE fault/airspeed/onset-s
+    fault/airspeed/mode EQ 3
+   </test>
+  </switch>
  </channel>
 </system>

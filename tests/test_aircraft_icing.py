@@ -83,6 +83,34 @@ def test_icing_factors_are_the_published_table(session, shape):
         assert session.get(f"icing/k/{term}") == pytest.approx(expected, abs=1e-12), term
 
 
+def test_icing_set_follows_the_shape_across_frames_and_resets(session):
+    """The K set is selected only when icing/shape changes, yet always matches the shape.
+
+    The selecting channel runs in the frame after a shape change and in the first frame after
+    each reset (icing/shape-selected is declared -1); shapes are visited in an order where a
+    stale set would show: 0 -> 2 within a run, then resets to 1, 1 again and 0.
+    """
+    def k_set():
+        return [session.get(f"icing/k/{term}") for term in ("CL_alpha", "CD_0", "Cm_de_left")]
+
+    def published(shape):
+        return [PUBLISHED_K[term][shape] for term in ("CL_alpha", "CD_0", "Cm_de_left")]
+
+    trim_study(session, 0.0)
+    assert k_set() == pytest.approx(published(0), abs=1e-12)
+    session.set("icing/shape", 2)
+    session.step()
+    assert k_set() == pytest.approx(published(2), abs=1e-12)
+    assert session.get("icing/shape-selected") == 2
+    for shape in (1, 1, 0):
+        study = aircraft.study_configuration()
+        session.set_initial_conditions(altitude_m=study.altitude_m, speed_mps=study.airspeed_mps)
+        session.reset({**aircraft.configuration_properties(), "icing/shape": float(shape)})
+        assert k_set() == pytest.approx(published(shape), abs=1e-12), shape
+        session.step()
+        assert session.get("icing/k-select") == 0.0  # unchanged shape: the set is not re-selected
+
+
 def test_every_term_scales_by_its_icing_factor(session):
     # A state where every term is non-zero: post-stall alpha (20 deg, stall at 16.7 deg),
     # sideslip, rates, deflected surfaces (stuck through the fault channel, so exactly known),

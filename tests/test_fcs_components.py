@@ -440,7 +440,10 @@ AP_PARAMS = {name: f"fcs/ap/param/{name}" for name in [
     "yaw-damper-k-s_deg", "sideslip-k-1_deg"]}
 AP_OUTPUTS = ["fcs/ap/throttle-cmd-norm", "fcs/ap/column-cmd-norm", "fcs/ap/aileron-cmd-norm",
               "fcs/ap/rudder-cmd-norm", "fcs/ap/yaw-rate-washout-deg_sec"]
-AP_ENGAGE_FRAME, AP_DISENGAGE_FRAME, AP_FRAMES = 5, 205, 215
+AP_INTERNALS = ["fcs/ap/channels-running", "fcs/ap/theta-error-deg"]
+AP_ENGAGE_FRAME, AP_DISENGAGE_FRAME, AP_REENGAGE_FRAME, AP_FRAMES = 5, 205, 215, 240
+#: pitch attitude sensed from two frames after the disengagement on (deg)
+AP_THETA_LATER_DEG = 3.0
 #: sensed state during the engaged interval (the commands are 0 except the airspeed)
 AP_STATE = {"sensors/airspeed-mps": 118.0, "sensors/theta-deg": -1.0, "sensors/q-deg_sec": 0.5,
             "sensors/phi-deg": 2.0, "sensors/p-deg_sec": -0.4, "sensors/r-deg_sec": 1.0,
@@ -462,7 +465,12 @@ def _fly_autopilot() -> dict:
             session.set("fcs/throttle-cmd-norm[0]", 0.9)
         if k == AP_DISENGAGE_FRAME:
             session.set("fcs/ap/engaged", 0.0)
-    return {"params": params, "flight": _fly(session, AP_FRAMES, AP_OUTPUTS, inputs)}
+        if k == AP_DISENGAGE_FRAME + 2:
+            session.set("sensors/theta-deg", AP_THETA_LATER_DEG)
+        if k == AP_REENGAGE_FRAME:
+            session.set("fcs/ap/engaged", 1.0)
+    return {"params": params,
+            "flight": _fly(session, AP_FRAMES, AP_OUTPUTS + AP_INTERNALS, inputs)}
 
 
 @pytest.fixture(scope="module")
@@ -473,12 +481,43 @@ def autopilot():
 def test_autopilot_disengaged_is_neutral(autopilot):
     """Disengaged: column, wheel and pedal 0, throttle equal to the lever."""
     flight = autopilot["flight"]
-    for part in (slice(0, AP_ENGAGE_FRAME), slice(AP_DISENGAGE_FRAME, AP_FRAMES)):
+    for part in (slice(0, AP_ENGAGE_FRAME), slice(AP_DISENGAGE_FRAME, AP_REENGAGE_FRAME)):
         for name in AP_OUTPUTS[1:4]:
             np.testing.assert_array_equal(flight[name][part], 0.0)
     np.testing.assert_array_equal(flight["fcs/ap/throttle-cmd-norm"][:AP_ENGAGE_FRAME], AP_LEVER)
     # after disengagement the hold follows the lever again (0.9 since frame ENGAGE+1)
-    np.testing.assert_array_equal(flight["fcs/ap/throttle-cmd-norm"][AP_DISENGAGE_FRAME:], 0.9)
+    np.testing.assert_array_equal(
+        flight["fcs/ap/throttle-cmd-norm"][AP_DISENGAGE_FRAME:AP_REENGAGE_FRAME], 0.9)
+
+
+def test_autopilot_tracking_channels_run_only_when_needed(autopilot):
+    """The tracking channels run while engaged and in the one frame after disengagement.
+
+    Outside those frames a tracking component (the pitch-attitude error) holds its last value
+    although its input changes; the flag is exact (0 or 1) by construction.
+    """
+    flight = autopilot["flight"]
+    expected = np.zeros(AP_FRAMES)
+    expected[AP_ENGAGE_FRAME:AP_DISENGAGE_FRAME + 1] = 1.0
+    expected[AP_REENGAGE_FRAME:] = 1.0
+    np.testing.assert_array_equal(flight["fcs/ap/channels-running"], expected)
+    error = flight["fcs/ap/theta-error-deg"]
+    held = error[AP_DISENGAGE_FRAME:AP_REENGAGE_FRAME]
+    np.testing.assert_array_equal(held, -AP_STATE["sensors/theta-deg"])
+    assert error[AP_REENGAGE_FRAME] == -AP_THETA_LATER_DEG
+
+
+def test_autopilot_reengagement_restarts_the_integrators(autopilot):
+    """Engaged again after 10 frames off: the column is P + a fresh I ramp, as at first."""
+    params, flight = autopilot["params"], autopilot["flight"]
+    n = np.arange(1, AP_FRAMES - AP_REENGAGE_FRAME + 1)
+    e_theta = -AP_THETA_LATER_DEG
+    expected = (params["theta-kp-1_deg"] * e_theta
+                + params["theta-ki-1_deg_s"] * e_theta * n * DT_S
+                - params["theta-kd-s_deg"] * AP_STATE["sensors/q-deg_sec"])
+    # a few dozen double additions: 1e-12 is far below any physical effect
+    np.testing.assert_allclose(flight["fcs/ap/column-cmd-norm"][AP_REENGAGE_FRAME:], expected,
+                               rtol=0, atol=1e-12)
 
 
 def test_autopilot_pid_step_responses_closed_form(autopilot):

@@ -121,7 +121,7 @@ def fly_native(system, inputs, data, channel_dt_s):
         props["simulation/sim-time-sec"] = np.array([rows[k][-1] + DT_S])
         props["pilot/column-norm"] = np.array([data["columns"][k]])
         system.run(props, channel_dt_s)
-        results.append({name: float(props[name][0]) for name in props})
+        results.append({name: float(np.ravel(props[name])[0]) for name in props})
     return results
 
 
@@ -146,3 +146,79 @@ def test_control_system_equals_jsbsim_frame_by_frame(system, recording):
     # the run exercised the law, the faults and the icing ramp
     column = outputs.index("fcs/elevator-left-pos-deg")
     assert np.ptp(reference[:, column]) > 5.0
+
+
+AUTOPILOT_INPUTS = {"sensors/airspeed-mps": 118.0, "sensors/theta-deg": -1.0,
+                    "sensors/q-deg_sec": 0.5, "sensors/phi-deg": 2.0, "sensors/p-deg_sec": -0.4,
+                    "sensors/r-deg_sec": 1.0, "sensors/beta-deg": 0.3,
+                    "fcs/throttle-cmd-norm[0]": 0.55, "fcs/ap/airspeed-cmd-mps": 120.0}
+
+
+def _fly_autopilot(engaged: np.ndarray, frames: int = 40) -> dict[str, np.ndarray]:
+    """Run the native autopilot on constant sensed inputs; ``engaged`` is (frames, B)."""
+    root = paths.jsbsim_root() / "systems"
+    system = load_systems([root / "interface.xml", root / "autopilot.xml"])
+    batch = engaged.shape[1]
+    props = {name: np.full(batch, value) for name, value in system.defaults.items()}
+    props.update(
+        {canonical_name(name): np.full(batch, value) for name, value in AUTOPILOT_INPUTS.items()}
+    )
+    names = ["fcs/ap/channels-running", "fcs/ap/theta-error-deg", "fcs/ap/column-cmd-norm"]
+    record = {name: np.empty((frames, batch)) for name in names}
+    for k in range(frames):
+        props["fcs/ap/engaged"] = engaged[k]
+        system.run(props, DT_S, first=k == 0)
+        for name in names:
+            record[name][k] = props[name]
+    return record
+
+
+def test_native_execute_channels_draw_by_draw():
+    """channel execute= per draw: a batch of an engaged and a disengaged draw equals each alone.
+
+    Draw 0 engages at frame 5 and disengages at frame 20; draw 1 never engages. The tracking
+    channels run in frames 5-20 of draw 0 only (the frame after disengagement included), so the
+    disengaged draw's pitch error keeps its declared value 0 and its column 0; the engaged
+    draw's column is P + rectangular I + rate damping (closed form, as in JSBSim's component
+    test), exactly to round-off.
+    """
+    frames = 40
+    engaged = np.zeros((frames, 2))
+    engaged[5:20, 0] = 1.0
+    batch = _fly_autopilot(engaged, frames)
+    for draw in range(2):
+        alone = _fly_autopilot(engaged[:, draw:draw + 1], frames)
+        for name, values in alone.items():
+            np.testing.assert_array_equal(batch[name][:, draw], values[:, 0], err_msg=name)
+    running = np.zeros(frames)
+    running[5:21] = 1.0
+    np.testing.assert_array_equal(batch["fcs/ap/channels-running"][:, 0], running)
+    np.testing.assert_array_equal(batch["fcs/ap/channels-running"][:, 1], 0.0)
+    np.testing.assert_array_equal(batch["fcs/ap/theta-error-deg"][:, 1], 0.0)
+    np.testing.assert_array_equal(batch["fcs/ap/column-cmd-norm"][:, 1], 0.0)
+    root = paths.jsbsim_root() / "systems"
+    defaults = load_systems([root / "interface.xml", root / "autopilot.xml"]).defaults
+    e_theta = 0.0 - AUTOPILOT_INPUTS["sensors/theta-deg"]
+    n = np.arange(1, 16)
+    expected = (defaults["fcs/ap/param/theta-kp-1_deg"] * e_theta
+                + defaults["fcs/ap/param/theta-ki-1_deg_s"] * e_theta * n * DT_S
+                - defaults["fcs/ap/param/theta-kd-s_deg"] * AUTOPILOT_INPUTS["sensors/q-deg_sec"])
+    # a few dozen double additions: 1e-12 is far below any physical effect
+    np.testing.assert_allclose(batch["fcs/ap/column-cmd-norm"][5:20, 0], expected, rtol=0,
+                               atol=1e-12)
+    np.testing.assert_array_equal(batch["fcs/ap/column-cmd-norm"][20:, 0], 0.0)
+
+
+@pytest.mark.parametrize("component, message", [
+    ('<lag_filter name="x/lag"><input>x/in</input><c1>1</c1></lag_filter>', "may not hold"),
+    ('<summer name="x/run"><input>x/in</input></summer>', "execute property"),
+])  # fmt: skip
+def test_native_execute_channel_limits(tmp_path, component, message):
+    """A gated channel with a first-frame-initialised component, or writing its own flag."""
+    from harness.native.fcs import SystemFileError
+
+    path = tmp_path / "gated.xml"
+    path.write_text('<system name="gated"><property value="0">x/run</property>'
+                    f'<channel name="c" execute="x/run">{component}</channel></system>')
+    with pytest.raises(SystemFileError, match=rf"gated.xml, line \d+, <\w+>: .*{message}"):
+        load_systems([path])

@@ -30,7 +30,11 @@ JSBSim 1.3's components (channel time step = the frame time ``dt``):
 Every component then applies ``<clipto>`` (bounds may be properties) and copies its value to
 ``<output>``; writing one of JSBSim's own surface nodes (``fcs/rudder-pos-deg``...) also sets
 its radian twin, as FGFCS ties both to one value. ``<property value=...>`` declarations give
-initial values. Anything else raises :class:`SystemFileError` naming the file, line and element.
+initial values. A ``<channel execute="name">`` runs only where that property is non-zero
+(FGFCSChannel's on/off node, read as a bool): elsewhere its components keep their values and
+states, draw by draw. Such a channel may hold only components without first-frame
+initialisation (no filters, no actuators) and must not write its own execute property.
+Anything else raises :class:`SystemFileError` naming the file, line and element.
 """
 
 from __future__ import annotations
@@ -140,6 +144,8 @@ class Component:
     outputs: tuple[str, ...]
     run: Callable[[dict[str, Value], dict, float, bool], Value]
     clip: tuple[Parameter, Parameter] | None = None
+    #: The channel's ``execute`` property (the component runs where it is non-zero), if any.
+    execute: Parameter | None = None
 
 
 def _child_text(element, tag: str) -> str | None:
@@ -356,22 +362,55 @@ class ControlSystem:
             for name in self.outputs:
                 props.setdefault(name, 0.0)
         for component in self.components:
-            value = component.run(props, self.states[component.name], dt_s, first)
-            if component.clip is not None:
-                low, high = component.clip
-                value = np.minimum(np.maximum(value, low(props)), high(props))
-            for target in (component.name, *component.outputs):
-                props[target] = value
-                if target in NATIVE_ALIASES:
-                    alias, factor = NATIVE_ALIASES[target]
-                    props[alias] = value * factor
+            state = self.states[component.name]
+            if component.execute is None:
+                self._write(component, props, self._value(component, props, state, dt_s, first))
+                continue
+            running = np.asarray(component.execute(props)) != 0
+            if not running.any():
+                continue
+            if running.all():
+                self._write(component, props, self._value(component, props, state, dt_s, first))
+                continue
+            before = dict(state)
+            value = self._value(component, props, state, dt_s, first)
+            for key, old in before.items():
+                state[key] = np.where(running, state[key], old)
+            self._write(component, props, np.where(running, value, props.get(component.name, 0.0)))
         return props
+
+    @staticmethod
+    def _value(component: Component, props, state, dt_s, first) -> Value:
+        value = component.run(props, state, dt_s, first)
+        if component.clip is not None:
+            low, high = component.clip
+            value = np.minimum(np.maximum(value, low(props)), high(props))
+        return value
+
+    @staticmethod
+    def _write(component: Component, props, value: Value) -> None:
+        for target in (component.name, *component.outputs):
+            props[target] = value
+            if target in NATIVE_ALIASES:
+                alias, factor = NATIVE_ALIASES[target]
+                props[alias] = value * factor
 
 
 def _declarations(element, defaults: dict[str, float]) -> None:
     for declaration in element.findall("property"):
         name = xmlfunc.canonical_name(declaration.text or "")
         defaults[name] = float(declaration.get("value", "0"))
+
+
+def _check_gated(element, name: str, outputs: tuple[str, ...], execute: str) -> None:
+    if element.tag in ("actuator", "lag_filter", "lead_lag_filter", "washout_filter",
+                       "integrator"):  # fmt: skip
+        raise SystemFileError(
+            f"{_where(element)}: a channel with execute= may not hold <{element.tag}> (its "
+            "first-frame initialisation would depend on when the channel first runs)"
+        )
+    if execute in (name, *outputs):
+        raise SystemFileError(f"{_where(element)}: writes its channel's execute property")
 
 
 def load_systems(paths: list[str | Path]) -> ControlSystem:
@@ -393,6 +432,8 @@ def load_systems(paths: list[str | Path]) -> ControlSystem:
                 raise SystemFileError(f"{_where(channel)}: expected <channel> or <property>")
             if channel.get("execrate") not in (None, "1"):
                 raise SystemFileError(f"{_where(channel)}: execrate is not reproduced")
+            execute_name = channel.get("execute")
+            execute = None if execute_name is None else parameter(execute_name, channel)
             _declarations(channel, system.defaults)
             for element in channel:
                 if element.tag in ("property", *_IGNORED):
@@ -406,6 +447,8 @@ def load_systems(paths: list[str | Path]) -> ControlSystem:
                 outputs = tuple(
                     xmlfunc.canonical_name(o.text or "") for o in element.findall("output")
                 )
+                if execute is not None:
+                    _check_gated(element, name, outputs, xmlfunc.canonical_name(execute_name))
                 system.components.append(
                     Component(
                         kind=element.tag,
@@ -413,6 +456,7 @@ def load_systems(paths: list[str | Path]) -> ControlSystem:
                         outputs=outputs,
                         run=_BUILDERS[element.tag](element, name),
                         clip=_clip(element),
+                        execute=execute,
                     )
                 )
     system.reset()
