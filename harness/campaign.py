@@ -16,9 +16,10 @@ Executors
   recorded as ``worker_died``.
 
 Runs are sent in batches of the backend's ``preferred_batch_size`` (a class attribute; 1 when
-absent, as for JSBSim; the batched native model flies a batch as arrays). A batch whose ``fly``
-call raises is flown again run by run, so only the run that raised is an ``error``; a batch whose
-worker dies is split into single runs for the isolation above.
+absent, as for JSBSim; the batched native model flies a batch as arrays), or of an even share
+per worker when that is smaller (:func:`batch_plan`), so that every worker gets work. A batch
+whose ``fly`` call raises is flown again run by run, so only the run that raised is an
+``error``; a batch whose worker dies is split into single runs for the isolation above.
 
 All executors yield :class:`~harness.backend.RunRecord` objects in completion order; the store
 keys them by run index, so results do not depend on the executor, the worker count or the order.
@@ -89,6 +90,17 @@ def batch_size_of(spec: str) -> int:
     return max(1, int(getattr(resolve_factory(spec), "preferred_batch_size", 1)))
 
 
+def batch_plan(spec: str, n_runs: int, workers: int) -> int:
+    """Return the runs per batch: the backend's preferred size, at most ceil(n_runs / workers).
+
+    Examples
+    --------
+    3000 native runs on 2 workers: 1500 (the preferred size); 600 on 2 workers: 300 each.
+    """
+    share = -(-max(n_runs, 1) // max(workers, 1))
+    return max(1, min(batch_size_of(spec), share))
+
+
 def _chunks(scenarios: Sequence[ResolvedScenario], size: int) -> deque:
     return deque(tuple(scenarios[i:i + size]) for i in range(0, len(scenarios), size))
 
@@ -129,7 +141,7 @@ class PoolExecutor:
 
     def run(self, scenarios: Sequence[ResolvedScenario]) -> Iterator[RunRecord]:
         """Yield the record of each scenario as its batch completes."""
-        pending = _chunks(scenarios, batch_size_of(self.backend))
+        pending = _chunks(scenarios, batch_plan(self.backend, len(scenarios), self.workers))
         suspects: deque[tuple] = deque()  # single runs that were in flight when a worker died
         in_flight: dict = {}
         alone = None  # the suspect flying alone, if any
@@ -196,7 +208,7 @@ class DaskExecutor:
         client = self.address if isinstance(self.address, Client) else Client(self.address)
         try:
             workers = max(1, len(client.scheduler_info()["workers"]))
-            pending = _chunks(scenarios, batch_size_of(self.backend))
+            pending = _chunks(scenarios, batch_plan(self.backend, len(scenarios), workers))
             suspects: deque[tuple] = deque()  # single runs of a task that killed its worker
             in_flight: dict = {}  # future -> (batch, flown alone)
 

@@ -242,6 +242,18 @@ def test_progress_bar_on_a_terminal_and_quiet_otherwise(tmp_path):
     assert quiet.text == ""
 
 
+def test_batch_plan_gives_every_worker_work():
+    """Preferred size 4: 10 runs on 2 workers -> 4; 6 runs -> 3 each; 3 runs on 4 workers -> 1."""
+    from harness.campaign import batch_plan
+
+    assert batch_plan(TOY_BATCHED, 10, 2) == 4
+    assert batch_plan(TOY_BATCHED, 6, 2) == 3
+    assert batch_plan(TOY_BATCHED, 3, 4) == 1
+    assert batch_plan(TOY, 100, 2) == 1  # no preferred size: one run per call
+    assert batch_plan("native", 3000, 2) == 1500
+    assert batch_plan("native", 600, 2) == 300
+
+
 def test_batched_backend_gets_batches_and_failures_stay_per_run(tmp_path, monkeypatch):
     scenario = toy_scenario()
     BatchedToyBackend.calls.clear()

@@ -19,9 +19,23 @@ def paper_runs(n: int, duration_s: float = 2.0):
 
 
 def test_batch_size_respects_the_recording_budget():
-    assert batch_size(420.0, 0.02) == 1000  # 250e6 values / (11 channels * 21001 frames)
-    assert batch_size(420.0, 0.02, timeseries=True) == 250_000_000 // (19 * 21001)
+    assert batch_size(420.0, 0.02) == 1500  # the cap: 400e6 values > 1500 * 11 * 21001
+    assert batch_size(420.0, 0.02, timeseries=True) == 400_000_000 // (19 * 21001)  # 1002
     assert batch_size(1e6, 0.02) == 1
+
+
+def test_extremes_in_chunks_equal_the_whole_batch(monkeypatch):
+    """Extremes computed 2 draws at a time equal those of the 5-draw batch at once (bitwise:
+    each draw's extremes read its own column only)."""
+    from harness.native import simulation
+
+    runs = paper_runs(5, duration_s=4.0)
+    whole = make_backend("native").fly(runs)
+    monkeypatch.setattr(simulation, "EXTREMES_CHUNK", 2)
+    chunked = make_backend("native").fly(runs)
+    for a, b in zip(whole, chunked, strict=True):
+        assert a.record.extremes == b.record.extremes
+        assert a.record.status == b.record.status
 
 
 def test_native_backend_returns_one_record_per_scenario_in_order():

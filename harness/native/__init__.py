@@ -15,10 +15,10 @@ from harness.backend import FlightResult
 from harness.scenario import ResolvedScenario
 
 #: Largest number of draws flown as one batch.
-MAX_BATCH = 1000
-#: Recorded values (float32, all channels and frames) allowed in one batch: 250e6 = 1 GB,
-#: e.g. 1000 draws of the paper's 420 s flight (11 channels), 620 with the 19 time-series ones.
-MAX_RECORDED_VALUES = 250_000_000
+MAX_BATCH = 1500
+#: Recorded values (float32, all channels and frames) allowed in one batch: 400e6 = 1.6 GB,
+#: e.g. 1500 draws of the paper's 420 s flight (11 channels), 1000 with the 19 time-series ones.
+MAX_RECORDED_VALUES = 400_000_000
 CORE_CHANNELS = 11
 TIMESERIES_CHANNELS = 19
 
@@ -34,9 +34,12 @@ class NativeBackend:
     """The native backend: groups scenarios of one configuration and flies each group batched."""
 
     name = "native"
-    #: Runs per ``fly`` call a campaign sends (``harness.campaign``): large enough to amortise
-    #: the per-operation cost over the batch, small enough to lose little on a stop.
-    preferred_batch_size = 500
+    #: Most runs per ``fly`` call a campaign sends (``harness.campaign``; it sends fewer when an
+    #: even share per worker is smaller): the per-operation cost of numpy is amortised over the
+    #: batch (aircraft-steps per second at B = 500 / 1000 / 1500 / 3000: about 53k / 75k / 91k
+    #: / 122k, ``scripts/bench_native.py``), and a paper-size campaign (3000 runs) is one batch
+    #: per worker on a 2-core machine.
+    preferred_batch_size = 1500
 
     def __init__(self, simulator=None):
         if simulator is None:

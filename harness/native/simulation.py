@@ -45,6 +45,9 @@ KTS_PER_FPS = 1.0 / 1.6878098571011957
 G0_FPS2 = 9.80665 / M_PER_FT
 RAD_TO_DEG = 180.0 / math.pi
 _SEA_LEVEL = standard_atmosphere_ft(0.0)
+#: Draws whose extremes are computed at once (their float64 copy of the recording: 250 draws of
+#: the paper's 420 s flight, 11 channels, take 460 MB).
+EXTREMES_CHUNK = 250
 
 #: The control system's inputs from JSBSim's auxiliary model, read one frame late.
 AUXILIARY_INPUTS = (
@@ -471,18 +474,32 @@ class NativeSimulator:
             )
         return row
 
+    @staticmethod
+    def _extremes(scenarios, data, valid, dt, n_frames) -> dict[str, np.ndarray]:
+        """Extremes of the draws ``valid``, computed :data:`EXTREMES_CHUNK` draws at a time.
+
+        Each draw's extremes depend on its own column only, so the chunks change nothing but
+        the memory: the float64 copy of the float32 recording is one chunk, not the batch.
+        """
+        parts = []
+        for start in range(0, valid.size, EXTREMES_CHUNK):
+            chunk = valid[start : start + EXTREMES_CHUNK]
+            batch = {name: values[:, chunk].astype(float) for name, values in data.items()}
+            batch["time_s"] = np.broadcast_to(
+                (np.arange(n_frames) * dt)[:, None], (n_frames, chunk.size)
+            )
+            altitude = np.array([scenarios[i].initial.altitude_m for i in chunk])
+            found = extremes(batch, altitude)
+            parts.append({name: np.broadcast_to(v, chunk.shape) for name, v in found.items()})
+        return {name: np.concatenate([part[name] for part in parts]) for name in parts[0]}
+
     def _results(self, scenarios, data, status, reasons, last_frame, trim, timeseries, wall):
         dt = scenarios[0].dt_s
         n_frames = next(iter(data.values())).shape[0]
         valid = np.flatnonzero(trim["converged"] & (last_frame >= 0))
         found_all, limit_error = {}, None
         if valid.size:
-            batch = {name: values[:, valid].astype(float) for name, values in data.items()}
-            batch["time_s"] = np.broadcast_to(
-                (np.arange(n_frames) * dt)[:, None], (n_frames, valid.size)
-            )
-            altitude = np.array([scenarios[i].initial.altitude_m for i in valid])
-            found_all = extremes(batch, altitude)
+            found_all = self._extremes(scenarios, data, valid, dt, n_frames)
             first = scenarios[0]
             try:
                 found_all.update(
