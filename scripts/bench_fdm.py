@@ -4,12 +4,13 @@ Each model is flown in its own subprocess (one FGFDMExec per process) at dt = 20
 longitudinal trim at 20,000 ft, Mach 0.5 (Heffley condition 5). Each subprocess times
 ``--repeats`` blocks of ``--steps`` frames, re-trimming before every block, and reports its
 fastest block; the models alternate for ``--rounds`` rounds and the fastest rate of each is
-kept. Time is the process's CPU time (``time.process_time``), so other load on a shared
-machine changes the figures less than wall-clock time would.
+kept (five rounds by default: on a shared machine a few seconds of contention can slow every
+block of one round). Time is the process's CPU time (``time.process_time``), so other load on
+a shared machine changes the figures less than wall-clock time would.
 
 Usage::
 
-    .venv/bin/python scripts/bench_fdm.py [--steps 5000] [--repeats 3] [--rounds 2]
+    .venv/bin/python scripts/bench_fdm.py [--steps 5000] [--repeats 3] [--rounds 5]
     .venv/bin/python scripts/bench_fdm.py --accuracy
 
 Prints both rates, the cost ratio (time per step of transport747 over the stock B747) and
@@ -118,7 +119,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--steps", type=int, default=5000, help="frames per timed block")
     parser.add_argument("--repeats", type=int, default=3, help="timed blocks per subprocess")
-    parser.add_argument("--rounds", type=int, default=2, help="alternating rounds of both models")
+    parser.add_argument("--rounds", type=int, default=5, help="alternating rounds of both models")
     parser.add_argument("--accuracy", action="store_true",
                         help="measure the integrator choice instead of the speed")
     parser.add_argument("--worker", choices=MODELS, help=argparse.SUPPRESS)
