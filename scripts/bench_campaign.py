@@ -6,16 +6,18 @@
    (goal: at most 1.25);
 3. campaign throughput of the paper case with 1 and 2 worker processes: runs/min and
    simulated seconds per wall second, and the scaling from 1 to 2 workers (goal: >= 1.8);
-4. the machine's own ceiling for that scaling, measured in the same round: the throughput of
-   two independent processes stepping the bare aircraft at once over one such process. On a
-   machine whose two CPUs slow each other down (shared physical core, host contention) no
-   executor can scale beyond it; the campaign's parallel efficiency is its scaling over this
-   ceiling;
+4. the decomposition of that scaling: the fraction of the wall time the workers were busy
+   (their CPU time over workers x wall; 100 % is an executor that loses nothing to start-up,
+   scheduling or the database) and the CPU time per run with 2 workers over 1 worker (above 1
+   when the machine's two CPUs slow each other down: a shared physical core or a contended
+   host; no executor can change it). The scaling equals 2 x (busy fraction at 2 / at 1) /
+   (CPU-per-run ratio); the first factor alone is what the executor would give on two
+   independent cores. For comparison the same CPU-time ratio is measured on a reference kernel
+   that touches no memory (a pure-Python integer loop, 1 process against 2 at once);
 5. the projected wall time of a paper-size campaign (3000 runs) with 2 workers.
 
 Items 3 and 4 are repeated for ``--rounds`` rounds (the machine's contention changes from
-minute to minute); each round is printed and the best scaling is reported with its round's
-ceiling.
+minute to minute); each round is printed, then the median of each figure.
 
 Usage: ``python scripts/bench_campaign.py [--runs N] [--frames F] [--rounds R]``.
 """
@@ -24,6 +26,8 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -108,59 +112,50 @@ def cpu_per_run(repeats: int = 3) -> float:
     return min(times)
 
 
-def campaign_rate(workers: int, runs: int, folder: Path) -> tuple[float, float]:
-    """Fly ``runs`` paper-case runs on ``workers`` processes; return (wall s, simulated s)."""
+def campaign_rate(workers: int, runs: int, folder: Path) -> tuple[float, float, float]:
+    """Fly ``runs`` paper-case runs on ``workers`` processes.
+
+    Returns (wall s, simulated s, CPU s of the worker processes, user + system).
+    """
     scenario = scenario_mod.load("paper-case")
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     summary = run_campaign(scenario, runs, 1, folder, PoolExecutor("jsbsim", workers), "jsbsim",
-                           stream=open(os.devnull, "w"))
+                           stream=open(os.devnull, "w"))  # the pool is joined on return
     wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     if summary.counts.get("ok", 0) + summary.counts.get("ground_impact", 0) < runs:
         print(f"  note: statuses {summary.counts}")
     simulated = sum(r.duration_s for r in sampling.resolved_runs(scenario, 1, runs))
-    return wall, simulated
+    return wall, simulated, cpu
 
 
-STEPPING_PROBE = """
-import sys, time
-from harness import aircraft
-from harness.fdm import FDMSession
-session = FDMSession()
-session.set_initial_conditions(altitude_m=3000.0, speed_mps=120.0)
-session.reset(aircraft.configuration_properties())
-session.trim()
-print("ready", flush=True)
-sys.stdin.readline()
-session.run(int(sys.argv[1]))
+REFERENCE_KERNEL = """
+import time
+start = time.process_time()
+total = 0
+for i in range(15_000_000):
+    total += i * i % 7
+print(time.process_time() - start)
 """
 
 
-def stepping_wall_s(processes: int, frames: int) -> float:
-    """Wall time (s) for ``processes`` independent processes each stepping ``frames`` frames.
+def reference_cpu_ratio() -> float:
+    """CPU time of a memory-free loop with 2 processes at once over 1 process alone.
 
-    Each process loads and trims first, then all are released at once, so the time covers the
-    stepping only.
+    The single process runs before and after the pair (their mean is the reference), so a
+    change of the machine's load during the measurement biases the ratio less.
     """
-    env = {**os.environ, "JSBSIM_DEBUG": "0", "OPENBLAS_NUM_THREADS": "1"}
-    children = [subprocess.Popen([sys.executable, "-c", STEPPING_PROBE, str(frames)],
-                                 stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
-                                 env=env) for _ in range(processes)]  # fmt: skip
-    for child in children:
-        if child.stdout.readline().strip() != "ready":
-            raise RuntimeError("stepping probe failed to start")
-    start = time.perf_counter()
-    for child in children:
-        child.stdin.write("go\n")
-        child.stdin.flush()
-    for child in children:
-        if child.wait() != 0:
-            raise RuntimeError("stepping probe failed")
-    return time.perf_counter() - start
+    def cpu_each(processes: int) -> list[float]:
+        children = [subprocess.Popen([sys.executable, "-c", REFERENCE_KERNEL],
+                                     stdout=subprocess.PIPE, text=True)
+                    for _ in range(processes)]  # fmt: skip
+        return [float(child.communicate()[0]) for child in children]
 
-
-def machine_ceiling(frames: int = 100_000) -> float:
-    """Throughput of 2 concurrent bare-stepping processes over 1 (2.0 on two free cores)."""
-    return 2.0 * stepping_wall_s(1, frames) / stepping_wall_s(2, frames)
+    alone_before = cpu_each(1)[0]
+    pair = statistics.mean(cpu_each(2))
+    return pair / statistics.mean([alone_before, cpu_each(1)[0]])
 
 
 def main() -> None:
@@ -169,7 +164,7 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=16, help="runs per campaign (default 16)")
     parser.add_argument("--frames", type=int, default=5_000,
                         help="frames for the per-frame timing (default 5000)")
-    parser.add_argument("--rounds", type=int, default=2,
+    parser.add_argument("--rounds", type=int, default=3,
                         help="rounds of the scaling measurement (default 2)")
     args = parser.parse_args()
     print(f"machine: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at start "
@@ -188,27 +183,33 @@ def main() -> None:
     rounds = []
     with tempfile.TemporaryDirectory() as tmp:
         for round_index in range(args.rounds):
-            rates = {}
+            wall, cpu = {}, {}
             for workers in (1, 2):
                 folder = Path(tmp) / f"r{round_index}w{workers}"
-                wall, simulated = campaign_rate(workers, args.runs, folder)
-                rates[workers] = args.runs / wall
+                wall[workers], simulated, cpu[workers] = campaign_rate(workers, args.runs, folder)
                 print(f"round {round_index + 1}: campaign, {workers} worker(s): {args.runs} runs "
-                      f"in {wall:.1f} s = {60 * args.runs / wall:.1f} runs/min, "
-                      f"{simulated / wall:,.0f} simulated s per wall s (includes pool start-up)")
-            ceiling = machine_ceiling()
-            scaling = rates[2] / rates[1]
-            rounds.append((scaling, ceiling, rates[2]))
-            print(f"round {round_index + 1}: scaling 1 -> 2 workers {scaling:.2f}x; machine "
-                  f"ceiling (2 bare-stepping processes over 1) {ceiling:.2f}x; parallel "
-                  f"efficiency {scaling / ceiling:.0%} of the ceiling")
-    scaling, ceiling, rate = max(rounds)
-    print(f"best scaling 1 -> 2 workers: {scaling:.2f}x (goal >= 1.8x), machine ceiling in that "
-          f"round {ceiling:.2f}x; over all rounds the campaign reached "
-          f"{min(s / c for s, c, _ in rounds):.0%}-{max(s / c for s, c, _ in rounds):.0%} of the "
-          "ceiling")
-    print(f"projected paper-size campaign (3000 runs of 420 s) with 2 workers at the best measured "
-          f"rate: {3000 / rate / 60:.1f} min")
+                      f"in {wall[workers]:.1f} s = {60 * args.runs / wall[workers]:.1f} runs/min, "
+                      f"{simulated / wall[workers]:,.0f} simulated s per wall s (includes pool "
+                      f"start-up); workers busy {cpu[workers] / (workers * wall[workers]):.1%} "
+                      f"of the wall time, {cpu[workers] / args.runs:.3f} CPU s per run")
+            figures = {"scaling": wall[1] / wall[2],
+                       "busy_1": cpu[1] / wall[1], "busy_2": cpu[2] / (2 * wall[2]),
+                       "cpu_ratio": cpu[2] / cpu[1], "runs_per_min_2": 60 * args.runs / wall[2],
+                       "reference_ratio": reference_cpu_ratio()}
+            rounds.append(figures)
+            print(f"round {round_index + 1}: scaling 1 -> 2 workers {figures['scaling']:.2f}x = "
+                  f"2 x {figures['busy_2']:.3f} / {figures['busy_1']:.3f} (busy fractions) / "
+                  f"{figures['cpu_ratio']:.3f} (CPU per run, 2 workers over 1); reference "
+                  f"kernel CPU ratio {figures['reference_ratio']:.3f}")
+    median = {key: statistics.median(r[key] for r in rounds) for key in rounds[0]}
+    executor = 2 * median["busy_2"] / median["busy_1"]
+    print(f"median over {args.rounds} rounds: scaling 1 -> 2 workers {median['scaling']:.2f}x "
+          f"(goal >= 1.8x); workers busy {median['busy_2']:.1%} of the wall time with 2 workers "
+          f"({median['busy_1']:.1%} with 1), so the executor alone gives {executor:.2f}x; each "
+          f"run costs {median['cpu_ratio']:.2f}x the CPU time when two fly at once, a memory-free "
+          f"reference loop {median['reference_ratio']:.2f}x (the machine)")
+    print(f"projected paper-size campaign (3000 runs of 420 s) with 2 workers at the median "
+          f"rate: {3000 / median['runs_per_min_2']:.1f} min")
     print(f"load average at the end: {os.getloadavg()[0]:.2f}")
 
 
