@@ -139,6 +139,13 @@ class PoolExecutor:
         return ProcessPoolExecutor(max_workers=self.workers, mp_context=self._context,
                                    initializer=init_worker, initargs=(self.backend,))
 
+    def _submit(self, pool: ProcessPoolExecutor, batch: tuple):
+        """Submit ``batch``; return its future, or None when the pool is already broken."""
+        try:
+            return pool.submit(fly_batch, self.backend, batch)
+        except BrokenProcessPool:
+            return None
+
     def run(self, scenarios: Sequence[ResolvedScenario]) -> Iterator[RunRecord]:
         """Yield the record of each scenario as its batch completes."""
         pending = _chunks(scenarios, batch_plan(self.backend, len(scenarios), self.workers))
@@ -148,16 +155,28 @@ class PoolExecutor:
         pool = self._pool()
         try:
             while pending or suspects or in_flight:
+                # A worker can die between two submissions; submit then raises and the batch
+                # goes back where it came from (it never flew), to be sent to the next pool.
+                broken = False
                 if suspects:
                     if not in_flight:  # a suspect flies alone: a crash is then its own
                         alone = suspects.popleft()
-                        in_flight[pool.submit(fly_batch, self.backend, alone)] = alone
+                        future = self._submit(pool, alone)
+                        if future is None:
+                            suspects.appendleft(alone)
+                            broken = True
+                        else:
+                            in_flight[future] = alone
                 else:
                     while pending and len(in_flight) < 2 * self.workers:
                         batch = pending.popleft()
-                        in_flight[pool.submit(fly_batch, self.backend, batch)] = batch
-                done, _ = wait(in_flight, return_when=FIRST_COMPLETED)
-                broken = False
+                        future = self._submit(pool, batch)
+                        if future is None:
+                            pending.appendleft(batch)
+                            broken = True
+                            break
+                        in_flight[future] = batch
+                done = wait(in_flight, return_when=FIRST_COMPLETED)[0] if in_flight else ()
                 for future in done:
                     batch = in_flight.pop(future)
                     try:

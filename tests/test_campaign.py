@@ -195,6 +195,42 @@ def test_errors_and_dead_workers_are_recorded_and_the_campaign_goes_on(tmp_path,
             assert (row["v_min_mps"], row["alpha_max_deg"]) == expected_row(runs[i])
 
 
+def test_a_pool_found_broken_at_submission_loses_no_run(tmp_path, monkeypatch):
+    """A worker may die between two submissions: submit then raises BrokenProcessPool.
+
+    Simulated on the 3rd submission of the first pool: the batch goes back to the queue, the
+    runs in flight are flown again in a new pool, and every run is recorded once, exactly.
+    """
+    from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures.process import BrokenProcessPool
+
+    from harness import campaign
+
+    class FlakyPool(ProcessPoolExecutor):
+        submissions = 0
+
+        def submit(self, *args, **kwargs):
+            FlakyPool.submissions += 1
+            if FlakyPool.submissions == 3:
+                raise BrokenProcessPool("simulated: a worker died before this submission")
+            return super().submit(*args, **kwargs)
+
+    def pool(self):
+        return FlakyPool(max_workers=self.workers, mp_context=self._context,
+                         initializer=campaign.init_worker, initargs=(self.backend,))
+
+    monkeypatch.setattr(PoolExecutor, "_pool", pool)
+    scenario = toy_scenario()
+    summary = run_campaign(scenario, 8, 1, tmp_path / "c", PoolExecutor(TOY, 2), TOY)
+    assert FlakyPool.submissions > 8  # the refused batch and the runs in flight were resent
+    assert summary.counts == {"ok": 8}
+    runs = {r.run_index: r for r in sampling.resolved_runs(scenario, 1, 8)}
+    rows = rows_without_wall_time(tmp_path / "c")
+    assert sorted(r["run_index"] for r in rows) == list(range(8))
+    for row in rows:
+        assert (row["v_min_mps"], row["alpha_max_deg"]) == expected_row(runs[row["run_index"]])
+
+
 def test_failed_record_has_no_extremes():
     run = toy_scenario().resolve(run_index=3, seed=7)
     row = failed_record(run, "trim_failed", "no trim").to_row()
