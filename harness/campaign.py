@@ -7,7 +7,9 @@ Executors
   backend once in the pool initializer (for JSBSim: one ``FDMSession``, reused and reset for every
   run). A worker process that dies breaks the pool: the runs that were in flight are then re-run
   one at a time in a fresh pool, so the run that kills its worker is identified exactly and
-  recorded as ``worker_died``; every other run is flown normally.
+  recorded as ``worker_died``; every other run is flown normally. A pool found broken when a
+  batch is submitted (its worker died between two submissions) is handled the same way; the
+  batch that was being submitted never flew and goes back to the queue.
 - :class:`DaskExecutor`: a Dask ``distributed`` cluster (``--scheduler tcp://host:port``). Each
   worker process builds its backend on first use and flies one run at a time (a lock serialises
   threads, so start workers with ``--nthreads 1``). A task whose worker dies is retried by Dask;
