@@ -24,7 +24,7 @@ from functools import cache
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
-from harness.paths import AIRCRAFT_NAME, jsbsim_root
+from icerisk.paths import AIRCRAFT_NAME, jsbsim_root
 
 #: Allowed gross weight (lbf) and CG (fraction of MAC) of :func:`mass_properties`.
 WEIGHT_RANGE_LBF = (450_000.0, 775_000.0)

@@ -8,7 +8,7 @@
   lift-slope factor, so the stall dynamic pressure ``W / (S CLmax)`` is found by fixed-point
   iteration (it converges in a few steps: the factor changes by 5e-4 per psf).
 
-Both evaluate the same ``<function>`` elements JSBSim flies, through :mod:`harness.xmlfunc`; the
+Both evaluate the same ``<function>`` elements JSBSim flies, through :mod:`icerisk.xmlfunc`; the
 icing factor of the lift slope comes from ``systems/icing.xml`` for the chosen ice shape and the
 default stall-AOA loss per unit eta from ``systems/interface.xml``. Inputs may be floats or
 numpy arrays that broadcast together.
@@ -22,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from harness import aircraft, xmlfunc
-from harness.paths import jsbsim_root
+from icerisk import aircraft, xmlfunc
+from icerisk.paths import jsbsim_root
 
 #: Allowed input ranges (name: (low, high)), units in the names.
 LIMITS = {
@@ -60,14 +60,14 @@ def _validate(name: str, value) -> np.ndarray:
     bad = ~((array >= low) & (array <= high))  # also catches NaN
     if np.any(bad):
         first = array[bad].flat[0] if array.ndim else float(array)
-        raise ValueError(f"harness.envelope: {name} = {first!r} is outside the allowed range "
+        raise ValueError(f"icerisk.envelope: {name} = {first!r} is outside the allowed range "
                          f"[{low}, {high}]")
     return array
 
 
 def _shape_index(shape: str) -> int:
     if shape not in ICE_SHAPES:
-        raise ValueError(f"harness.envelope: shape = {shape!r} is not one of {sorted(ICE_SHAPES)}")
+        raise ValueError(f"icerisk.envelope: shape = {shape!r} is not one of {sorted(ICE_SHAPES)}")
     return ICE_SHAPES[shape]
 
 
@@ -121,7 +121,7 @@ def _evaluate(functions: xmlfunc.FunctionSet, target: str, props: Mapping) -> np
     def value_of(name: str):
         if name not in values:
             if name not in functions.functions:
-                raise KeyError(f"harness.envelope: {target} needs property {name!r}, which is "
+                raise KeyError(f"icerisk.envelope: {target} needs property {name!r}, which is "
                                "neither an input nor a function of the aircraft XML")
             function = functions.functions[name]
             for needed in function.required_properties:
@@ -165,7 +165,7 @@ def stall_alpha_deg(flaps_deg, mach, eta, *, shape: str = "all",
     k_alpha_stall_deg : float, optional
         Stall AOA loss per unit eta (deg); default the XML's ``icing/k-alpha-stall-deg``.
     root : pathlib.Path, optional
-        JSBSim root; default :func:`harness.paths.jsbsim_root`.
+        JSBSim root; default :func:`icerisk.paths.jsbsim_root`.
 
     Returns
     -------
@@ -227,7 +227,7 @@ def stall_speed_mps(weight_lbf, flaps_deg, mach, eta, altitude_m, *, shape: str 
     Parameters
     ----------
     weight_lbf : float or array_like
-        Gross weight (lbf), within :data:`harness.aircraft.WEIGHT_RANGE_LBF`.
+        Gross weight (lbf), within :data:`icerisk.aircraft.WEIGHT_RANGE_LBF`.
     flaps_deg, mach, eta, shape, k_alpha_stall_deg, root
         As in :func:`stall_alpha_deg`.
     altitude_m : float or array_like
@@ -257,7 +257,7 @@ def stall_speed_mps(weight_lbf, flaps_deg, mach, eta, altitude_m, *, shape: str 
         if converged:
             break
     else:
-        raise ValueError("harness.envelope: stall dynamic-pressure iteration did not converge")
+        raise ValueError("icerisk.envelope: stall dynamic-pressure iteration did not converge")
     speed = np.sqrt(2.0 * weight * LBF_TO_N / (isa_density_kg_m3(altitude) * wing_area_m2(root)
                                                * clmax))
     return _scalar_or_array(np.asarray(speed))

@@ -2,7 +2,7 @@
 
 The project root is the JSBSim root: ``aircraft/`` and ``systems/`` sit at its top. In a source
 checkout (or an editable install) that root is the repository; in a wheel the same folders are
-shipped as the package ``icerisk_jsbsim``.
+shipped as the package ``icerisk.jsbsim_data``.
 """
 
 from __future__ import annotations
@@ -20,19 +20,19 @@ def jsbsim_root() -> Path:
     Returns
     -------
     pathlib.Path
-        The source tree when it is present, else the installed ``icerisk_jsbsim`` package.
+        The source tree when it is present, else the installed ``icerisk.jsbsim_data`` package.
     """
     source_root = Path(__file__).resolve().parent.parent
     if (source_root / "aircraft" / AIRCRAFT_NAME).is_dir():
         return source_root
-    # ``icerisk_jsbsim`` is a namespace package (data folders only): take its folder on disk.
-    spec = importlib.util.find_spec("icerisk_jsbsim")
+    # ``icerisk.jsbsim_data`` is a namespace package (data folders only): take its folder on disk.
+    spec = importlib.util.find_spec("icerisk.jsbsim_data")
     for location in (spec.submodule_search_locations or []) if spec else []:
         if (Path(location) / "aircraft" / AIRCRAFT_NAME).is_dir():
             return Path(location)
     raise FileNotFoundError(
         f"no JSBSim data: neither {source_root / 'aircraft' / AIRCRAFT_NAME} nor an installed "
-        "icerisk_jsbsim package holds the aircraft; reinstall icerisk")
+        "icerisk.jsbsim_data package holds the aircraft; reinstall icerisk")
 
 
 def xml_files(root: Path | None = None) -> list[Path]:

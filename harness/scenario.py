@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 from scipy import stats as sps
 
-from harness import aircraft
+from icerisk import aircraft
 
 #: Faulted channels (TOML name -> JSBSim name in ``fault/<name>/...``) and the modes of each.
 SENSOR_CHANNELS = {"aoa": "aoa", "theta": "theta"}
@@ -540,7 +540,7 @@ def build(table: Mapping[str, Any], source: str,
 
 def shipped_scenarios() -> list[str]:
     """Return the names of the scenarios shipped in ``harness/scenarios/``."""
-    folder = resources.files("harness.scenarios")
+    folder = resources.files("icerisk.scenarios")
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
 
@@ -551,7 +551,7 @@ def scenario_path(name_or_path: str) -> Path:
         if not path.is_file():
             raise ScenarioError(f"{name_or_path}: scenario file not found")
         return path
-    shipped = resources.files("harness.scenarios") / f"{name_or_path}.toml"
+    shipped = resources.files("icerisk.scenarios") / f"{name_or_path}.toml"
     if not shipped.is_file():
         raise ScenarioError(f"{name_or_path}: no such scenario file, and not a shipped scenario "
                             f"name; shipped: {', '.join(shipped_scenarios())}")

@@ -36,12 +36,12 @@ from pathlib import Path
 
 os.environ.setdefault("JSBSIM_DEBUG", "0")
 
-from harness import sampling  # noqa: E402
-from harness import scenario as scenario_mod  # noqa: E402
-from harness.campaign import PoolExecutor, run_campaign  # noqa: E402
-from harness.extremes import run_extremes  # noqa: E402
-from harness.flight import CORE_CHANNELS, JSBSimBackend  # noqa: E402
-from harness.run_properties import engage_properties, run_properties  # noqa: E402
+from icerisk import scenario as scenario_mod  # noqa: E402
+from icerisk.campaign import sampling  # noqa: E402
+from icerisk.campaign.runner import PoolExecutor, run_campaign  # noqa: E402
+from icerisk.fdm.fly import CORE_CHANNELS, JSBSimBackend  # noqa: E402
+from icerisk.flight.extremes import run_extremes  # noqa: E402
+from icerisk.flight.run_properties import engage_properties, run_properties  # noqa: E402
 
 
 def trimmed(backend: JSBSimBackend, resolved) -> float:

@@ -16,8 +16,8 @@ Usage::
 Prints both rates, the cost ratio (time per step of transport747 over the stock B747) and
 exits with status 1 when the ratio exceeds the goal of 3.
 
-``--accuracy`` instead measures the integrator choice documented in :mod:`harness.fdm`: a 60 s
-free response of transport747 (trimmed at the study point, then alpha and theta 3 deg off
+``--accuracy`` instead measures the integrator choice documented in :mod:`icerisk.fdm.session`:
+a 60 s free response of transport747 (trimmed at the study point, then alpha and theta 3 deg off
 trim and body rates p, q, r = 0.05, 0.03, 0.02 rad/s) flown at 20 ms with each JSBSim
 integrator set, against the same flight at 0.5 ms with AB4; it prints the largest error of
 alpha, theta, phi, beta, airspeed and altitude (each integrator set in its own subprocess).
@@ -45,7 +45,7 @@ RESPONSE = ("aero/alpha-deg", "attitude/theta-deg", "attitude/phi-deg", "aero/be
 
 def time_model(aircraft: str, steps: int, repeats: int) -> float:
     """Return the best steps per CPU second of ``repeats`` blocks of ``steps`` frames."""
-    from harness.fdm import FDMSession, stock_jsbsim_root
+    from icerisk.fdm.session import FDMSession, stock_jsbsim_root
 
     root = stock_jsbsim_root() if aircraft == "B747" else None
     session = FDMSession(root=root, aircraft=aircraft, dt_s=0.02)
@@ -64,8 +64,8 @@ def time_model(aircraft: str, steps: int, repeats: int) -> float:
 
 def free_response(dt_s: float, integrators: str) -> list[list[float]]:
     """Fly the disturbed 60 s free response (this process); return samples every 0.5 s."""
-    from harness import aircraft
-    from harness.fdm import INTEGRATOR_PROPERTIES, FDMSession
+    from icerisk import aircraft
+    from icerisk.fdm.session import INTEGRATOR_PROPERTIES, FDMSession
 
     session = FDMSession(dt_s=dt_s)
     session.set_initial_conditions(aircraft.STUDY_ALTITUDE_M, aircraft.STUDY_AIRSPEED_MPS)

@@ -27,16 +27,16 @@ import time
 
 import numpy as np
 
-from harness import aircraft, paths
-from harness.native.airframe import load_airframe
-from harness.native.model import NativeAircraft
+from icerisk import aircraft, paths
+from icerisk.native.airframe import load_airframe
+from icerisk.native.model import NativeAircraft
 
 BATCH_SIZES = (1, 100, 3000)
 
 JSBSIM_PROBE = """
 import json, sys, time
-from harness import aircraft
-from harness.fdm import FDMSession
+from icerisk import aircraft
+from icerisk.fdm.session import FDMSession
 frames = int(sys.argv[1])
 session = FDMSession()
 session.set_initial_conditions(altitude_m=3000.0, speed_mps=120.0)
@@ -74,8 +74,9 @@ def native_steps_per_second(batch: int, frames: int) -> float:
 
 FLIGHT_PROBE = """
 import json, sys, time
-from harness import sampling, scenario
-from harness.flight import JSBSimBackend
+from icerisk.campaign import sampling
+from icerisk import scenario
+from icerisk.fdm.fly import JSBSimBackend
 duration, runs = float(sys.argv[1]), int(sys.argv[2])
 resolved = sampling.resolved_runs(scenario.load("paper-case", [f"scenario.duration_s={duration}"]),
                                   1, runs)
@@ -89,8 +90,9 @@ print(json.dumps({"steps_per_s": frames / (time.perf_counter() - start)}))
 
 def flight_steps_per_second(batch: int, duration_s: float) -> float:
     """Aircraft-steps per second of whole native paper-case flights, ``batch`` at once."""
-    from harness import sampling, scenario
-    from harness.native.simulation import NativeSimulator
+    from icerisk import scenario
+    from icerisk.campaign import sampling
+    from icerisk.native.simulation import NativeSimulator
 
     runs = sampling.resolved_runs(
         scenario.load("paper-case", [f"scenario.duration_s={duration_s}"]), 1, batch

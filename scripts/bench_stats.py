@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from stats import analysis, copulas, gof, marginals
+from icerisk.stats import analysis, copulas, gof, marginals
 
 V_C_MPS = 80.0
 ALPHA_C_DEG = 14.0

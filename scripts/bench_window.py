@@ -2,7 +2,7 @@
 
 For each shipped window (or the ones named), fly its whole grid twice into fresh folders:
 
-1. a single-process loop (:class:`harness.campaign.SerialExecutor`, this process flies and
+1. a single-process loop (:class:`icerisk.campaign.runner.SerialExecutor`, this process flies and
    colours every cell);
 2. the process pool with ``--workers`` processes (as ``icerisk window`` does);
 
@@ -23,8 +23,8 @@ from pathlib import Path
 os.environ.setdefault("JSBSIM_DEBUG", "0")
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-from harness.campaign import PoolExecutor, SerialExecutor  # noqa: E402
-from harness.window_run import WINDOW_BACKENDS, load_spec, run_window, shipped_windows  # noqa: E402
+from icerisk.campaign.runner import PoolExecutor, SerialExecutor  # noqa: E402
+from icerisk.window.run import WINDOW_BACKENDS, load_spec, run_window, shipped_windows  # noqa: E402
 
 
 def timed(spec, executor, grid: int | None, folder: Path) -> tuple[int, float]:

@@ -6,8 +6,8 @@ Writes OUT/fig6/{timeseries.csv, summary.json, flight.png}.
 
 from paper_common import parser
 
-from harness import scenario
-from harness.flyout import fly_to_folder
+from icerisk import scenario
+from icerisk.study.flyout import fly_to_folder
 
 if __name__ == "__main__":
     args = parser(__doc__.splitlines()[0]).parse_args()

@@ -11,7 +11,7 @@ import json
 
 from paper_common import analysis_result, parser
 
-from stats import plots
+from icerisk.stats import plots
 
 if __name__ == "__main__":
     p = parser(__doc__.splitlines()[0])

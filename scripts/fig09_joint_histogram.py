@@ -6,7 +6,7 @@ Flies (or resumes) the campaign in OUT/campaign and writes OUT/fig9_joint_histog
 
 from paper_common import analysis_result, parser
 
-from stats import plots
+from icerisk.stats import plots
 
 if __name__ == "__main__":
     args = parser(__doc__.splitlines()[0]).parse_args()

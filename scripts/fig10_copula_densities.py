@@ -6,7 +6,7 @@ Flies (or resumes) the campaign in OUT/campaign and writes OUT/fig10_copula_dens
 
 from paper_common import analysis_result, parser
 
-from stats import plots
+from icerisk.stats import plots
 
 if __name__ == "__main__":
     args = parser(__doc__.splitlines()[0]).parse_args()

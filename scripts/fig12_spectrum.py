@@ -7,9 +7,9 @@ the forecast interval of window case 1. Usage: python scripts/fig12_spectrum.py 
 
 from paper_common import parser
 
-from harness.backend import make_backend
-from harness.window_plots import plot_spectrum
-from harness.window_run import Cell, assess_cell, load_spec
+from icerisk.flight.backend import make_backend
+from icerisk.window.plots import plot_spectrum
+from icerisk.window.run import Cell, assess_cell, load_spec
 
 if __name__ == "__main__":
     p = parser(__doc__.splitlines()[0])

@@ -6,8 +6,8 @@ Writes OUT/window-case1/{window.csv, window.png, spectrum-*.png}.
 
 from paper_common import parser
 
-from harness import campaign
-from harness.window_run import WINDOW_BACKENDS, load_spec, run_window
+from icerisk.campaign import runner as campaign
+from icerisk.window.run import WINDOW_BACKENDS, load_spec, run_window
 
 if __name__ == "__main__":
     p = parser(__doc__.splitlines()[0])

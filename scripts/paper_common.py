@@ -15,8 +15,10 @@ from pathlib import Path
 os.environ.setdefault("JSBSIM_DEBUG", "0")
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-from harness import campaign, scenario, store  # noqa: E402
-from stats import analysis  # noqa: E402
+from icerisk import scenario  # noqa: E402
+from icerisk.campaign import runner as campaign  # noqa: E402
+from icerisk.campaign import store  # noqa: E402
+from icerisk.stats import analysis  # noqa: E402
 
 
 def parser(description: str) -> argparse.ArgumentParser:
@@ -58,7 +60,7 @@ def analysis_result(args: argparse.Namespace, compare_backend: str | None = None
 
 
 def write_table(args: argparse.Namespace, name: str) -> list[Path]:
-    """Write one of the analysis tables (``stats.analysis.tables`` name) as CSV and Markdown."""
+    """Write one analysis table (a name of ``icerisk.stats.analysis.tables``) as CSV and MD."""
     result = analysis_result(args)
     header, rows = analysis.tables(result.summary)[name]
     args.out.mkdir(parents=True, exist_ok=True)

@@ -6,8 +6,8 @@ Writes OUT/factors/{table6_factors.csv, table6_factors.md, factors.png, factors.
 
 from paper_common import parser
 
-from harness import campaign
-from harness.factors import run_factors
+from icerisk.campaign import runner as campaign
+from icerisk.study.factors import run_factors
 
 if __name__ == "__main__":
     args = parser(__doc__.splitlines()[0]).parse_args()

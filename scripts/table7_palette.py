@@ -9,10 +9,10 @@ Writes OUT/table7_palette.{csv,md}.
 import numpy as np
 from paper_common import parser
 
-from harness import aircraft
-from harness.palette import CLASS_MEANINGS, PARAMETERS, load_palette
-from harness.report import format_cell
-from harness.window import envelope_references
+from icerisk import aircraft
+from icerisk.study.document import format_cell
+from icerisk.window.palette import CLASS_MEANINGS, PARAMETERS, load_palette
+from icerisk.window.spectrum import envelope_references
 
 if __name__ == "__main__":
     p = parser(__doc__.splitlines()[0])

@@ -26,8 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-from stats import copulas, gof, plots, risk, twosample
-from stats.describe import SampleError, describe, validate_sample
+from icerisk.stats import copulas, gof, plots, risk, twosample
+from icerisk.stats.describe import SampleError, describe, validate_sample
 
 VARIABLES = ("v_min_mps", "alpha_max_deg")
 #: Resamples behind each bootstrap risk interval when the caller gives none.

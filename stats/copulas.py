@@ -85,7 +85,7 @@ class CopulaInputError(ValueError):
 def _check_family(family: str) -> str:
     if family not in FAMILIES:
         raise CopulaInputError(
-            f"stats.copulas: family {family!r} is unknown; allowed: {', '.join(FAMILIES)}"
+            f"icerisk.stats.copulas: family {family!r} is unknown; allowed: {', '.join(FAMILIES)}"
         )
     return family
 
@@ -93,7 +93,7 @@ def _check_family(family: str) -> str:
 def _check_rotation(rotation) -> int:
     if isinstance(rotation, bool) or rotation not in ROTATIONS:
         raise CopulaInputError(
-            f"stats.copulas: rotation {rotation!r} is not allowed; "
+            f"icerisk.stats.copulas: rotation {rotation!r} is not allowed; "
             f"allowed (degrees): {', '.join(map(str, ROTATIONS))}"
         )
     return int(rotation)
@@ -104,7 +104,7 @@ def _check_theta(family: str, theta) -> float:
     value = float(theta)
     if not (lo <= value <= hi):
         raise CopulaInputError(
-            f"stats.copulas: theta of the {family} copula is {value!r}; allowed range "
+            f"icerisk.stats.copulas: theta of the {family} copula is {value!r}; allowed range "
             f"[{lo}, {hi}]"
         )
     return value
@@ -116,7 +116,7 @@ def _check_unit(x, name: str, *, closed: bool) -> np.ndarray:
     if bad.any():
         first = int(np.flatnonzero(bad.ravel())[0])
         raise CopulaInputError(
-            f"stats.copulas: argument '{name}' holds {int(bad.sum())} non-finite value(s) "
+            f"icerisk.stats.copulas: argument '{name}' holds {int(bad.sum())} non-finite value(s) "
             f"(first at flat index {first}); values must be finite numbers in "
             f"{'[0, 1]' if closed else '(0, 1)'}"
         )
@@ -124,7 +124,7 @@ def _check_unit(x, name: str, *, closed: bool) -> np.ndarray:
     if outside.any():
         first = int(np.flatnonzero(outside.ravel())[0])
         raise CopulaInputError(
-            f"stats.copulas: argument '{name}' holds {int(outside.sum())} value(s) outside "
+            f"icerisk.stats.copulas: argument '{name}' holds {int(outside.sum())} value(s) outside "
             f"{'[0, 1]' if closed else 'the open interval (0, 1)'} (first at flat index "
             f"{first}: {arr.ravel()[first]!r})"
             + ("" if closed else "; pass pseudo-observations ranks / (n + 1)")
@@ -139,21 +139,22 @@ def _check_pairs(u, v) -> tuple[np.ndarray, np.ndarray]:
     for name, arr in (("u", u_arr), ("v", v_arr)):
         if arr.ndim != 1:
             raise CopulaInputError(
-                f"stats.copulas: argument '{name}' must be 1-D, got shape {arr.shape}"
+                f"icerisk.stats.copulas: argument '{name}' must be 1-D, got shape {arr.shape}"
             )
     if u_arr.size != v_arr.size:
         raise CopulaInputError(
-            f"stats.copulas: 'u' and 'v' must have the same length, got {u_arr.size} "
+            f"icerisk.stats.copulas: 'u' and 'v' must have the same length, got {u_arr.size} "
             f"and {v_arr.size}"
         )
     if u_arr.size < MIN_PAIRS:
         raise CopulaInputError(
-            f"stats.copulas: {u_arr.size} pairs given; a copula fit needs at least {MIN_PAIRS}"
+            f"icerisk.stats.copulas: {u_arr.size} pairs given; a copula fit needs at least "
+            f"{MIN_PAIRS}"
         )
     for name, arr in (("u", u_arr), ("v", v_arr)):
         if np.ptp(arr) == 0.0:
             raise CopulaInputError(
-                f"stats.copulas: argument '{name}' is constant ({arr[0]!r}); "
+                f"icerisk.stats.copulas: argument '{name}' is constant ({arr[0]!r}); "
                 "a copula fit needs a spread of values"
             )
     return u_arr, v_arr
@@ -429,7 +430,7 @@ def theta_from_tau(family: str, tau: float) -> float:
     _check_family(family)
     tau = float(tau)
     if not -1.0 <= tau <= 1.0:
-        raise CopulaInputError(f"stats.copulas: tau is {tau!r}; allowed range [-1, 1]")
+        raise CopulaInputError(f"icerisk.stats.copulas: tau is {tau!r}; allowed range [-1, 1]")
     lo, hi = THETA_BOUNDS[family]
     tau_lo, tau_hi = _base_tau_range(family)
     if tau <= tau_lo:
@@ -538,12 +539,12 @@ class Copula:
         """
         if not isinstance(rng, np.random.Generator):
             raise CopulaInputError(
-                f"stats.copulas: argument 'rng' must be a numpy.random.Generator, got "
+                f"icerisk.stats.copulas: argument 'rng' must be a numpy.random.Generator, got "
                 f"{type(rng).__name__}"
             )
         if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
             raise CopulaInputError(
-                f"stats.copulas: argument 'n' must be an integer >= 1, got {n!r}"
+                f"icerisk.stats.copulas: argument 'n' must be an integer >= 1, got {n!r}"
             )
         u, v = _REGISTRY[self.family].sample(int(n), self.theta, rng)
         if self.rotation in (90, 180):
@@ -630,14 +631,14 @@ def pseudo_observations(x) -> np.ndarray:
     arr = np.asarray(x, dtype=float)
     if arr.ndim not in (1, 2) or arr.shape[0] == 0:
         raise CopulaInputError(
-            f"stats.copulas: argument 'x' must have shape (n,) or (n, d) with n >= 1, "
+            f"icerisk.stats.copulas: argument 'x' must have shape (n,) or (n, d) with n >= 1, "
             f"got {arr.shape}"
         )
     bad = ~np.isfinite(arr)
     if bad.any():
         row = int(np.argwhere(bad)[0][0])
         raise CopulaInputError(
-            f"stats.copulas: argument 'x' holds {int(bad.sum())} non-finite value(s) "
+            f"icerisk.stats.copulas: argument 'x' holds {int(bad.sum())} non-finite value(s) "
             f"(first in row {row}); values must be finite numbers"
         )
     return sps.rankdata(arr, axis=0) / (arr.shape[0] + 1.0)
@@ -764,7 +765,7 @@ def chi_square_gof(u, v, copula: Copula, k: int | None = None) -> tuple[float, f
     n = u_arr.size
     k = grid_size(n) if k is None else int(k)
     if k < 2:
-        raise CopulaInputError(f"stats.copulas: grid size k is {k}; allowed k >= 2")
+        raise CopulaInputError(f"icerisk.stats.copulas: grid size k is {k}; allowed k >= 2")
     prob = _cell_probabilities(copula, k)
     iu = np.minimum((u_arr * k).astype(int), k - 1)
     iv = np.minimum((v_arr * k).astype(int), k - 1)
@@ -936,7 +937,7 @@ def fit_all(u, v, families: Sequence[str] = FAMILIES,
     for name, items in (("families", families), ("rotations", rotations)):
         if not items or len(set(items)) != len(items):
             raise CopulaInputError(
-                f"stats.copulas: argument '{name}' must be non-empty without repeats, got "
+                f"icerisk.stats.copulas: argument '{name}' must be non-empty without repeats, got "
                 f"{items!r}"
             )
     tau = sps.kendalltau(u_arr, v_arr).statistic
@@ -985,12 +986,12 @@ def chi_square_bootstrap_p(u, v, fitted: CopulaFit, n_boot: int,
     u_arr, v_arr = _check_pairs(u, v)
     if not isinstance(fitted, CopulaFit) or math.isnan(fitted.chi2) or fitted.n != u_arr.size:
         raise CopulaInputError(
-            "stats.copulas: argument 'fitted' must be the CopulaFit of these u, v with its "
+            "icerisk.stats.copulas: argument 'fitted' must be the CopulaFit of these u, v with its "
             "chi-square statistic (fit(..., gof=True))"
         )
     if isinstance(n_boot, bool) or not isinstance(n_boot, int | np.integer) or n_boot < 1:
         raise CopulaInputError(
-            f"stats.copulas: argument 'n_boot' must be an integer >= 1, got {n_boot!r}"
+            f"icerisk.stats.copulas: argument 'n_boot' must be an integer >= 1, got {n_boot!r}"
         )
     exceed = 0
     for _ in range(int(n_boot)):

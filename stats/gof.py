@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import stats as sps
 
-from stats import marginals
+from icerisk.stats import marginals
 
 #: Bootstrap size of the GOF p-values when the caller gives none (p resolution 1/500).
 DEFAULT_N_BOOT = 499
@@ -101,7 +101,7 @@ def bootstrap_pvalues(family: str, params, x, n_boot: int, rng: np.random.Genera
     Parameters
     ----------
     family : str
-        Marginal family (``stats.marginals.FAMILIES``).
+        Marginal family (``icerisk.stats.marginals.FAMILIES``).
     params : array_like, shape (k,)
         Parameters fitted to ``x``.
     x : array_like, shape (n,)

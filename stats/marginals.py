@@ -3,7 +3,7 @@
 All functions work on batches: a sample array of shape ``(..., n)`` is fitted along its last axis
 and gives parameters of shape ``(..., k)``, so the parametric bootstrap refits hundreds of samples
 in one call. The fitted variable is always oriented as a *maximum* (large = dangerous, see
-``stats.analysis``); the families and their parameters (in the order of ``PARAM_NAMES``) are
+``icerisk.stats.analysis``); the families and their parameters (in the order of ``PARAM_NAMES``) are
 
 ======================  =============================  =======================================
 family                  parameters                     distribution function F(y)

@@ -10,7 +10,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from stats import copulas, marginals  # noqa: E402
+from icerisk.stats import (
+    copulas,  # noqa: E402
+    marginals,  # noqa: E402
+)
 
 VARIABLES = ("v_min_mps", "alpha_max_deg")
 LABELS = {"v_min_mps": "minimum airspeed V_min (m/s)",

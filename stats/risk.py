@@ -1,7 +1,7 @@
 """Flight-risk probabilities (seed paper Eq. 9), their intervals and MIL-STD-882 levels.
 
 The risk event of one run is ``V_min < V_c`` or ``alpha_max > alpha_c``. The analysis works on
-*oriented* variables, both maxima (``stats.analysis``): ``Y_v = V_c / V_min`` and
+*oriented* variables, both maxima (``icerisk.stats.analysis``): ``Y_v = V_c / V_min`` and
 ``Y_a = alpha_max / alpha_c``, so that each one-parameter event is ``Y > 1`` and
 
     P_joint = 1 - P(V_min >= V_c, alpha_max <= alpha_c) = 1 - P(Y_v <= 1, Y_a <= 1)
@@ -22,7 +22,7 @@ from collections.abc import Callable
 import numpy as np
 from statsmodels.stats.proportion import proportion_confint
 
-from stats import marginals
+from icerisk.stats import marginals
 
 #: MIL-STD-882D probability levels: (level, name, lower bound exclusive) from the most frequent.
 LEVELS: tuple[tuple[str, str, float], ...] = (

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import stats as sps
 
-from stats.describe import validate_sample
+from icerisk.stats.describe import validate_sample
 
 #: Permutations behind the two-sample Anderson-Darling p-value (resolution 1/(n + 1)).
 AD_PERMUTATIONS = 199

@@ -4,7 +4,8 @@ import math
 
 import pytest
 
-from harness import aircraft, fdm
+from icerisk import aircraft
+from icerisk.fdm import session as fdm
 
 SURFACES = aircraft.FAULT_SURFACES
 #: Lag coefficient of every actuator in systems/actuators.xml (1/tau, tau = 0.07 s).
@@ -90,7 +91,8 @@ def test_fault_channel_every_frame(session, surface, mode, value):
 def test_actuators_run_at_the_frame_time(session, actuators_at_frame_time):
     assert actuators_at_frame_time, (
         "the actuator lag and rate limits run with JSBSim's default 1/120 s frame instead of "
-        f"dt_s = {session.dt_s} s: harness.fdm.FDMSession must call set_dt before load_model")
+        f"dt_s = {session.dt_s} s: icerisk.fdm.session.FDMSession must call set_dt before "
+        "load_model")
 
 
 def test_first_order_lag_matches_its_discretisation(session, actuators_at_frame_time):

@@ -14,7 +14,8 @@ import math
 
 import pytest
 
-from harness import aircraft, fdm
+from icerisk import aircraft
+from icerisk.fdm import session as fdm
 
 D2R = math.pi / 180.0
 

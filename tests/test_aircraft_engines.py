@@ -2,7 +2,7 @@
 
 import pytest
 
-from harness import fdm
+from icerisk.fdm import session as fdm
 
 STATIC_THRUST_LBF = 43_500.0  # JT9D-3 (transport-747.md [V])
 IDLE_N2, MAX_N2 = 60.0, 100.0

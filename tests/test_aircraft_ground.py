@@ -2,7 +2,8 @@
 
 import pytest
 
-from harness import aircraft, fdm
+from icerisk import aircraft
+from icerisk.fdm import session as fdm
 
 BOGIES = 5  # nose + two wing + two body main bogies
 

@@ -6,8 +6,9 @@ from xml.etree import ElementTree as ET
 import numpy as np
 import pytest
 
-from harness import aircraft, envelope, fdm
-from harness.paths import jsbsim_root
+from icerisk import aircraft, envelope
+from icerisk.fdm import session as fdm
+from icerisk.paths import jsbsim_root
 
 #: Published K of the NASA Twin Otter (icing-pilot-risk.md): (all iced, tail iced, wing iced).
 #: Blank tail/wing entries are 0; terms absent from the table have K = 0 in every set.
@@ -197,7 +198,7 @@ def test_iced_trim_has_more_alpha_and_drag(session):
 @pytest.mark.parametrize("flaps, mach, eta", [(0, 0.2, 0.0), (10, 0.365, 0.0), (10, 0.365, 0.3),
                                               (20, 0.25, 0.15), (30, 0.2, 0.4), (0, 0.8, 0.1)])
 def test_envelope_matches_jsbsim(session, flaps, mach, eta):
-    # second implementation: harness.envelope evaluates the XML with numpy; JSBSim flies it
+    # second implementation: icerisk.envelope evaluates the XML with numpy; JSBSim flies it
     session.set_initial_conditions(altitude_m=3000.0, mach=mach)
     props = aircraft.configuration_properties(564_032, 0.25, flaps, False)
     props.update({"icing/eta-final": eta, "icing/tmax-s": 0.0})

@@ -5,7 +5,8 @@ from pathlib import Path
 
 import pytest
 
-from harness import aircraft, fdm
+from icerisk import aircraft
+from icerisk.fdm import session as fdm
 
 INTERFACES = Path(__file__).resolve().parent.parent / "docs" / "interfaces.md"
 SURFACES = ("elevator-left", "elevator-right", "aileron-left", "aileron-right", "rudder")
@@ -61,7 +62,7 @@ def test_interface_property_exists(session, name):
 
 @pytest.mark.parametrize("name", aircraft.HARNESS_PROPERTIES)
 def test_harness_property_exists(session, name):
-    assert session.has_property(name), f"{name} (harness.aircraft) does not exist after load"
+    assert session.has_property(name), f"{name} (icerisk.aircraft) does not exist after load"
 
 
 def test_misspelt_property_fails(session):
@@ -126,7 +127,7 @@ def test_bad_configuration_is_rejected(kwargs, field):
 
 
 def test_surface_travel_matches_actuators():
-    # the limits of harness.aircraft are the clip limits of systems/actuators.xml
+    # the limits of icerisk.aircraft are the clip limits of systems/actuators.xml
     from xml.etree import ElementTree as ET
     root = ET.parse(Path(__file__).resolve().parent.parent / "systems" / "actuators.xml").getroot()
     clips = {}
@@ -141,7 +142,7 @@ def test_surface_travel_matches_actuators():
 
 
 def test_study_reset_file(session):
-    # aircraft/transport747/reset-study.xml holds the study point of harness.aircraft
+    # aircraft/transport747/reset-study.xml holds the study point of icerisk.aircraft
     study = aircraft.study_configuration()
     assert session.exec.load_ic("reset-study", True)
     session.exec.run_ic()

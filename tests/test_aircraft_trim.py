@@ -4,7 +4,8 @@ import math
 
 import pytest
 
-from harness import aircraft, fdm
+from icerisk import aircraft
+from icerisk.fdm import session as fdm
 
 EARTH_RATE_RAD_S = 7.292115e-5
 THRUST_LINE_DEG = 2.5  # nose-up to the FRL (transport-747.md [V])
@@ -128,7 +129,7 @@ def test_untrimmable_condition_is_reported(session):
 def test_study_configuration_margins(session):
     # docs/aircraft.md: 1.35-1.6 V_stall ice-free (reference advice), some degrees of alpha to
     # the iced stall at eta 0.3, and inside the flap placard
-    from harness import envelope
+    from icerisk import envelope
 
     study = aircraft.study_configuration()
     result = trim(session, dict(altitude_m=study.altitude_m, speed_mps=study.airspeed_mps),

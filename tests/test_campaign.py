@@ -14,17 +14,17 @@ import time
 
 import pytest
 
-from harness import sampling
-from harness.backend import FlightResult, RunRecord, failed_record
-from harness.campaign import (
+from icerisk.campaign import sampling
+from icerisk.campaign.manifest import MARKER, CampaignFolderError
+from icerisk.campaign.runner import (
     DATABASE,
     PoolExecutor,
     SerialExecutor,
     run_campaign,
 )
-from harness.manifest import MARKER, CampaignFolderError
-from harness.scenario import build
-from harness.store import ResultStore
+from icerisk.campaign.store import ResultStore
+from icerisk.flight.backend import FlightResult, RunRecord, failed_record
+from icerisk.scenario import build
 
 TOY = "test_campaign:toy"
 TOY_TABLE = {
@@ -204,7 +204,7 @@ def test_a_pool_found_broken_at_submission_loses_no_run(tmp_path, monkeypatch):
     from concurrent.futures import ProcessPoolExecutor
     from concurrent.futures.process import BrokenProcessPool
 
-    from harness import campaign
+    from icerisk.campaign import runner as campaign
 
     class FlakyPool(ProcessPoolExecutor):
         submissions = 0
@@ -241,7 +241,7 @@ def test_failed_record_has_no_extremes():
 
 
 def test_unknown_or_missing_backend_is_a_clear_error():
-    from harness.backend import make_backend
+    from icerisk.flight.backend import make_backend
 
     with pytest.raises(ValueError, match="allowed: jsbsim, native"):
         make_backend("fortran")
@@ -264,7 +264,7 @@ class FakeTerminal:
 
 
 def test_progress_bar_on_a_terminal_and_quiet_otherwise(tmp_path):
-    from harness.progress import Progress
+    from icerisk.campaign.progress import Progress
 
     terminal = FakeTerminal(True)
     bar = Progress(total=4, done=1, stream=terminal, min_interval_s=0.0)
@@ -280,7 +280,7 @@ def test_progress_bar_on_a_terminal_and_quiet_otherwise(tmp_path):
 
 def test_batch_plan_gives_every_worker_work():
     """Preferred size 4: 10 runs on 2 workers -> 4; 6 runs -> 3 each; 3 runs on 4 workers -> 1."""
-    from harness.campaign import batch_plan
+    from icerisk.campaign.runner import batch_plan
 
     assert batch_plan(TOY_BATCHED, 10, 2) == 4
     assert batch_plan(TOY_BATCHED, 6, 2) == 3

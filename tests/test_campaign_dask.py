@@ -8,7 +8,7 @@ distributed = pytest.importorskip("distributed")
 
 from test_campaign import TOY, rows_without_wall_time, toy_scenario  # noqa: E402
 
-from harness.campaign import DaskExecutor, PoolExecutor, run_campaign  # noqa: E402
+from icerisk.campaign.runner import DaskExecutor, PoolExecutor, run_campaign  # noqa: E402
 
 
 @pytest.mark.slow
@@ -29,7 +29,7 @@ def test_dask_local_cluster_equals_process_pool(tmp_path):
 def test_dask_jsbsim_campaign_equals_process_pool(tmp_path):
     # Each Dask worker process loads its own FDMSession on first use; the rows (except the
     # wall times) must equal those of the process pool to the last digit.
-    from harness import scenario as sc
+    from icerisk import scenario as sc
 
     scenario = sc.load("paper-case", ["scenario.duration_s=8", "faults.aoa.onset_s=3",
                                       "faults.elevator_left.onset_s=3"])

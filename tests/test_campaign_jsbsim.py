@@ -10,9 +10,9 @@ from concurrent.futures import ProcessPoolExecutor
 
 import pytest
 
-from harness import sampling
-from harness import scenario as sc
-from harness.cli import main
+from icerisk import scenario as sc
+from icerisk.campaign import sampling
+from icerisk.cli.main import main
 
 SHORT = ["--set", "scenario.duration_s=12", "--set", "faults.aoa.onset_s=4",
          "--set", "faults.elevator_left.onset_s=4"]
@@ -51,7 +51,7 @@ def test_fly_command_refuses_a_bad_scenario_before_flying(tmp_path, capsys):
 
 
 def _fly_reversed(seed: int, n: int) -> dict:
-    from harness.flight import JSBSimBackend
+    from icerisk.fdm.fly import JSBSimBackend
 
     scenario = sc.load("paper-case", SHORT[1::2])
     runs = sampling.resolved_runs(scenario, seed, n)[::-1]

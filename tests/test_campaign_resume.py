@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 from test_campaign import TOY, rows_without_wall_time, toy_scenario
 
-from harness.campaign import DATABASE, PoolExecutor, run_campaign
+from icerisk.campaign.runner import DATABASE, PoolExecutor, run_campaign
 
 RUNS = 60
 SEED = 2
@@ -21,7 +21,7 @@ CHILD = f"""
 import sys
 from pathlib import Path
 from test_campaign import TOY, toy_scenario
-from harness.campaign import PoolExecutor, run_campaign
+from icerisk.campaign.runner import PoolExecutor, run_campaign
 run_campaign(toy_scenario(), {RUNS}, {SEED}, Path(sys.argv[1]), PoolExecutor(TOY, 2), TOY)
 """
 
@@ -66,10 +66,10 @@ def test_sigkill_midway_then_resume_equals_uninterrupted_run(tmp_path, monkeypat
 
 @pytest.mark.slow
 def test_cli_jsbsim_campaign_killed_and_rerun_equals_uninterrupted(tmp_path):
-    from harness import scenario as sc
+    from icerisk import scenario as sc
 
     sets = ["scenario.duration_s=100", "faults.aoa.onset_s=60", "faults.elevator_left.onset_s=60"]
-    command = [sys.executable, "-m", "harness.cli", "campaign", "paper-case", "--runs", "8",
+    command = [sys.executable, "-m", "icerisk.cli.main", "campaign", "paper-case", "--runs", "8",
                "--seed", "8", "--workers", "2", *(f"--set={s}" for s in sets)]
     killed, whole = tmp_path / "killed", tmp_path / "whole"
     child = subprocess.Popen([*command, "--out", str(killed)], start_new_session=True,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from harness.commands.compare import risks
+from icerisk.study.compare import risks
 
 
 @dataclass

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from harness.factors import COMBINATIONS, monotonicity
+from icerisk.study.factors import COMBINATIONS, monotonicity
 
 
 def _records(p_by_name, width=0.001):

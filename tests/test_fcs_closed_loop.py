@@ -1,6 +1,6 @@
 """Closed-loop tests of the flight-control system on the transport747 at the study point.
 
-The study point and configuration are those of :mod:`harness.aircraft` (3000 m, 120 m/s,
+The study point and configuration are those of :mod:`icerisk.aircraft` (3000 m, 120 m/s,
 564,032 lbf, flaps 10). Every test resets the shared session, writes its whole configuration,
 trims with the direct law and then engages the fly-by-wire normal law (and the autopilot where
 named), as a study run does. The measures and their targets are documented in docs/fbw-law.md.
@@ -13,8 +13,8 @@ import math
 import numpy as np
 import pytest
 
-from harness.aircraft import configuration_properties, study_configuration
-from harness.fdm import session
+from icerisk.aircraft import configuration_properties, study_configuration
+from icerisk.fdm.session import session
 
 G_MPS2 = 9.80665
 RECORDED = ["aero/alpha-deg", "attitude/theta-deg", "attitude/phi-deg", "velocities/q-rad_sec",

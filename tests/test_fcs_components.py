@@ -8,8 +8,8 @@ properties, so the test holds or steps them and compares the outputs with closed
 * ``fcs_law_stub``: the fly-by-wire pitch law, open loop;
 * ``fcs_autopilot_stub``: the PID autopilot, open loop.
 
-One JSBSim executive is allowed per process (harness.fdm), so every stub flies in a fresh
-spawned process through ``harness.fdm.FDMSession``; each module fixture flies all the cases
+One JSBSim executive is allowed per process (icerisk.fdm.session), so every stub flies in a fresh
+spawned process through ``icerisk.fdm.session.FDMSession``; each module fixture flies all the cases
 of one stub in one process and returns the recorded time series.
 """
 
@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 
 STUB_ROOT = Path(__file__).resolve().parent / "jsbsim"
-DT_S = 0.02  # the project frame (harness.fdm.DEFAULT_DT_S)
+DT_S = 0.02  # the project frame (icerisk.fdm.session.DEFAULT_DT_S)
 V_CO_MPS = 122.0  # C* crossover speed of the law
 G_MPS2 = 9.80665
 
@@ -52,7 +52,7 @@ def _in_fresh_process(function, *args):
 
 
 def _stub_session(name: str):
-    from harness.fdm import FDMSession
+    from icerisk.fdm.session import FDMSession
 
     session = FDMSession(root=STUB_ROOT, aircraft=name, dt_s=DT_S)
     session.set_initial_conditions(altitude_m=8000.0, speed_mps=120.0)

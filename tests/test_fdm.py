@@ -1,4 +1,4 @@
-"""JSBSim session mechanics (harness.fdm), the trim API and the ``icerisk trim`` command."""
+"""JSBSim session mechanics (icerisk.fdm.session), the trim API and the ``icerisk trim`` command."""
 
 from __future__ import annotations
 
@@ -12,9 +12,10 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 import pytest
 
-import harness
-from harness import aircraft, cli
-from harness.fdm import (
+import icerisk
+from icerisk import aircraft
+from icerisk.cli import main as cli
+from icerisk.fdm.session import (
     ADAMS_BASHFORTH_3,
     INTEGRATOR_PROPERTIES,
     TRIM_RESIDUAL_LIMITS,
@@ -52,7 +53,7 @@ def _fresh_flight(column: float) -> np.ndarray:
 
 
 def _load_error(root: str, aircraft_name: str) -> str:
-    from harness.fdm import FDMSession, ModelLoadError
+    from icerisk.fdm.session import FDMSession, ModelLoadError
 
     try:
         FDMSession(root=root, aircraft=aircraft_name)
@@ -73,7 +74,7 @@ BROKEN_AIRCRAFT = """<?xml version="1.0"?>
 
 def test_integrators_and_frame_time_hold_across_resets():
     fdm = session()
-    harness.trim()  # a reset restores JSBSim's default integrators unless they are re-written
+    icerisk.trim()  # a reset restores JSBSim's default integrators unless they are re-written
     fdm.run(3)
     assert [fdm.get(name) for name in INTEGRATOR_PROPERTIES] == [ADAMS_BASHFORTH_3] * 4
     assert fdm.dt_s == 0.02 and fdm.exec.get_delta_t() == 0.02
@@ -125,7 +126,7 @@ def test_missing_or_unloadable_aircraft_raises_a_load_error(tmp_path):
 
 
 def test_second_session_in_one_process_is_refused():
-    from harness.fdm import FDMSession
+    from icerisk.fdm.session import FDMSession
 
     session()
     with pytest.raises(FDMError, match="already exists"):
@@ -175,7 +176,7 @@ def test_reset_reuse_flies_exactly_like_a_fresh_session():
 
 
 def test_trim_at_the_study_point_is_a_consistent_steady_state():
-    result = harness.trim()
+    result = icerisk.trim()
     assert result["converged"]
     for name, limit in TRIM_RESIDUAL_LIMITS.items():
         assert abs(result["residuals"][name]) <= limit
@@ -201,16 +202,16 @@ def test_trim_at_the_study_point_is_a_consistent_steady_state():
 
 def test_trim_below_the_stall_speed_raises_the_project_error():
     with pytest.raises(TrimError, match="cannot trim transport747 .* 50.0 m/s"):
-        harness.trim(speed_mps=50.0)
-    result = harness.trim(speed_mps=50.0, strict=False)
+        icerisk.trim(speed_mps=50.0)
+    result = icerisk.trim(speed_mps=50.0, strict=False)
     assert not result["converged"] and result["reason"]
 
 
 def test_trim_rejects_bad_options_before_flying():
     with pytest.raises(ValueError, match=r"eta = 0.9 is outside the allowed range \[0.0, 0.4\]"):
-        harness.trim(eta=0.9)
+        icerisk.trim(eta=0.9)
     with pytest.raises(ValueError, match="flaps_deg = 7.0 is not one of"):
-        harness.trim(flaps_deg=7.0)
+        icerisk.trim(flaps_deg=7.0)
 
 
 @pytest.mark.slow  # the first cli.main of a process imports every sub-command (3-8 s)
@@ -219,7 +220,7 @@ def test_cli_trim_json_equals_the_python_api(capsys):
             "--weight-lbf", "564032", "--eta", "0.1", "--json"]
     assert cli.main(argv) == 0
     printed = json.loads(capsys.readouterr().out)
-    expected = harness.trim(3000.0, 120.0, flaps_deg=10.0, weight_lbf=564_032.0, eta=0.1)
+    expected = icerisk.trim(3000.0, 120.0, flaps_deg=10.0, weight_lbf=564_032.0, eta=0.1)
     assert printed == json.loads(json.dumps(expected))
     for key in ("converged", "alpha_deg", "theta_deg", "elevator_deg", "stabilizer_deg",
                 "throttle"):
@@ -244,7 +245,7 @@ def test_cli_accepts_feet_and_mach_and_refuses_both_forms(capsys):
 @pytest.mark.slow  # a fresh interpreter imports every sub-command (about 5 s)
 def test_cli_untrimmable_condition_exits_nonzero_without_traceback():
     completed = subprocess.run(
-        [sys.executable, "-m", "harness.cli", "trim", "--speed-mps", "50", "--json"],
+        [sys.executable, "-m", "icerisk.cli.main", "trim", "--speed-mps", "50", "--json"],
         capture_output=True, text=True, timeout=120)
     assert completed.returncode == 1
     assert "cannot trim" in completed.stderr
@@ -252,7 +253,7 @@ def test_cli_untrimmable_condition_exits_nonzero_without_traceback():
 
 
 def test_full_trim_agrees_with_the_longitudinal_trim_of_a_symmetric_aircraft():
-    longitudinal = harness.trim()
+    longitudinal = icerisk.trim()
     fdm = session()
     fdm.set_initial_conditions(aircraft.STUDY_ALTITUDE_M, aircraft.STUDY_AIRSPEED_MPS)
     fdm.reset(aircraft.configuration_properties())
@@ -268,7 +269,7 @@ def test_full_trim_agrees_with_the_longitudinal_trim_of_a_symmetric_aircraft():
 
 def test_linearisation_leaves_the_frame_time_and_the_next_flight_alone():
     """JSBSim's FGLinearization sets dt to 0; the session must put the frame back."""
-    harness.modes()
+    icerisk.modes()
     fdm = session()
     assert fdm.exec.get_delta_t() == fdm.dt_s
     fdm.set_initial_conditions(3000.0, 120.0)

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from harness.extremes import REQUIRED, extremes, stall_limits
+from icerisk.flight.extremes import REQUIRED, extremes, stall_limits
 
 DT_S = 0.02
 
@@ -94,13 +94,13 @@ SHORT = ["scenario.duration_s=40", "icing.eta_final=0.0", "faults.aoa.mode=none"
 
 @pytest.fixture(scope="module")
 def backend():
-    from harness.flight import JSBSimBackend
+    from icerisk.fdm.fly import JSBSimBackend
 
     return JSBSimBackend()
 
 
 def fly(backend, sets, **kwargs):
-    from harness import scenario as sc
+    from icerisk import scenario as sc
 
     return backend.fly([sc.load("paper-case", sets).resolve()], timeseries=True, **kwargs)[0]
 
@@ -156,7 +156,7 @@ def test_sampled_pilot_gain_range_is_stable_at_the_slowest_pilot(backend):
     # excitation) on the iced aircraft, flown by the slowest pilot at the top of the sampled
     # gain range. The loop keeps a limit cycle of degrees at 0.2 /deg (docs/harness.md); a
     # stable one is down to hundredths of a degree 40 s after the step.
-    from harness import scenario as sc
+    from icerisk import scenario as sc
 
     kp_max = sc.load("paper-case").distributions["pilot.kp_norm_per_deg"].params["high"]
     result = fly(backend, ["scenario.duration_s=80", "icing.eta_final=0.3", "icing.tmax_s=5",
@@ -215,7 +215,7 @@ def test_ground_impact_ends_the_run(backend):
 def test_non_finite_state_ends_the_run(backend, monkeypatch):
     # JSBSim keeps integrating NaN; the harness must stop at the first non-finite frame. The
     # airspeed reading turns NaN after 100 frames, as a diverged state would.
-    from harness import flight
+    from icerisk.fdm import fly as flight
 
     real = flight.JSBSimBackend._fast_getter
 
@@ -261,7 +261,7 @@ def test_altitude_task_holds_height_better_than_attitude_task(backend):
 
 def test_flight_figure_without_optional_channels(tmp_path):
     # A backend that records no displayed bank angle and no wheel still gets its figure.
-    from harness.flyout import plot_flight
+    from icerisk.study.flyout import plot_flight
 
     series = synthetic(200)
     for name in ("alpha_sensed_deg", "alpha_stall_deg", "elevator_left_deg",

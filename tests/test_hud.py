@@ -9,8 +9,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from harness import envelope
-from harness.hud import (
+from icerisk import envelope
+from icerisk.study.hud import (
     ICING_CAUTION_ETA,
     ICING_HEX,
     ICING_WARNING_ETA,
@@ -23,7 +23,7 @@ from harness.hud import (
     render_frame,
     write_hud,
 )
-from harness.palette import SHADE_HEX
+from icerisk.window.palette import SHADE_HEX
 
 WEIGHT_LBF, FLAPS_DEG, MACH = 450_000.0, 10.0, 0.3
 

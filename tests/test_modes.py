@@ -17,7 +17,7 @@ import math
 import numpy as np
 import pytest
 
-from harness.trim import (
+from icerisk.fdm.trim import (
     LATERAL_STATES,
     LONGITUDINAL_STATES,
     ModeIdentificationError,
@@ -222,9 +222,9 @@ HEFFLEY_FLAPS_DEG = {2: 20.0, 5: 0.0, 9: 0.0}
 @pytest.fixture(scope="module")
 def jsbsim_modes():
     """Modes of the JSBSim model at Heffley conditions 2, 5 and 9 (gear up, CG 0.25 MAC)."""
-    import harness
+    import icerisk
 
-    return {condition: harness.modes(altitude_ft=d["altitude_ft"], mach=d["mach"],
+    return {condition: icerisk.modes(altitude_ft=d["altitude_ft"], mach=d["mach"],
                                      flaps_deg=HEFFLEY_FLAPS_DEG[condition],
                                      weight_lbf=d["weight_lbf"], cg_mac=0.25, gear_down=False)
             for condition, d in HEFFLEY.items()}
@@ -292,7 +292,7 @@ def test_linearisation_decouples_at_a_symmetric_trim(jsbsim_modes, condition):
 
 @pytest.mark.slow  # the first cli.main of a process imports every sub-command (3-8 s)
 def test_cli_modes_prints_json_and_a_readable_table(capsys):
-    from harness import cli
+    from icerisk.cli import main as cli
 
     assert cli.main(["modes", "--altitude-ft", "20000", "--mach", "0.5", "--flaps-deg", "0",
                      "--weight-lbf", "636636", "--json"]) == 0

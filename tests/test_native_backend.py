@@ -7,10 +7,11 @@ import math
 
 import pytest
 
-from harness import sampling, scenario
-from harness.backend import STATUSES, make_backend
-from harness.cli import main
-from harness.native import batch_size
+from icerisk import scenario
+from icerisk.campaign import sampling
+from icerisk.cli.main import main
+from icerisk.flight.backend import STATUSES, make_backend
+from icerisk.native import batch_size
 
 
 def paper_runs(n: int, duration_s: float = 2.0):
@@ -27,7 +28,7 @@ def test_batch_size_respects_the_recording_budget():
 def test_extremes_in_chunks_equal_the_whole_batch(monkeypatch):
     """Extremes computed 2 draws at a time equal those of the 5-draw batch at once (bitwise:
     each draw's extremes read its own column only)."""
-    from harness.native import simulation
+    from icerisk.native import simulation
 
     runs = paper_runs(5, duration_s=4.0)
     whole = make_backend("native").fly(runs)
@@ -94,9 +95,9 @@ def test_window_held_controls_are_applied_after_the_trim():
 def test_a_system_input_the_native_model_does_not_compute_fails_at_load(tmp_path):
     import shutil
 
-    from harness import paths
-    from harness.native.fcs import SystemFileError
-    from harness.native.simulation import NativeSimulator
+    from icerisk import paths
+    from icerisk.native.fcs import SystemFileError
+    from icerisk.native.simulation import NativeSimulator
 
     root = paths.jsbsim_root()
     shutil.copytree(root / "aircraft", tmp_path / "aircraft")

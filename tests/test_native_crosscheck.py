@@ -1,8 +1,9 @@
 """Cross-model tests: the native model's mass, flight condition, aerodynamic and thrust loads
 against JSBSim on a grid of states, for a stub airframe and for the project aircraft.
 
-JSBSim runs in a child process (one FGFDMExec per process) through ``harness.fdm.FDMSession``:
-each state is written as initial conditions and ``run_ic`` evaluates every model once at it.
+JSBSim runs in a child process (one FGFDMExec per process) through
+``icerisk.fdm.session.FDMSession``: each state is written as initial conditions and ``run_ic``
+evaluates every model once at it.
 The stub airframe ``tests/jsbsim/aircraft/native_stub`` exercises every path (offset CG and
 reference point, product of inertia, point mass, fuel, tilted and toed engines, six axes);
 the transport747 grid adds icing, surface deflections, flaps, gear and stability-axis moments.
@@ -19,9 +20,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from harness import paths, xmlfunc
-from harness.native import dynamics, eom
-from harness.native.airframe import load_airframe
+from icerisk import paths, xmlfunc
+from icerisk.native import dynamics, eom
+from icerisk.native.airframe import load_airframe
 
 STUB_ROOT = Path(__file__).parent / "jsbsim"
 STUB = "native_stub"
@@ -30,7 +31,7 @@ STUB_FILE = STUB_ROOT / "aircraft" / STUB / f"{STUB}.xml"
 PROBE = """
 import json, sys
 from pathlib import Path
-from harness.fdm import FDMSession
+from icerisk.fdm.session import FDMSession
 root, model, names = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
 states = json.loads(sys.stdin.read())
 session = FDMSession(root=Path(root), aircraft=model)
@@ -224,7 +225,7 @@ AIRCRAFT_FILE = (
 
 
 def test_aircraft_and_system_files_are_inside_the_native_subset():
-    """Every aerodynamic, engine and system function parses with harness.xmlfunc, so a new
+    """Every aerodynamic, engine and system function parses with icerisk.xmlfunc, so a new
     element in the XML fails here before the two models can drift apart."""
     airframe = load_airframe(AIRCRAFT_FILE)
     assert len(airframe.aero.functions) > 20 and airframe.engines

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from harness.native import atmosphere, eom
-from harness.native.integrate import rk4_step
+from icerisk.native import atmosphere, eom
+from icerisk.native.integrate import rk4_step
 
 
 def relative_error(actual, expected):

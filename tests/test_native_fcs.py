@@ -18,9 +18,9 @@ import sys
 import numpy as np
 import pytest
 
-from harness import aircraft, paths
-from harness.native.fcs import load_systems
-from harness.xmlfunc import canonical_name
+from icerisk import aircraft, paths
+from icerisk.native.fcs import load_systems
+from icerisk.xmlfunc import canonical_name
 
 SYSTEMS = ["interface", "icing", "sensors", "autopilot", "fbw-pitch", "actuators"]
 #: Properties the system files read that no component writes (found by the native loader),
@@ -50,8 +50,8 @@ RUN = {
 
 PROBE = """
 import json, sys
-from harness import aircraft
-from harness.fdm import FDMSession
+from icerisk import aircraft
+from icerisk.fdm.session import FDMSession
 spec = json.loads(sys.stdin.read())
 s = FDMSession()
 s.set_initial_conditions(altitude_m=3000.0, speed_mps=120.0)
@@ -215,7 +215,7 @@ def test_native_execute_channels_draw_by_draw():
 ])  # fmt: skip
 def test_native_execute_channel_limits(tmp_path, component, message):
     """A gated channel with a first-frame-initialised component, or writing its own flag."""
-    from harness.native.fcs import SystemFileError
+    from icerisk.native.fcs import SystemFileError
 
     path = tmp_path / "gated.xml"
     path.write_text('<system name="gated"><property value="0">x/run</property>'

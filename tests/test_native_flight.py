@@ -26,8 +26,8 @@ import sys
 import numpy as np
 import pytest
 
-from harness import scenario
-from harness.native.simulation import NativeSimulator
+from icerisk import scenario
+from icerisk.native.simulation import NativeSimulator
 
 OMEGA_EARTH_RAD_S = 7.292115e-5
 EQUATORIAL_RADIUS_FT = 20925646.32546
@@ -39,8 +39,9 @@ OVERRIDES = [
 
 PROBE = """
 import json, sys
-from harness import scenario, sampling
-from harness.flight import JSBSimBackend
+from icerisk import scenario
+from icerisk.campaign import sampling
+from icerisk.fdm.fly import JSBSimBackend
 overrides = json.loads(sys.argv[1])
 runs = [scenario.load("paper-case", overrides).resolve()]
 backend = JSBSimBackend()

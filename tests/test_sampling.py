@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from scipy import stats as sps
 
-from harness import sampling
-from harness.scenario import build
+from icerisk.campaign import sampling
+from icerisk.scenario import build
 
 TABLE = {"distributions": {
     "icing.eta_final": {"dist": "uniform", "low": 0.1, "high": 0.3},

@@ -2,8 +2,8 @@
 
 import pytest
 
-from harness import aircraft
-from harness import scenario as sc
+from icerisk import aircraft
+from icerisk import scenario as sc
 
 PAPER = "paper-case"
 

@@ -1,12 +1,12 @@
-"""The analysis pipeline on arrays (stats.analysis): orientation, record layout, bad input."""
+"""The analysis pipeline on arrays (icerisk.stats.analysis): orientation, records, bad input."""
 
 import json
 
 import numpy as np
 import pytest
 
-from stats import analysis, copulas, marginals
-from stats.describe import SampleError, describe
+from icerisk.stats import analysis, copulas, marginals
+from icerisk.stats.describe import SampleError, describe
 
 GEV_V, GEV_A = (-0.1, 0.85, 0.06), (0.05, 0.72, 0.11)
 V_C, ALPHA_C = 80.0, 14.0

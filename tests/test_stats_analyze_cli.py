@@ -7,8 +7,8 @@ import sqlite3
 import numpy as np
 import pytest
 
-from harness.cli import main
-from stats import copulas, marginals
+from icerisk.cli.main import main
+from icerisk.stats import copulas, marginals
 
 V_C, ALPHA_C = 80.0, 14.0
 

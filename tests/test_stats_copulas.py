@@ -1,4 +1,4 @@
-"""Known-answer tests of stats.copulas: closed forms, second implementations, recovery of truth."""
+"""Known-answer tests of icerisk.stats.copulas: closed forms, second implementations, truth."""
 
 import math
 import time
@@ -14,7 +14,7 @@ from statsmodels.distributions.copula.api import (
     GumbelCopula,
 )
 
-from stats import copulas as cop
+from icerisk.stats import copulas as cop
 
 ROOT_ENTROPY = 20261214
 STREAMS = ("recover", "sample", "select", "ties")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy import stats as sps
 
-from stats import copulas as cop
+from icerisk.stats import copulas as cop
 
 REPLICATIONS = 100  # per family; 500 p-values in all
 

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from scipy import stats as sps
 
-from stats import twosample
-from stats.describe import SampleError, describe, validate_sample
+from icerisk.stats import twosample
+from icerisk.stats.describe import SampleError, describe, validate_sample
 
 
 def test_describe_matches_textbook_formulas():

@@ -1,10 +1,10 @@
-"""Goodness-of-fit statistics and the calibration of the bootstrap p-values (stats.gof)."""
+"""Goodness-of-fit statistics and the calibration of the bootstrap p-values (icerisk.stats.gof)."""
 
 import numpy as np
 import pytest
 from scipy import stats as sps
 
-from stats import gof, marginals
+from icerisk.stats import gof, marginals
 
 
 def test_ks_statistic_matches_scipy():

@@ -1,4 +1,4 @@
-"""Known-truth tests of the six marginal families (stats.marginals).
+"""Known-truth tests of the six marginal families (icerisk.stats.marginals).
 
 Each recovery tolerance is a multiple of the estimator's asymptotic standard error (SE) at the
 sample size used, so a correct MLE fails with probability < 1e-4 per parameter (4 SE, normal
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy import stats as sps
 
-from stats import marginals
+from icerisk.stats import marginals
 
 N = 4000
 Z = 4.0  # standard errors allowed: two-sided normal tail 6e-5

@@ -1,14 +1,14 @@
-"""Risk probabilities, intervals and levels (stats.risk) against exact values of known models."""
+"""Risk probabilities, intervals and levels (icerisk.stats.risk) against exact known values."""
 
 import numpy as np
 import pytest
 from scipy import stats as sps
 
-from stats import marginals, risk
+from icerisk.stats import marginals, risk
 
 
 def clayton_cdf(u, v, theta):
-    """Closed-form Clayton copula (rotation 0), written here independently of stats.copulas."""
+    """Closed-form Clayton copula (rotation 0), written independently of icerisk.stats.copulas."""
     return (u ** -theta + v ** -theta - 1.0) ** (-1.0 / theta)
 
 

@@ -6,8 +6,8 @@ import sqlite3
 
 import pytest
 
-from harness.backend import EXTREME_FIELDS, RunRecord
-from harness.store import ResultStore, export_csv, export_parquet
+from icerisk.campaign.store import ResultStore, export_csv, export_parquet
+from icerisk.flight.backend import EXTREME_FIELDS, RunRecord
 
 KEYS = ["icing.eta_final", "pilot.tau_s"]
 

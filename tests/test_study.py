@@ -14,7 +14,7 @@ import sys
 import pytest
 from browser_support import open_page
 
-from harness.report import format_cell
+from icerisk.study.document import format_cell
 
 TINY = ("scenario.duration_s=40", "icing.tmax_s=20", "faults.aoa.onset_s=20",
         "faults.elevator_left.onset_s=20")
@@ -23,7 +23,7 @@ SECTIONS = {"scenario", "runs", "fig6", "marginals", "copulas", "risk", "factors
 
 
 def _icerisk(*args, check=True):
-    done = subprocess.run([sys.executable, "-m", "harness.cli", *args], capture_output=True,
+    done = subprocess.run([sys.executable, "-m", "icerisk.cli.main", *args], capture_output=True,
                           text=True, timeout=1200)
     if check and done.returncode != 0:
         raise AssertionError(f"icerisk {' '.join(args)} failed:\n{done.stdout}\n{done.stderr}")

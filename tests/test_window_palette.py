@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from harness.palette import PARAMETERS, REFERENCES, PaletteError, load_palette
+from icerisk.window.palette import PARAMETERS, REFERENCES, PaletteError, load_palette
 
 GOOD_SIDE = 'rule = "offset"\nreference = "alpha_stall_deg"\npoints = [-4.0, -2.0, 0.0, 3.0]\n'
 GAINS = "[gains]\ngreen = 0.0\nyellow = 0.3\nred = 0.6\nblack = 1.0\n"

@@ -4,15 +4,15 @@ import numpy as np
 import pytest
 from matplotlib.colors import to_rgba
 
-from harness.palette import CLASS_HEX, GREEN, RED_DARK, YELLOW_LIGHT, load_palette
-from harness.window import Spectrum
-from harness.window_plots import (
+from icerisk.window.palette import CLASS_HEX, GREEN, RED_DARK, YELLOW_LIGHT, load_palette
+from icerisk.window.plots import (
     MapPanel,
     class_thresholds,
     plot_risk_maps,
     plot_spectrum,
     risk_colormap,
 )
+from icerisk.window.spectrum import Spectrum
 
 GAINS = {"green": 0.0, "yellow": 0.2, "red": 0.6, "black": 1.0}
 

@@ -9,11 +9,10 @@ import tomllib
 import numpy as np
 import pytest
 
-from harness.campaign import SerialExecutor
-from harness.cli import main
-from harness.native.atmosphere import standard_atmosphere
-from harness.window import cas_to_tas_mps, max_operating_speed_mps
-from harness.window_run import (
+from icerisk.campaign.runner import SerialExecutor
+from icerisk.cli.main import main
+from icerisk.native.atmosphere import standard_atmosphere
+from icerisk.window.run import (
     WINDOW_BACKENDS,
     WindowSpecError,
     assess_cell,
@@ -25,6 +24,7 @@ from harness.window_run import (
     run_window,
     spec_path,
 )
+from icerisk.window.spectrum import cas_to_tas_mps, max_operating_speed_mps
 
 CASE1 = tomllib.loads(spec_path("window-case1").read_text())
 
@@ -249,7 +249,7 @@ def test_window_on_dask_equals_the_process_pool(tmp_path):
     # The same window on a Dask LocalCluster and on the pool: every cell's R and fractions equal
     # to the last digit (deterministic flights; only the executor differs).
     distributed = pytest.importorskip("distributed")
-    from harness.campaign import DaskExecutor, PoolExecutor
+    from icerisk.campaign.runner import DaskExecutor, PoolExecutor
 
     spec = _small_window(tmp_path)
     backend = WINDOW_BACKENDS["jsbsim"]

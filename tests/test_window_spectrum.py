@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from harness.palette import (
+from icerisk.window.palette import (
     BLACK_DEEP,
     BLACK_LIGHT,
     GREEN,
@@ -14,7 +14,7 @@ from harness.palette import (
     Breaks,
     parse_palette,
 )
-from harness.window import (
+from icerisk.window.spectrum import (
     assess,
     colour_fractions,
     colour_parameter,

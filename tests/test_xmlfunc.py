@@ -1,7 +1,7 @@
-"""Tests of harness.xmlfunc: tables and operators by hand, and equality with JSBSim.
+"""Tests of icerisk.xmlfunc: tables and operators by hand, and equality with JSBSim.
 
 The JSBSim cross-check loads the stub airframe ``tests/jsbsim/aircraft/xmlfunc_stub`` through
-``harness.fdm.FDMSession`` in a child process (one FGFDMExec per process) and compares every
+``icerisk.fdm.session.FDMSession`` in a child process (one FGFDMExec per process) and compares every
 function value on a grid of inputs.
 """
 
@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from harness import xmlfunc
-from harness.xmlfunc import XmlSubsetError, canonical_name, parse_function, parse_xml
+from icerisk import xmlfunc
+from icerisk.xmlfunc import XmlSubsetError, canonical_name, parse_function, parse_xml
 
 STUB_ROOT = Path(__file__).parent / "jsbsim"
 STUB_FILE = STUB_ROOT / "aircraft" / "xmlfunc_stub" / "xmlfunc_stub.xml"
@@ -262,7 +262,7 @@ def test_function_set_rejects_cycles_and_duplicates():
 PROBE = """
 import json, sys
 from pathlib import Path
-from harness.fdm import FDMSession
+from icerisk.fdm.session import FDMSession
 root, model, names = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
 points = json.loads(sys.stdin.read())
 session = FDMSession(root=Path(root), aircraft=model)

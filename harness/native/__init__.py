@@ -1,9 +1,9 @@
 """Independent native model of the aircraft: numpy, batched over Monte-Carlo draws.
 
 It reads the same XML as JSBSim (aircraft, engines, systems) and flies many draws at once:
-:mod:`~harness.native.airframe` (geometry, mass, engines, aerodynamic functions),
-:mod:`~harness.native.fcs` (control-system components), :mod:`~harness.native.model` (RK4
-rigid body, engines, trim), :mod:`~harness.native.simulation` (a batch of scenarios with the
+:mod:`~icerisk.native.airframe` (geometry, mass, engines, aerodynamic functions),
+:mod:`~icerisk.native.fcs` (control-system components), :mod:`~icerisk.native.model` (RK4
+rigid body, engines, trim), :mod:`~icerisk.native.simulation` (a batch of scenarios with the
 pilot), and :class:`NativeBackend`, the ``--backend native`` of the harness.
 """
 
@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from harness.backend import FlightResult
-from harness.scenario import ResolvedScenario
+from icerisk.flight.backend import FlightResult
+from icerisk.scenario import ResolvedScenario
 
 #: Largest number of draws flown as one batch.
 MAX_BATCH = 1500
@@ -34,16 +34,16 @@ class NativeBackend:
     """The native backend: groups scenarios of one configuration and flies each group batched."""
 
     name = "native"
-    #: Most runs per ``fly`` call a campaign sends (``harness.campaign``; it sends fewer when an
-    #: even share per worker is smaller): the per-operation cost of numpy is amortised over the
-    #: batch (aircraft-steps per second at B = 500 / 1000 / 1500 / 3000: about 53k / 75k / 91k
-    #: / 122k, ``scripts/bench_native.py``), and a paper-size campaign (3000 runs) is one batch
-    #: per worker on a 2-core machine.
+    #: Most runs per ``fly`` call a campaign sends (``icerisk.campaign.runner``; it sends fewer
+    #: when an even share per worker is smaller): the per-operation cost of numpy is amortised
+    #: over the batch (aircraft-steps per second at B = 500 / 1000 / 1500 / 3000: about 53k /
+    #: 75k / 91k / 122k, ``scripts/bench_native.py``), and a paper-size campaign (3000 runs) is
+    #: one batch per worker on a 2-core machine.
     preferred_batch_size = 1500
 
     def __init__(self, simulator=None):
         if simulator is None:
-            from harness.native.simulation import NativeSimulator
+            from icerisk.native.simulation import NativeSimulator
 
             simulator = NativeSimulator()
         self.simulator = simulator

@@ -8,12 +8,12 @@ What is read (JSBSim 1.3 semantics):
   ``ixz`` given), ``<pointmass>`` weights and locations;
 * the roll and yaw axes may be given in the STABILITY frame (``<axis frame="STABILITY">``,
   rotated to body axes by alpha, as FGAerodynamics does; pitch is the same in both);
-* ``<propulsion>``: each ``<engine file=...>`` (a turbine, :mod:`harness.native.engine`) with
+* ``<propulsion>``: each ``<engine file=...>`` (a turbine, :mod:`icerisk.native.engine`) with
   its ``<thruster>`` ``<location>`` and ``<orient>`` (JSBSim's FGThruster reads ``orient``;
   an ``<orientation>`` there is silently ignored by JSBSim, so it is rejected here), and
   each ``<tank>``'s contents (a point mass; fuel is frozen by the harness);
 * ``<aerodynamics>``: every named ``<function>`` and the six axis sums (LIFT, DRAG, SIDE in
-  wind axes; ROLL, PITCH, YAW in body axes) through :mod:`harness.xmlfunc`.
+  wind axes; ROLL, PITCH, YAW in body axes) through :mod:`icerisk.xmlfunc`.
 
 Structural coordinates (in) have x aft, y right, z up; body axes (ft) have x forward, y right,
 z down, with the origin at the CG. Total mass, CG and inertia are assembled as FGMassBalance
@@ -28,8 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-from harness import xmlfunc
-from harness.native.engine import Turbine, load_turbine
+from icerisk import xmlfunc
+from icerisk.native.engine import Turbine, load_turbine
 
 SLUG_PER_LBM = 1.0 / 32.174049
 FT_PER_UNIT = {"IN": 1.0 / 12.0, "FT": 1.0, "M": 1.0 / 0.3048}
@@ -298,7 +298,7 @@ def load_airframe(path: str | Path) -> Airframe:
 
     Raises
     ------
-    AircraftFileError, harness.xmlfunc.XmlSubsetError, harness.native.engine.EngineFileError
+    AircraftFileError, icerisk.xmlfunc.XmlSubsetError, icerisk.native.engine.EngineFileError
         On anything the native model does not reproduce, naming the file and element.
     """
     path = Path(path)

@@ -1,8 +1,8 @@
 """Forces, moments and the state derivative of the native aircraft, batched over B draws.
 
-The flight condition is computed from the 13-element state (:mod:`harness.native.eom`) under
+The flight condition is computed from the 13-element state (:mod:`icerisk.native.eom`) under
 JSBSim's property names, the aircraft's aerodynamic functions are evaluated on it with
-:mod:`harness.xmlfunc`, and the axis sums are turned into body forces and moments about the CG
+:mod:`icerisk.xmlfunc`, and the axis sums are turned into body forces and moments about the CG
 as FGAerodynamics does:
 
 * wind-axis forces ``(-D, S, -L)`` rotated to body axes by ``Tw2b(alpha, beta)``;
@@ -23,9 +23,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from harness.native import eom
-from harness.native.airframe import Airframe
-from harness.native.atmosphere import standard_atmosphere_ft
+from icerisk.native import eom
+from icerisk.native.airframe import Airframe
+from icerisk.native.atmosphere import standard_atmosphere_ft
 
 EARTH_RADIUS_FT = 6_378_137.0 / 0.3048
 RAD_TO_DEG = 180.0 / np.pi

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness import xmlfunc
+from icerisk import xmlfunc
 
 #: FGTurbine defaults (JSBSim 1.3 FGTurbine constructor) for elements a file may omit.
 _DEFAULTS = {"milthrust": 10000.0, "bleed": 0.0, "idlen2": 60.0, "maxn2": 100.0, "bypassratio": 0.0}

@@ -5,7 +5,7 @@ file and document order, each on arrays of shape (B,), with the documented behav
 JSBSim 1.3's components (channel time step = the frame time ``dt``):
 
 ``fcs_function``
-    its ``<function>`` (:mod:`harness.xmlfunc`);
+    its ``<function>`` (:mod:`icerisk.xmlfunc`);
 ``summer``
     sum of the inputs (``-name`` negates) plus ``<bias>``;
 ``pure_gain``
@@ -47,7 +47,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness import xmlfunc
+from icerisk import xmlfunc
 
 Value = xmlfunc.Value
 Parameter = Callable[[Mapping[str, Value]], Value]

@@ -10,7 +10,7 @@ aircraft whose surface positions, icing state and throttles are given for the fr
 3. the angle-of-attack rate used by the aerodynamics is the one of the previous frame's state
    derivative, as in JSBSim (its auxiliary model runs before the accelerations are known).
 
-Gravity is flat-earth ``g`` along NED down (:func:`harness.native.dynamics.gravity_fps2`: WGS84
+Gravity is flat-earth ``g`` along NED down (:func:`icerisk.native.dynamics.gravity_fps2`: WGS84
 normal gravity at the equator, the JSBSim backend's initial latitude, reduced with altitude; or a
 given value); the Earth does not rotate.
 """
@@ -22,9 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from harness.native import dynamics, eom
-from harness.native.airframe import Airframe
-from harness.native.integrate import rk4_step
+from icerisk.native import dynamics, eom
+from icerisk.native.airframe import Airframe
+from icerisk.native.integrate import rk4_step
 
 DEFAULT_DT_S = 0.02
 
@@ -36,7 +36,7 @@ class FrameState:
     Attributes
     ----------
     rigid : numpy.ndarray
-        Rigid-body state (13, B), :mod:`harness.native.eom` layout.
+        Rigid-body state (13, B), :mod:`icerisk.native.eom` layout.
     n2_pct : numpy.ndarray
         N2 of every engine (E, B), percent.
     alphadot_rad_s : numpy.ndarray
@@ -62,7 +62,7 @@ class NativeAircraft:
         Frame time (s), in (0, 0.1].
     gravity_fps2 : float or None
         Constant gravity (ft/s^2); None: normal gravity at the equator, inverse-square in the
-        altitude (:func:`harness.native.dynamics.gravity_fps2`).
+        altitude (:func:`icerisk.native.dynamics.gravity_fps2`).
     """
 
     def __init__(self, airframe: Airframe, dt_s: float = DEFAULT_DT_S, gravity_fps2=None):

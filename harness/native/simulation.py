@@ -2,15 +2,15 @@
 
 A batch is a list of scenarios with the same configuration, duration and frame time; each is
 one column of the arrays. The sequence of one frame mirrors the JSBSim backend
-(:mod:`harness.flight`) and JSBSim's own order inside a frame:
+(:mod:`icerisk.fdm.fly`) and JSBSim's own order inside a frame:
 
-1. the control system (:mod:`harness.native.fcs`, the same system files) runs on the current
+1. the control system (:mod:`icerisk.native.fcs`, the same system files) runs on the current
    state (attitude, rates), on the auxiliary values of the previous frame (alpha, beta, Nz,
    Mach, airspeeds; JSBSim computes them after its control system) and on the column the
    pilot chose from the previous frame's displayed attitude;
-2. the airframe is integrated over the frame by RK4 (:mod:`harness.native.model`) with the
+2. the airframe is integrated over the frame by RK4 (:mod:`icerisk.native.model`) with the
    surfaces, icing state and throttles the control system produced;
-3. the frame is recorded and the pilot (:class:`harness.pilot.PilotModel`) reads
+3. the frame is recorded and the pilot (:class:`icerisk.pilot.PilotModel`) reads
    ``sensors/theta-deg``.
 
 The trim is longitudinal, in the direct law with the column at 0, like the JSBSim backend's:
@@ -28,17 +28,17 @@ from pathlib import Path
 
 import numpy as np
 
-from harness import aircraft, envelope, paths, xmlfunc
-from harness.backend import FlightResult, RunRecord, failed_record
-from harness.extremes import extremes, stall_limits
-from harness.native import dynamics, eom
-from harness.native.airframe import load_airframe
-from harness.native.atmosphere import standard_atmosphere_ft
-from harness.native.fcs import ControlSystem, SystemFileError, load_systems
-from harness.native.model import FrameState, NativeAircraft
-from harness.pilot import PilotModel
-from harness.run_properties import engage_properties, run_properties
-from harness.scenario import ResolvedScenario
+from icerisk import aircraft, envelope, paths, xmlfunc
+from icerisk.flight.backend import FlightResult, RunRecord, failed_record
+from icerisk.flight.extremes import extremes, stall_limits
+from icerisk.flight.run_properties import engage_properties, run_properties
+from icerisk.native import dynamics, eom
+from icerisk.native.airframe import load_airframe
+from icerisk.native.atmosphere import standard_atmosphere_ft
+from icerisk.native.fcs import ControlSystem, SystemFileError, load_systems
+from icerisk.native.model import FrameState, NativeAircraft
+from icerisk.pilot import PilotModel
+from icerisk.scenario import ResolvedScenario
 
 M_PER_FT = 0.3048
 KTS_PER_FPS = 1.0 / 1.6878098571011957
@@ -82,7 +82,7 @@ class NativeSimulator:
     Parameters
     ----------
     root : pathlib.Path, optional
-        JSBSim root (default :func:`harness.paths.jsbsim_root`).
+        JSBSim root (default :func:`icerisk.paths.jsbsim_root`).
     aircraft_name : str
         Aircraft folder and file name.
     gravity_fps2 : float or None
@@ -114,7 +114,7 @@ class NativeSimulator:
 
         Raises
         ------
-        harness.native.fcs.SystemFileError
+        icerisk.native.fcs.SystemFileError
             If a system file or the aerodynamics read a property the native model does not
             compute, so a new input fails here instead of reading a silent 0.
         """
@@ -419,7 +419,7 @@ class NativeSimulator:
 
     def _hold_controls(self, scenarios, props) -> None:
         """Controls a safety-window cell holds from the end of the trim (its draws
-        ``controls.direct_law`` and ``controls.throttle_norm``, as harness.window_run's JSBSim
+        ``controls.direct_law`` and ``controls.throttle_norm``, as icerisk.window.run's JSBSim
         window backend writes them)."""
         direct = np.array([s.draws.get("controls.direct_law", 0.0) >= 0.5 for s in scenarios])
         if direct.any():

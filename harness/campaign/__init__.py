@@ -1,0 +1,1 @@
+"""Campaigns: seeded draws, executors (process pool, Dask), the results store and the manifest."""

@@ -1,0 +1,133 @@
+"""Campaign folder: ``manifest.json`` (what produced the results) and the marker file.
+
+The manifest records the scenario (nominal values and distributions), the root seed, the run
+count, the sampling method, the backend, the code version (``git describe`` of the source tree or
+the package version), the SHA-256 of every project XML file and the versions of the packages that
+shape the numbers. A folder is only ever written by icerisk if it is empty or holds the marker
+file :data:`MARKER`, so a campaign never writes into (or cleans) a user's folder.
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+import subprocess
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import icerisk
+from icerisk.paths import xml_hashes
+from icerisk.scenario import Scenario
+
+MANIFEST = "manifest.json"
+MARKER = ".icerisk-campaign"
+PACKAGES = ("numpy", "scipy", "jsbsim", "dask", "distributed")
+
+#: Manifest fields that must be equal for a campaign to resume in the same folder.
+MUST_MATCH = ("scenario", "root_seed", "sampling_method", "backend", "xml_sha256")
+
+
+class CampaignFolderError(RuntimeError):
+    """The output folder belongs to another campaign or is not an icerisk folder."""
+
+
+def code_version() -> str:
+    """Return ``git describe --always --dirty`` of the source tree, else the package version."""
+    source = Path(icerisk.__file__).resolve().parent.parent
+    try:
+        out = subprocess.run(["git", "-C", str(source), "describe", "--always", "--dirty",
+                              "--tags"], capture_output=True, text=True, timeout=10, check=True)
+        return f"{icerisk.__version__}+git.{out.stdout.strip()}"
+    except (OSError, subprocess.SubprocessError):
+        return icerisk.__version__
+
+
+def package_versions() -> dict[str, str]:
+    """Return ``{package: version}`` of Python and the numeric packages (``absent`` if missing)."""
+    versions = {"python": platform.python_version()}
+    for name in PACKAGES:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = "absent"
+    return versions
+
+
+def build(scenario: Scenario, root_seed: int, n_runs: int, backend: str) -> dict[str, Any]:
+    """Return the manifest of a campaign (JSON-ready)."""
+    return {
+        "scenario": scenario.to_dict(),
+        "root_seed": int(root_seed),
+        "n_runs": int(n_runs),
+        "sampling_method": scenario.method,
+        "backend": backend,
+        "code_version": code_version(),
+        "xml_sha256": xml_hashes(),
+        "packages": package_versions(),
+    }
+
+
+def _json_roundtrip(value: Any) -> Any:
+    return json.loads(json.dumps(value))
+
+
+def prepare(folder: Path, manifest: dict[str, Any]) -> list[str]:
+    """Make ``folder`` ready for the campaign described by ``manifest``; return warnings.
+
+    A new or empty folder gets the marker and the manifest. A folder of the same campaign is
+    reused (resume); with plain Monte-Carlo its run count may grow. Anything else is refused.
+
+    Raises
+    ------
+    CampaignFolderError
+        If the folder is not empty and not an icerisk campaign folder, or holds a campaign with
+        another scenario, seed, sampling method, backend or model XML, or (Latin hypercube,
+        Sobol') another run count.
+    """
+    folder = Path(folder)
+    path = folder / MANIFEST
+    if folder.exists() and not folder.is_dir():
+        raise CampaignFolderError(f"{folder}: exists and is not a folder")
+    if folder.is_dir() and any(folder.iterdir()) and not (folder / MARKER).is_file():
+        raise CampaignFolderError(f"{folder}: not empty and not an icerisk campaign folder (no "
+                                  f"{MARKER}); choose a new or empty --out folder")
+    warnings: list[str] = []
+    if path.is_file():
+        old = json.loads(path.read_text())
+        new = _json_roundtrip(manifest)
+        for key in MUST_MATCH:
+            if _comparable(key, old.get(key)) != _comparable(key, new[key]):
+                raise CampaignFolderError(
+                    f"{folder}: holds a campaign with a different {key} "
+                    f"({_summary(key, old.get(key))} there, {_summary(key, new[key])} now); "
+                    "resume it with the same scenario, --set values, --seed and backend, or "
+                    "choose another --out folder")
+        if old["n_runs"] != new["n_runs"] and new["sampling_method"] != "mc":
+            raise CampaignFolderError(
+                f"{folder}: holds a {new['sampling_method']} campaign of {old['n_runs']} runs; "
+                f"its design depends on the run count, so --runs must stay {old['n_runs']}")
+        if old.get("code_version") != new["code_version"]:
+            warnings.append(f"{folder}: resuming a campaign started with code version "
+                            f"{old.get('code_version')}, now {new['code_version']}")
+        manifest = {**old, "n_runs": max(old["n_runs"], new["n_runs"]),
+                    "code_version_resumed": new["code_version"]}
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / MARKER).write_text("icerisk campaign folder\n")
+    path.write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+    return warnings
+
+
+def _comparable(key: str, value: Any) -> Any:
+    """The part of a manifest field that must match (a scenario's file name may differ)."""
+    if key == "scenario" and isinstance(value, dict):
+        return {k: v for k, v in value.items() if k != "source"}
+    return value
+
+
+def _summary(key: str, value: Any) -> str:
+    if key in ("root_seed", "sampling_method", "backend"):
+        return repr(value)
+    if key == "scenario" and isinstance(value, dict):
+        return f"scenario from {value.get('source')!r}"
+    return "other values"

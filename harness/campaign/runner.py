@@ -1,0 +1,341 @@
+"""Campaigns: fly many resolved scenarios on an executor and stream the records into the store.
+
+Executors
+---------
+- :class:`SerialExecutor`: in this process (one backend, for tests and debugging).
+- :class:`PoolExecutor`: a ``concurrent.futures`` process pool; each worker process builds its
+  backend once in the pool initializer (for JSBSim: one ``FDMSession``, reused and reset for every
+  run). A worker process that dies breaks the pool: the runs that were in flight are then re-run
+  one at a time in a fresh pool, so the run that kills its worker is identified exactly and
+  recorded as ``worker_died``; every other run is flown normally. A pool found broken when a
+  batch is submitted (its worker died between two submissions) is handled the same way; the
+  batch that was being submitted never flew and goes back to the queue.
+- :class:`DaskExecutor`: a Dask ``distributed`` cluster (``--scheduler tcp://host:port``). Each
+  worker process builds its backend on first use and flies one run at a time (a lock serialises
+  threads, so start workers with ``--nthreads 1``). A task whose worker dies is retried by Dask;
+  after Dask's ``allowed-failures`` its runs are flown again one at a time with nothing else in
+  flight (tasks queued on a dying worker fail with it), and a run that still kills its worker is
+  recorded as ``worker_died``.
+
+Runs are sent in batches of the backend's ``preferred_batch_size`` (a class attribute; 1 when
+absent, as for JSBSim; the batched native model flies a batch as arrays), or of an even share
+per worker when that is smaller (:func:`batch_plan`), so that every worker gets work. A batch
+whose ``fly`` call raises is flown again run by run, so only the run that raised is an
+``error``; a batch whose worker dies is split into single runs for the isolation above.
+
+All executors yield :class:`~icerisk.flight.backend.RunRecord` objects in completion order;
+the store keys them by run index, so results do not depend on the executor, the worker count
+or the order.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import threading
+import time
+from collections import deque
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
+from multiprocessing import get_context
+from pathlib import Path
+from typing import TextIO
+
+from icerisk.campaign import manifest, sampling
+from icerisk.campaign.progress import Progress
+from icerisk.campaign.store import DATABASE, ResultStore
+from icerisk.flight.backend import Backend, RunRecord, failed_record, make_backend, resolve_factory
+from icerisk.scenario import ResolvedScenario, Scenario
+
+_worker_backends: dict[str, Backend] = {}
+_worker_lock = threading.Lock()
+
+
+def _worker_backend(spec: str) -> Backend:
+    backend = _worker_backends.get(spec)
+    if backend is None:
+        backend = _worker_backends[spec] = make_backend(spec)
+    return backend
+
+
+def init_worker(spec: str) -> None:
+    """Pool initializer: build this worker process's backend once."""
+    _worker_backend(spec)
+
+
+def fly_one(spec: str, scenario: ResolvedScenario) -> RunRecord:
+    """Fly one scenario on this process's backend; an exception becomes an ``error`` record."""
+    start = time.perf_counter()
+    with _worker_lock:
+        try:
+            return _worker_backend(spec).fly([scenario])[0].record
+        except Exception as error:  # one bad run must not stop the campaign
+            return failed_record(scenario, "error", f"{type(error).__name__}: {error}",
+                                 time.perf_counter() - start)
+
+
+def fly_batch(spec: str, scenarios: Sequence[ResolvedScenario]) -> list[RunRecord]:
+    """Fly a batch in one backend call; if the call raises, fly its runs one by one."""
+    if len(scenarios) == 1:
+        return [fly_one(spec, scenarios[0])]
+    with _worker_lock:
+        try:
+            return [result.record for result in _worker_backend(spec).fly(list(scenarios))]
+        except Exception:  # isolate the run that raised: the others keep their results
+            pass
+    return [fly_one(spec, scenario) for scenario in scenarios]
+
+
+def batch_size_of(spec: str) -> int:
+    """Return the backend's ``preferred_batch_size`` (runs per ``fly`` call; default 1)."""
+    return max(1, int(getattr(resolve_factory(spec), "preferred_batch_size", 1)))
+
+
+def batch_plan(spec: str, n_runs: int, workers: int) -> int:
+    """Return the runs per batch: the backend's preferred size, at most ceil(n_runs / workers).
+
+    Examples
+    --------
+    3000 native runs on 2 workers: 1500 (the preferred size); 600 on 2 workers: 300 each.
+    """
+    share = -(-max(n_runs, 1) // max(workers, 1))
+    return max(1, min(batch_size_of(spec), share))
+
+
+def _chunks(scenarios: Sequence[ResolvedScenario], size: int) -> deque:
+    return deque(tuple(scenarios[i:i + size]) for i in range(0, len(scenarios), size))
+
+
+class SerialExecutor:
+    """Fly the runs in this process, in batches of the backend's preferred size."""
+
+    def __init__(self, backend: str):
+        self.backend = backend
+
+    def run(self, scenarios: Sequence[ResolvedScenario]) -> Iterator[RunRecord]:
+        """Yield the record of each scenario."""
+        for batch in _chunks(scenarios, batch_size_of(self.backend)):
+            yield from fly_batch(self.backend, batch)
+
+
+class PoolExecutor:
+    """Fly the runs on ``workers`` processes (see the module docstring for dead workers).
+
+    Parameters
+    ----------
+    backend : str
+        Backend spec (:func:`icerisk.flight.backend.make_backend`).
+    workers : int
+        Number of worker processes (>= 1).
+    """
+
+    def __init__(self, backend: str, workers: int):
+        if workers < 1:
+            raise ValueError(f"--workers must be >= 1, got {workers}")
+        self.backend = backend
+        self.workers = workers
+        self._context = get_context("fork" if sys.platform.startswith("linux") else "spawn")
+
+    def _pool(self) -> ProcessPoolExecutor:
+        return ProcessPoolExecutor(max_workers=self.workers, mp_context=self._context,
+                                   initializer=init_worker, initargs=(self.backend,))
+
+    def _submit(self, pool: ProcessPoolExecutor, batch: tuple):
+        """Submit ``batch``; return its future, or None when the pool is already broken."""
+        try:
+            return pool.submit(fly_batch, self.backend, batch)
+        except BrokenProcessPool:
+            return None
+
+    def run(self, scenarios: Sequence[ResolvedScenario]) -> Iterator[RunRecord]:
+        """Yield the record of each scenario as its batch completes."""
+        pending = _chunks(scenarios, batch_plan(self.backend, len(scenarios), self.workers))
+        suspects: deque[tuple] = deque()  # single runs that were in flight when a worker died
+        in_flight: dict = {}
+        alone = None  # the suspect flying alone, if any
+        pool = self._pool()
+        try:
+            while pending or suspects or in_flight:
+                # A worker can die between two submissions; submit then raises and the batch
+                # goes back where it came from (it never flew), to be sent to the next pool.
+                broken = False
+                if suspects:
+                    if not in_flight:  # a suspect flies alone: a crash is then its own
+                        alone = suspects.popleft()
+                        future = self._submit(pool, alone)
+                        if future is None:
+                            suspects.appendleft(alone)
+                            broken = True
+                        else:
+                            in_flight[future] = alone
+                else:
+                    while pending and len(in_flight) < 2 * self.workers:
+                        batch = pending.popleft()
+                        future = self._submit(pool, batch)
+                        if future is None:
+                            pending.appendleft(batch)
+                            broken = True
+                            break
+                        in_flight[future] = batch
+                done = wait(in_flight, return_when=FIRST_COMPLETED)[0] if in_flight else ()
+                for future in done:
+                    batch = in_flight.pop(future)
+                    try:
+                        yield from future.result()
+                    except BrokenProcessPool:
+                        broken = True
+                        if batch is alone:
+                            yield failed_record(batch[0], "worker_died",
+                                                "the worker process died while flying this run")
+                        else:
+                            suspects.extend((scenario,) for scenario in batch)
+                    except Exception as error:
+                        for scenario in batch:
+                            yield failed_record(scenario, "error",
+                                                f"{type(error).__name__}: {error}")
+                if broken:
+                    for batch in in_flight.values():
+                        suspects.extend((scenario,) for scenario in batch)
+                    in_flight.clear()
+                    pool.shutdown(wait=True, cancel_futures=True)
+                    pool = self._pool()
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
+
+
+class DaskExecutor:
+    """Fly the runs on a Dask distributed cluster.
+
+    Parameters
+    ----------
+    backend : str
+        Backend spec.
+    address : str or distributed.Client
+        Scheduler address (``tcp://host:port``) or an existing client.
+    """
+
+    def __init__(self, backend: str, address):
+        self.backend = backend
+        self.address = address
+
+    def run(self, scenarios: Sequence[ResolvedScenario]) -> Iterator[RunRecord]:
+        """Yield the record of each scenario as its batch completes."""
+        try:
+            from distributed import Client, wait
+        except ImportError as error:
+            raise RuntimeError("--scheduler needs dask distributed (pip install "
+                               "'icerisk[dask]')") from error
+        client = self.address if isinstance(self.address, Client) else Client(self.address)
+        try:
+            workers = max(1, len(client.scheduler_info()["workers"]))
+            pending = _chunks(scenarios, batch_plan(self.backend, len(scenarios), workers))
+            suspects: deque[tuple] = deque()  # single runs of a task that killed its worker
+            in_flight: dict = {}  # future -> (batch, flown alone)
+
+            def submit(batch, alone):
+                future = client.submit(fly_batch, self.backend, batch, pure=False)
+                in_flight[future] = (batch, alone)
+
+            while pending or suspects or in_flight:
+                if suspects:
+                    if not in_flight:  # a suspect flies alone: a dead worker is then its own
+                        submit(suspects.popleft(), True)
+                else:
+                    while pending and len(in_flight) < 2 * workers:
+                        submit(pending.popleft(), False)
+                done = wait(list(in_flight), return_when="FIRST_COMPLETED").done
+                for future in done:
+                    batch, alone = in_flight.pop(future)
+                    try:
+                        yield from future.result()
+                    except Exception as error:
+                        died = type(error).__name__ == "KilledWorker"
+                        if died and not alone:  # queued on a dying worker, or the culprit
+                            suspects.extend((scenario,) for scenario in batch)
+                            continue
+                        status = "worker_died" if died else "error"
+                        for scenario in batch:
+                            yield failed_record(scenario, status,
+                                                f"{type(error).__name__}: {error}")
+        finally:
+            if client is not self.address:
+                client.close()
+
+
+@dataclass
+class CampaignSummary:
+    """Outcome of a campaign call: runs flown now, runs already done, counts per status."""
+
+    flown: int
+    skipped: int
+    counts: dict[str, int]
+    warnings: list[str]
+
+    def text(self) -> str:
+        """One-line human summary."""
+        parts = ", ".join(f"{n} {status}" for status, n in sorted(self.counts.items()))
+        failed = sum(n for status, n in self.counts.items() if status != "ok")
+        return (f"{self.flown} runs flown now, {self.skipped} already done; database: {parts}; "
+                f"{failed} not ok")
+
+
+def run_campaign(scenario: Scenario, n_runs: int, root_seed: int, out_dir: Path,
+                 executor, backend: str, *, stream: TextIO | None = None,
+                 on_record: Callable[[RunRecord], None] | None = None) -> CampaignSummary:
+    """Fly a campaign into ``out_dir`` (resuming it if it is there).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Validated scenario (with its ``--set`` overrides).
+    n_runs : int
+        Number of runs (>= 1).
+    root_seed : int
+        Root seed of the draws (>= 0).
+    out_dir : pathlib.Path
+        Campaign folder: ``results.sqlite``, ``manifest.json`` and the marker file.
+    executor : SerialExecutor, PoolExecutor or DaskExecutor
+        Where the runs fly.
+    backend : str
+        Backend spec recorded in the manifest (must equal the executor's).
+    stream : file, optional
+        Progress output (a bar only when it is a terminal); default ``sys.stderr``.
+    on_record : callable, optional
+        Called with each record after it is committed.
+
+    Raises
+    ------
+    icerisk.campaign.manifest.CampaignFolderError
+        If ``out_dir`` belongs to another campaign.
+    """
+    stream = sys.stderr if stream is None else stream
+    runs = sampling.resolved_runs(scenario, root_seed, n_runs)  # validates every draw first
+    out_dir = Path(out_dir)
+    warnings = manifest.prepare(out_dir, manifest.build(scenario, root_seed, n_runs, backend))
+    for text in warnings:
+        print(f"warning: {text}", file=stream)
+    with ResultStore(out_dir / DATABASE, scenario.random_keys()) as store:
+        done = store.done_indices()
+        todo = [run for run in runs if run.run_index not in done]
+        progress = Progress(total=len(runs), done=len(runs) - len(todo), stream=stream)
+        flown = 0
+        for record in executor.run(todo):
+            store.add(record)
+            flown += 1
+            progress.update(record.status)
+            if on_record is not None:
+                on_record(record)
+        progress.close()
+        counts = store.status_counts()
+    return CampaignSummary(flown=flown, skipped=len(runs) - len(todo), counts=counts,
+                           warnings=warnings)
+
+
+def make_executor(backend: str, workers: int | None = None, scheduler: str | None = None):
+    """Return the executor for ``--workers W`` (default: CPU count) or ``--scheduler ADDRESS``."""
+    if scheduler:
+        return DaskExecutor(backend, scheduler)
+    return PoolExecutor(backend, workers or os.cpu_count() or 1)
+

@@ -1,0 +1,218 @@
+"""Results database of a campaign: one SQLite row per run (stdlib ``sqlite3``, WAL journal).
+
+Each row is committed as soon as its run is reported, so a killed campaign loses at most the runs
+in flight. Columns: ``run_index`` (primary key), ``seed``, one ``draw.<field>`` column per random
+quantity, ``status``, ``reason``, ``wall_time_s``, the extremes and the flags of
+:mod:`icerisk.flight.backend` (flags stored as 0/1).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import sqlite3
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import Any
+
+from icerisk.flight.backend import EXTREME_FIELDS, FLAG_FIELDS, RunRecord
+
+#: File name of a campaign's results database inside its folder.
+DATABASE = "results.sqlite"
+#: Extremes the statistics need from every run, and the per-run limits they may use.
+EXTREME_COLUMNS = ("v_min_mps", "alpha_max_deg")
+LIMIT_COLUMNS = ("v_c_mps", "alpha_c_deg")
+
+
+def columns(draw_keys: Iterable[str]) -> list[tuple[str, str]]:
+    """Return ``[(column, SQL type)]`` of the runs table for the given random fields."""
+    return [("run_index", "INTEGER PRIMARY KEY"), ("seed", "INTEGER NOT NULL"),
+            *((f"draw.{k}", "REAL") for k in sorted(draw_keys)),
+            ("status", "TEXT NOT NULL"), ("reason", "TEXT NOT NULL"), ("wall_time_s", "REAL"),
+            *((k, "REAL") for k in EXTREME_FIELDS), *((k, "INTEGER") for k in FLAG_FIELDS)]
+
+
+def _quote(name: str) -> str:
+    return '"' + name.replace('"', '""') + '"'
+
+
+class ResultStore:
+    """The ``runs`` table of a campaign database.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        Database file (created if missing).
+    draw_keys : sequence of str
+        The campaign's random fields; an existing database must have exactly these columns.
+
+    Raises
+    ------
+    ValueError
+        If an existing database has other columns (it belongs to another campaign).
+    """
+
+    def __init__(self, path: Path, draw_keys: Sequence[str]):
+        self.path = Path(path)
+        self._columns = columns(draw_keys)
+        self._names = [name for name, _ in self._columns]
+        self._db = sqlite3.connect(self.path)
+        self._db.execute("PRAGMA journal_mode=WAL")
+        self._db.execute("PRAGMA synchronous=NORMAL")
+        existing = [row[1] for row in self._db.execute("PRAGMA table_info(runs)")]
+        if not existing:
+            spec = ", ".join(f"{_quote(n)} {t}" for n, t in self._columns)
+            self._db.execute(f"CREATE TABLE runs ({spec})")
+            self._db.commit()
+        elif existing != self._names:
+            self._db.close()
+            raise ValueError(f"{self.path}: the runs table has columns {existing}, this campaign "
+                             f"needs {self._names}")
+        placeholders = ", ".join("?" for _ in self._names)
+        self._insert = (f"INSERT INTO runs ({', '.join(map(_quote, self._names))}) "
+                        f"VALUES ({placeholders})")
+
+    def close(self) -> None:
+        """Close the database."""
+        self._db.close()
+
+    def __enter__(self) -> ResultStore:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def done_indices(self) -> set[int]:
+        """Return the run indices already recorded."""
+        return {row[0] for row in self._db.execute("SELECT run_index FROM runs")}
+
+    def add(self, record: RunRecord) -> None:
+        """Insert one run and commit (``sqlite3.IntegrityError`` if the run is already there)."""
+        row = record.to_row()
+        missing = set(self._names) ^ set(row)
+        if missing:
+            raise ValueError(f"{self.path}: record of run {record.run_index} does not match the "
+                             f"table (columns differing: {sorted(missing)})")
+        values = [_sql_value(row[name]) for name in self._names]
+        with self._db:
+            self._db.execute(self._insert, values)
+
+    def rows(self) -> list[dict[str, Any]]:
+        """Return every row as a dict, ordered by run index (NULL extremes as NaN)."""
+        cursor = self._db.execute(
+            f"SELECT {', '.join(map(_quote, self._names))} FROM runs ORDER BY run_index")
+        return [{name: (math.nan if value is None and name in EXTREME_FIELDS else value)
+                 for name, value in zip(self._names, row, strict=True)} for row in cursor]
+
+    def status_counts(self) -> dict[str, int]:
+        """Return ``{status: number of runs}``."""
+        return dict(self._db.execute("SELECT status, COUNT(*) FROM runs GROUP BY status"))
+
+    @property
+    def column_names(self) -> list[str]:
+        """The table's column names, in order."""
+        return list(self._names)
+
+
+def _sql_value(value: Any) -> Any:
+    if isinstance(value, bool):
+        return int(value)
+    if isinstance(value, float) and math.isnan(value):
+        return None
+    return value
+
+
+def open_existing(path: Path) -> tuple[sqlite3.Connection, list[str]]:
+    """Open a campaign database read-only; return the connection and the runs columns."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: no results database")
+    db = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+    names = [row[1] for row in db.execute("PRAGMA table_info(runs)")]
+    if not names:
+        db.close()
+        raise ValueError(f"{path}: no runs table")
+    return db, names
+
+
+def export_csv(database: Path, csv_path: Path) -> int:
+    """Write every run of ``database`` to ``csv_path`` (one row per run); return the row count."""
+    db, names = open_existing(database)
+    try:
+        cursor = db.execute(
+            f"SELECT {', '.join(map(_quote, names))} FROM runs ORDER BY run_index")
+        count = 0
+        with open(csv_path, "w", newline="") as handle:
+            writer = csv.writer(handle)
+            writer.writerow(names)
+            for row in cursor:
+                writer.writerow(["" if v is None else v for v in row])
+                count += 1
+        return count
+    finally:
+        db.close()
+
+
+def export_parquet(database: Path, parquet_path: Path) -> int:
+    """Write every run to a Parquet file (needs ``pyarrow``); return the row count.
+
+    Raises
+    ------
+    RuntimeError
+        If ``pyarrow`` is not installed.
+    """
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError as error:
+        raise RuntimeError("--parquet needs pyarrow (pip install pyarrow)") from error
+    db, names = open_existing(database)
+    try:
+        rows = db.execute(
+            f"SELECT {', '.join(map(_quote, names))} FROM runs ORDER BY run_index").fetchall()
+    finally:
+        db.close()
+    table = pa.table({name: [row[j] for row in rows] for j, name in enumerate(names)})
+    pq.write_table(table, parquet_path)
+    return len(rows)
+
+
+def read_ok_extremes(folder: Path) -> dict[str, list[float]]:
+    """Read the extremes (and per-run limits) of the runs with status ``ok`` of a campaign.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        Campaign folder holding :data:`DATABASE`.
+
+    Returns
+    -------
+    dict of str to list of float
+        :data:`EXTREME_COLUMNS` and those of :data:`LIMIT_COLUMNS` the campaign recorded, in
+        run order (a limit column that is NULL for every run is left out).
+
+    Raises
+    ------
+    ValueError
+        If the folder holds no database, or its ``runs`` table lacks a needed column.
+    """
+    db_path = Path(folder) / DATABASE
+    if not db_path.is_file():
+        raise ValueError(f"{folder}: no {DATABASE} (not a campaign folder)")
+    db, names = open_existing(db_path)
+    try:
+        for name in EXTREME_COLUMNS + ("status",):
+            if name not in names:
+                raise ValueError(f"{db_path}: table 'runs' has no column '{name}'")
+        present = [c for c in EXTREME_COLUMNS + LIMIT_COLUMNS if c in names]
+        query = (f"SELECT {', '.join(present)} FROM runs WHERE status = 'ok' "
+                 "ORDER BY run_index")
+        rows = db.execute(query).fetchall()
+    finally:
+        db.close()
+    data = {c: [math.nan if r[j] is None else float(r[j]) for r in rows]
+            for j, c in enumerate(present)}
+    for c in LIMIT_COLUMNS:  # a campaign without a limit model stores NULL critical values
+        if c in data and all(math.isnan(v) for v in data[c]):
+            del data[c]
+    return data

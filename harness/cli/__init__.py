@@ -1,0 +1,2 @@
+"""The ``icerisk`` command line: one module per sub-command, shared options in
+:mod:`icerisk.cli.options`."""

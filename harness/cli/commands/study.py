@@ -1,0 +1,64 @@
+"""``icerisk study``: scenario -> campaign -> statistics -> risk -> safety windows -> report."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from icerisk.campaign.manifest import CampaignFolderError
+from icerisk.cli import options
+from icerisk.scenario import ScenarioError
+from icerisk.study.options import DEFAULT_WINDOWS, StudyOptions
+from icerisk.study.pipeline import StudyFolderError, run_study, summary_lines
+from icerisk.window.run import WindowSpecError
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``study`` sub-command."""
+    parser = subparsers.add_parser(
+        "study", help="the whole study: campaign, statistics, risk, windows, HTML report",
+        description="Run the study of a scenario end to end into --out (resumable): "
+        "Monte-Carlo campaign, extreme-value and copula statistics, risk with MIL-STD-882 "
+        "level, factor combinations, flight safety windows, icing display, report.html.")
+    options.add_scenario(parser)
+    options.add_runs(parser, "Monte-Carlo runs (3000 is the paper's size)", default=200,
+                     minimum=30)
+    options.add_execution(parser)
+    options.add_seed(parser)
+    parser.add_argument("--factor-runs", type=int, default=0, metavar="M",
+                        help="runs per combination of unfavourable factors (default 0: none)")
+    parser.add_argument("--compare-runs", type=int, default=0, metavar="K",
+                        help="runs of the JSBSim-vs-native comparison (default 0: none)")
+    parser.add_argument("--window", action="append", metavar="SPEC",
+                        help=f"safety window spec to draw (repeatable; default "
+                             f"{', '.join(DEFAULT_WINDOWS)}); --window none draws none")
+    parser.add_argument("--window-grid", type=int, metavar="N",
+                        help="N x N cells per window panel (default: each spec's)")
+    parser.add_argument("--boot", type=int, default=199, metavar="B",
+                        help="bootstrap size of the goodness-of-fit p-values (default 199)")
+    options.add_out(parser, "study folder")
+    parser.set_defaults(handler=run)
+
+
+def windows_option(values: list[str] | None) -> tuple[str, ...]:
+    """Window specs from the repeated --window option."""
+    if not values:
+        return DEFAULT_WINDOWS
+    return () if values == ["none"] else tuple(values)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Handle ``icerisk study``."""
+    options = StudyOptions(
+        scenario=args.scenario, overrides=tuple(args.set), runs=args.runs, seed=args.seed,
+        backend=args.backend, workers=args.workers, scheduler=args.scheduler,
+        windows=windows_option(args.window), window_grid=args.window_grid,
+        factor_runs=args.factor_runs, compare_runs=args.compare_runs, n_boot_gof=args.boot)
+    try:
+        outcome = run_study(options, args.out)
+    except (ValueError, ScenarioError, WindowSpecError, StudyFolderError,
+            CampaignFolderError) as error:
+        print(f"icerisk study: {error}", file=sys.stderr)
+        return 2
+    print("\n".join(summary_lines(outcome)))
+    return 0

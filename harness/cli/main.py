@@ -1,0 +1,47 @@
+"""The ``icerisk`` command line.
+
+Each sub-command lives in its own module under ``harness/cli/commands/`` exposing
+``register(subparsers)``; this module only assembles them. Only the module of the command given
+is imported (all of them for ``icerisk --help``), so ``icerisk analyze`` and ``icerisk export``
+load neither JSBSim nor the native model.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import sys
+from collections.abc import Sequence
+
+#: Sub-command modules, in the order ``icerisk --help`` lists them.
+COMMAND_MODULES: tuple[str, ...] = (
+    "trim", "modes", "fly", "campaign", "export", "analyze", "window", "hud", "compare",
+    "study", "factors",
+)
+
+
+def build_parser(commands: Sequence[str] = COMMAND_MODULES) -> argparse.ArgumentParser:
+    """Return the argument parser with the given sub-commands registered (default: all)."""
+    parser = argparse.ArgumentParser(
+        prog="icerisk",
+        description="Quantitative flight-risk assessment under icing (JSBSim 747-class model).",
+    )
+    subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name in commands:
+        importlib.import_module(f"icerisk.cli.commands.{name}").register(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the ``icerisk`` command; return its exit status."""
+    os.environ.setdefault("JSBSIM_DEBUG", "0")
+    argv = sys.argv[1:] if argv is None else list(argv)
+    given = next((a for a in argv if not a.startswith("-")), None)
+    commands = (given,) if given in COMMAND_MODULES else COMMAND_MODULES
+    args = build_parser(commands).parse_args(argv)
+    return int(args.handler(args) or 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

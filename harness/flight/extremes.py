@@ -1,0 +1,158 @@
+"""Extremes and flags of a run from its time series (arrays ``(T,)`` or a batch ``(T, B)``).
+
+Frames after a run's end may be NaN (a batch whose members end at different times): every
+reduction ignores NaN. The stall limits are those of the aircraft model (:mod:`icerisk.envelope`)
+at the run's configuration, evaluated at the frame of the extreme they are compared with:
+
+- ``alpha_c_deg`` = stall AOA at the flap setting, the Mach number and the icing severity eta of
+  the frame of ``alpha_max_deg``;
+- ``v_c_mps`` = stall speed (true airspeed) at the weight, the flap setting, the Mach number, eta
+  and the altitude of the frame of ``v_min_mps``;
+- ``stall_exceeded`` = ``alpha_max_deg > alpha_c_deg`` or ``v_min_mps < v_c_mps`` (the paper's
+  risk events).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from functools import partial
+
+import numpy as np
+
+#: Time-series columns the extremes need (units in the names).
+REQUIRED = ("time_s", "airspeed_mps", "alpha_deg", "theta_deg", "q_deg_s", "nz_g", "phi_deg",
+            "altitude_m", "mach", "eta")
+
+
+def _take(values: np.ndarray, index: np.ndarray) -> np.ndarray:
+    return np.take_along_axis(values, index[None, ...], axis=0)[0]
+
+
+def extremes(series: Mapping[str, np.ndarray], initial_altitude_m) -> dict[str, np.ndarray]:
+    """Return the extremes of the time series, one value per run.
+
+    Parameters
+    ----------
+    series : mapping of str to numpy.ndarray
+        Columns of :data:`REQUIRED`, each ``(T,)`` or ``(T, B)``; NaN frames are ignored.
+    initial_altitude_m : float or array_like, shape (B,)
+        Altitude at the start (m), for the altitude loss.
+
+    Returns
+    -------
+    dict
+        ``v_min_mps, t_v_min_s, alpha_max_deg, t_alpha_max_s, nz_min_g, nz_max_g,
+        theta_min_deg, theta_max_deg, phi_abs_max_deg, q_abs_max_deg_s, altitude_loss_m`` plus
+        ``mach_at_v_min, eta_at_v_min, altitude_at_v_min_m, mach_at_alpha_max,
+        eta_at_alpha_max`` (for the stall limits); arrays of shape ``()`` or ``(B,)``.
+
+    Raises
+    ------
+    ValueError
+        If a column is missing, shapes differ, or a run has no finite frame.
+    """
+    missing = [name for name in REQUIRED if name not in series]
+    if missing:
+        raise ValueError(f"extremes: time series lacks {missing}")
+    arrays = {name: np.asarray(series[name], dtype=float) for name in REQUIRED}
+    shape = arrays["time_s"].shape
+    if any(a.shape != shape for a in arrays.values()) or len(shape) not in (1, 2):
+        raise ValueError(f"extremes: every column must have the shape of time_s {shape}")
+    if shape[0] == 0:
+        raise ValueError("extremes: empty time series")
+    scalar = len(shape) == 1
+    if scalar:
+        arrays = {k: v[:, None] for k, v in arrays.items()}
+    speed, alpha = arrays["airspeed_mps"], arrays["alpha_deg"]
+    if np.any(np.all(np.isnan(speed), axis=0)) or np.any(np.all(np.isnan(alpha), axis=0)):
+        raise ValueError("extremes: a run has no finite airspeed or alpha frame")
+    i_vmin = np.nanargmin(speed, axis=0)
+    i_amax = np.nanargmax(alpha, axis=0)
+    out = {
+        "v_min_mps": _take(speed, i_vmin),
+        "t_v_min_s": _take(arrays["time_s"], i_vmin),
+        "alpha_max_deg": _take(alpha, i_amax),
+        "t_alpha_max_s": _take(arrays["time_s"], i_amax),
+        "nz_min_g": np.nanmin(arrays["nz_g"], axis=0),
+        "nz_max_g": np.nanmax(arrays["nz_g"], axis=0),
+        "theta_min_deg": np.nanmin(arrays["theta_deg"], axis=0),
+        "theta_max_deg": np.nanmax(arrays["theta_deg"], axis=0),
+        "phi_abs_max_deg": np.nanmax(np.abs(arrays["phi_deg"]), axis=0),
+        "q_abs_max_deg_s": np.nanmax(np.abs(arrays["q_deg_s"]), axis=0),
+        "altitude_loss_m": np.asarray(initial_altitude_m, dtype=float)
+        - np.nanmin(arrays["altitude_m"], axis=0),
+        "mach_at_v_min": _take(arrays["mach"], i_vmin),
+        "eta_at_v_min": _take(arrays["eta"], i_vmin),
+        "altitude_at_v_min_m": _take(arrays["altitude_m"], i_vmin),
+        "mach_at_alpha_max": _take(arrays["mach"], i_amax),
+        "eta_at_alpha_max": _take(arrays["eta"], i_amax),
+    }
+    if scalar:
+        out = {k: v.reshape(()) for k, v in out.items()}
+    return out
+
+
+def stall_limits(found: Mapping[str, np.ndarray], weight_lbf, flaps_deg,
+                 stall_alpha_deg: Callable, stall_speed_mps: Callable) -> dict[str, np.ndarray]:
+    """Return ``alpha_c_deg``, ``v_c_mps`` and ``stall_exceeded`` for the extremes ``found``.
+
+    Parameters
+    ----------
+    found : mapping
+        Output of :func:`extremes`.
+    weight_lbf, flaps_deg : float or array_like, shape (B,)
+        Configuration of each run.
+    stall_alpha_deg : callable
+        ``(flaps_deg, mach, eta) -> deg``, normally :func:`icerisk.envelope.stall_alpha_deg`.
+    stall_speed_mps : callable
+        ``(weight_lbf, flaps_deg, mach, eta, altitude_m) -> m/s`` (true airspeed), normally
+        :func:`icerisk.envelope.stall_speed_mps`.
+    """
+    alpha_c = np.asarray(stall_alpha_deg(flaps_deg, found["mach_at_alpha_max"],
+                                         found["eta_at_alpha_max"]), dtype=float)
+    v_c = np.asarray(stall_speed_mps(weight_lbf, flaps_deg, found["mach_at_v_min"],
+                                     found["eta_at_v_min"], found["altitude_at_v_min_m"]),
+                     dtype=float)
+    exceeded = (found["alpha_max_deg"] > alpha_c) | (found["v_min_mps"] < v_c)
+    return {"alpha_c_deg": alpha_c, "v_c_mps": v_c, "stall_exceeded": exceeded}
+
+
+def run_extremes(series: Mapping[str, np.ndarray], scenario, status: str) -> tuple[dict, str]:
+    """Return the record extremes of one flown run (both backends use this) and a note.
+
+    Parameters
+    ----------
+    series : mapping
+        The run's time series (columns of :data:`REQUIRED`, shape ``(T,)``).
+    scenario : icerisk.scenario.ResolvedScenario
+        The run (configuration, ice shape, initial altitude).
+    status : str
+        The run's status (``ok``, ``ground_impact`` or ``non_finite``), for the flags.
+
+    Returns
+    -------
+    extremes : dict
+        The extreme fields (float) and flags (bool) of ``icerisk.flight.backend.RunRecord``.
+    note : str
+        Empty, or why the stall limits could not be evaluated (an extreme outside the range of
+        :mod:`icerisk.envelope`, e.g. beyond Mach 0.95); they are then NaN and
+        ``stall_exceeded`` is False.
+    """
+    from icerisk import envelope
+
+    init = scenario.initial
+    found = extremes(series, init.altitude_m)
+    shape = scenario.icing.shape
+    note = ""
+    try:
+        found.update(stall_limits(found, init.weight_lbf, init.flaps_deg,
+                                  partial(envelope.stall_alpha_deg, shape=shape),
+                                  partial(envelope.stall_speed_mps, shape=shape)))
+    except ValueError as error:
+        found.update(alpha_c_deg=math.nan, v_c_mps=math.nan, stall_exceeded=False)
+        note = f"stall limits not evaluated: {error}"
+    values = {k: float(v) for k, v in found.items() if k != "stall_exceeded"}
+    values.update(stall_exceeded=bool(found["stall_exceeded"]),
+                  ground_impact=status == "ground_impact", non_finite=status == "non_finite")
+    return values, note

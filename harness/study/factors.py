@@ -1,0 +1,221 @@
+"""Risk under each combination of unfavourable factors (seed paper section 4.3, Table 6).
+
+From the same initial state, each combination keeps some of the scenario's unfavourable factors
+(icing, the AOA-sensor fault, the elevator jam) and removes the others; a campaign is flown for
+each with the same root seed, so the pilot draws are the same in every combination (common
+random numbers: the differences come from the factors, not from sampling noise). The paper's
+finding, that the risk grows with the number of factors, is then checked, not assumed.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TextIO
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from icerisk import scenario as scenario_mod
+from icerisk.campaign import runner as campaign  # noqa: E402
+from icerisk.campaign import store  # noqa: E402
+from icerisk.results import analyze_campaign  # noqa: E402
+from icerisk.stats import analysis  # noqa: E402
+from icerisk.stats import risk as risk_mod  # noqa: E402
+from icerisk.stats.describe import SampleError  # noqa: E402
+
+#: Overrides that remove one factor from a scenario.
+REMOVE = {
+    "icing": ("icing.eta_final=0",),
+    "aoa": ("faults.aoa.mode=none",),
+    "jam": ("faults.elevator_left.mode=none",),
+}
+
+
+@dataclass(frozen=True)
+class Combination:
+    """One combination of factors: its name, the factors it keeps and the overrides."""
+
+    name: str
+    label: str
+    factors: tuple[str, ...]
+
+    @property
+    def overrides(self) -> tuple[str, ...]:
+        """``--set`` overrides that remove the factors this combination does not keep."""
+        return tuple(o for f, items in REMOVE.items() if f not in self.factors for o in items)
+
+
+#: The combinations of Table 6, from no factor to all three.
+COMBINATIONS = (
+    Combination("baseline", "no icing, no fault", ()),
+    Combination("icing", "icing only", ("icing",)),
+    Combination("icing-aoa", "icing + AOA sensor fault", ("icing", "aoa")),
+    Combination("icing-jam", "icing + elevator jam", ("icing", "jam")),
+    Combination("icing-aoa-jam", "icing + AOA fault + elevator jam", ("icing", "aoa", "jam")),
+)
+RISK_KEYS = ("v_min", "alpha_max", "joint", "empirical")
+
+
+def _empirical_only(folder: Path) -> dict:
+    """Exceedance fraction with its interval when the model-based statistics cannot be fitted."""
+    data = store.read_ok_extremes(folder)
+    speed, stall = risk_mod.limit_events(data["v_min_mps"], data["v_c_mps"],
+                                         data["alpha_max_deg"], data["alpha_c_deg"])
+    return risk_mod.empirical_risk(speed | stall)
+
+
+def run_factors(scenario: str, overrides: Sequence[str], runs: int, seed: int, out_dir: Path,
+                executor, backend: str, *, n_boot_gof: int = 199, n_boot_risk: int = 200,
+                stream: TextIO | None = None) -> dict:
+    """Fly a campaign per combination, compute its risks, write the table and the bar chart.
+
+    Parameters
+    ----------
+    scenario : str
+        Shipped scenario name or TOML path: the scenario with all factors.
+    overrides : sequence of str
+        Its ``--set`` overrides (``KEY=VALUE``), applied before a combination's own.
+    runs : int
+        Runs per combination (>= 30).
+    seed : int
+        Root seed, the same for every combination.
+    out_dir : pathlib.Path
+        Folder of the factor study: one campaign sub-folder per combination, ``factors.json``,
+        ``table6_factors.csv`` / ``.md`` and ``factors.png``.
+    executor
+        Campaign executor (:func:`icerisk.campaign.runner.make_executor`).
+    backend : str
+        Backend spec of the executor.
+    n_boot_gof, n_boot_risk : int
+        Bootstrap sizes passed to the statistics.
+
+    Returns
+    -------
+    dict
+        ``{"combinations": [...], "monotone": {...}}`` as written to ``factors.json``.
+    """
+    stream = sys.stderr if stream is None else stream
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    records = []
+    for combo in COMBINATIONS:
+        derived = scenario_mod.load(scenario, [*overrides, *combo.overrides])
+        folder = out_dir / combo.name
+        print(f"[factors] {combo.label}: {runs} runs", file=stream, flush=True)
+        summary = campaign.run_campaign(derived, runs, seed, folder / "campaign", executor,
+                                        backend, stream=stream)
+        entry = {"name": combo.name, "label": combo.label, "factors": list(combo.factors),
+                 "n_factors": len(combo.factors), "counts": dict(summary.counts)}
+        try:
+            result = analyze_campaign(folder / "campaign", folder / "analysis", seed,
+                                      n_boot_gof, n_boot_risk)
+            entry["risk"] = {k: result["risk"][k] for k in RISK_KEYS}
+            entry["note"] = ""
+        except (SampleError, ValueError) as error:
+            entry["risk"] = {"empirical": _empirical_only(folder / "campaign")}
+            entry["note"] = f"model-based risks not computed: {error}"
+        records.append(entry)
+    result = {"runs_per_combination": runs, "seed": seed, "combinations": records,
+              "monotone": monotonicity(records)}
+    (out_dir / "factors.json").write_text(json.dumps(result, indent=2, allow_nan=True) + "\n")
+    write_table(records, out_dir)
+    plot_factors(records, out_dir / "factors.png")
+    return result
+
+
+def _p(entry: dict, key: str) -> float:
+    value = entry["risk"].get(key, {}).get("p")
+    return math.nan if value is None else float(value)
+
+
+def monotonicity(records: Sequence[dict]) -> dict:
+    """Check the paper's finding: does the risk grow with the number of factors?
+
+    For each risk measure, every combination with k factors is compared with every combination
+    with fewer factors that it contains; the finding holds when no such pair has the larger set
+    at a lower point estimate, ``strict`` when every such pair has it at a higher one, and
+    ``separated`` when, in addition, the intervals do not overlap.
+
+    Returns
+    -------
+    dict
+        ``{measure: {"holds": bool, "strict": bool, "separated": bool, "violations": [...]}}``.
+    """
+    out = {}
+    for key in RISK_KEYS:
+        violations, separated, strict = [], True, True
+        for big in records:
+            for small in records:
+                if not (set(small["factors"]) < set(big["factors"])):
+                    continue
+                p_big, p_small = _p(big, key), _p(small, key)
+                if math.isnan(p_big) or math.isnan(p_small):
+                    continue
+                if p_big < p_small:
+                    violations.append(f"{big['name']} {p_big:.4g} < {small['name']} {p_small:.4g}")
+                if p_big <= p_small:
+                    strict = False
+                if big["risk"][key]["ci_low"] <= small["risk"][key]["ci_high"]:
+                    separated = False
+        out[key] = {"holds": not violations, "strict": strict and not violations,
+                    "separated": separated and strict and not violations,
+                    "violations": violations}
+    return out
+
+
+def table_rows(records: Sequence[dict]) -> tuple[list[str], list[list]]:
+    """Rows of the Table 6 analogue: one per combination and risk measure."""
+    header = ["combination", "risk", "p", "ci low", "ci high", "MIL-STD-882 level", "note"]
+    rows = []
+    for entry in records:
+        for key in RISK_KEYS:
+            r = entry["risk"].get(key)
+            if r is None:
+                rows.append([entry["label"], key, math.nan, math.nan, math.nan, "n/a",
+                             entry["note"]])
+                continue
+            rows.append([entry["label"], key, r["p"], r["ci_low"], r["ci_high"], r["level"],
+                         entry["note"] if key == "empirical" else ""])
+    return header, rows
+
+
+def write_table(records: Sequence[dict], out_dir: Path) -> None:
+    """Write ``table6_factors.csv`` and ``table6_factors.md``."""
+    analysis.write_table(Path(out_dir) / "table6_factors", *table_rows(records))
+
+
+def plot_factors(records: Sequence[dict], path: Path) -> None:
+    """Grouped bar chart of the risk of each combination with its interval."""
+    fig, ax = plt.subplots(figsize=(10, 5))
+    width = 0.2
+    x = np.arange(len(records))
+    hatches = ("", "//", "xx", "..")
+    for j, key in enumerate(RISK_KEYS):
+        p = np.array([_p(e, key) for e in records])
+        low = np.array([e["risk"].get(key, {}).get("ci_low", math.nan) for e in records])
+        high = np.array([e["risk"].get(key, {}).get("ci_high", math.nan) for e in records])
+        err = np.vstack([np.clip(p - low, 0, None), np.clip(high - p, 0, None)])
+        ax.bar(x + (j - 1.5) * width, np.nan_to_num(p), width, yerr=np.nan_to_num(err),
+               capsize=3, label=f"{key.replace('_', ' ')} risk", color=f"C{j}",
+               hatch=hatches[j], edgecolor="k", linewidth=0.5)
+    for level, bound in (("A/B", 0.1), ("B/C", 0.01)):
+        ax.axhline(bound, color="0.3", ls="--", lw=0.8)
+        ax.text(len(records) - 0.5, bound, f" MIL-STD-882 {level} ({bound:g})", va="bottom",
+                ha="right", fontsize=8, color="0.3")
+    ax.set_xticks(x, [e["label"] for e in records], rotation=15, ha="right", fontsize=9)
+    ax.set_ylabel("flight risk probability (-)")
+    ax.set_title("Flight risk under combinations of unfavourable factors (95 % intervals)")
+    ax.legend(fontsize=8)
+    ax.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,203 @@
+"""The study end to end: campaign -> extremes -> statistics -> risk -> safety windows -> report.
+
+:func:`run_study` is what ``icerisk study`` (and ``make demo``) runs. Every stage writes into its
+own sub-folder of the study folder and resumes when the same command is given again:
+
+=================  ===========================================================================
+``campaign/``      Monte-Carlo campaign (``results.sqlite``, ``manifest.json``)
+``analysis/``      Tables 1-5 and the risk table (CSV, Markdown), Figs 7-10, ``analysis.json``
+``fig6/``          the scenario's nominal flight (the paper's Fig. 6 case): time series, figure
+``hud/``           the icing warning display of that flight (still frame, replay page)
+``factors/``       risk for each combination of unfavourable factors (Table 6), when asked for
+``window-*/``      flight safety windows (Figs 13-14)
+``compare/``       JSBSim against the native model, when asked for and available
+``report.html``    everything above in one self-contained page (and ``report.md``)
+=================  ===========================================================================
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import asdict
+from pathlib import Path
+from typing import TextIO
+
+from icerisk import scenario as scenario_mod
+from icerisk.campaign import manifest
+from icerisk.campaign import runner as campaign
+from icerisk.results import analyze_campaign
+from icerisk.stats.describe import SampleError
+from icerisk.study import hud
+from icerisk.study.compare import run_compare
+from icerisk.study.flyout import fly_to_folder
+from icerisk.study.options import StudyOptions, StudyOutcome
+from icerisk.study.report import build_report
+from icerisk.window import run as window_run
+
+STUDY_MARKER = ".icerisk-study"
+STUDY_MANIFEST = "study.json"
+#: Study-manifest fields that must match for a study folder to be resumed.
+STUDY_MUST_MATCH = ("scenario", "overrides", "seed", "backend")
+
+
+class StudyFolderError(RuntimeError):
+    """The output folder is not an icerisk study folder, or belongs to another study."""
+
+
+def check_options(options: StudyOptions) -> scenario_mod.Scenario:
+    """Validate the options before any flight; return the loaded scenario.
+
+    Raises
+    ------
+    ValueError
+        With the option name and its allowed range.
+    icerisk.scenario.ScenarioError
+        For a bad scenario or override.
+    """
+    if options.runs < 30:
+        raise ValueError(f"--runs must be >= 30 (the statistics need 30 runs), got {options.runs}")
+    if options.seed < 0:
+        raise ValueError(f"--seed must be >= 0, got {options.seed}")
+    if options.factor_runs and options.factor_runs < 30:
+        raise ValueError(f"--factor-runs must be 0 (no factor study) or >= 30, "
+                         f"got {options.factor_runs}")
+    if options.compare_runs and options.compare_runs < 30:
+        raise ValueError(f"--compare-runs must be 0 (no comparison) or >= 30, "
+                         f"got {options.compare_runs}")
+    for name in options.windows:
+        window_run.load_spec(name)  # raises WindowSpecError naming the file and key
+    if options.window_grid is not None:
+        window_run.check_grid(options.window_grid, "--window-grid")
+    return scenario_mod.load(options.scenario, list(options.overrides))
+
+
+def prepare_folder(out_dir: Path, options: StudyOptions) -> None:
+    """Create or reuse the study folder; refuse a user's folder or another study's."""
+    out_dir = Path(out_dir)
+    path = out_dir / STUDY_MANIFEST
+    if out_dir.exists() and not out_dir.is_dir():
+        raise StudyFolderError(f"{out_dir}: exists and is not a folder")
+    if out_dir.is_dir() and any(out_dir.iterdir()) and not (out_dir / STUDY_MARKER).is_file():
+        raise StudyFolderError(f"{out_dir}: not empty and not an icerisk study folder (no "
+                               f"{STUDY_MARKER}); choose a new or empty --out folder")
+    record = {**asdict(options), "overrides": list(options.overrides),
+              "windows": list(options.windows), "code_version": manifest.code_version(),
+              "packages": manifest.package_versions()}
+    if path.is_file():
+        old = json.loads(path.read_text())
+        for key in STUDY_MUST_MATCH:
+            if old.get(key) != record[key]:
+                raise StudyFolderError(
+                    f"{out_dir}: holds a study with {key} = {old.get(key)!r}, now "
+                    f"{record[key]!r}; resume it with the same options or choose another --out")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / STUDY_MARKER).write_text("icerisk study folder\n")
+    path.write_text(json.dumps(record, indent=2, sort_keys=True) + "\n")
+
+
+@contextmanager
+def _timed(outcome: StudyOutcome, stage: str, stream: TextIO) -> Iterator[None]:
+    """Announce a stage and record its wall time (s) in ``outcome.stage_wall_s``."""
+    print(f"[study] {stage} ...", file=stream, flush=True)
+    start = time.perf_counter()
+    yield
+    outcome.stage_wall_s[stage] = time.perf_counter() - start
+    print(f"[study] {stage} done in {outcome.stage_wall_s[stage]:.1f} s", file=stream, flush=True)
+
+
+def run_study(options: StudyOptions, out_dir: Path, stream: TextIO | None = None) -> StudyOutcome:
+    """Run the whole study into ``out_dir`` (resuming what is already there).
+
+    Parameters
+    ----------
+    options : StudyOptions
+        What to run (validated here before any flight).
+    out_dir : pathlib.Path
+        Study folder (new, empty, or an earlier run of the same study).
+    stream : file, optional
+        Progress messages (default ``sys.stderr``).
+
+    Returns
+    -------
+    StudyOutcome
+        Paths, counts and key numbers; the report is ``out_dir / "report.html"``.
+    """
+    stream = sys.stderr if stream is None else stream
+    scenario = check_options(options)
+    out_dir = Path(out_dir)
+    prepare_folder(out_dir, options)
+    outcome = StudyOutcome(out_dir=out_dir)
+    executor = campaign.make_executor(options.backend, options.workers, options.scheduler)
+    with _timed(outcome, "campaign", stream):
+        summary = campaign.run_campaign(scenario, options.runs, options.seed,
+                                        out_dir / "campaign", executor, options.backend,
+                                        stream=stream)
+        outcome.counts = dict(summary.counts)
+    with _timed(outcome, "statistics", stream):
+        try:
+            outcome.analysis = analyze_campaign(out_dir / "campaign", out_dir / "analysis",
+                                                options.seed, options.n_boot_gof,
+                                                options.n_boot_risk)
+        except (SampleError, ValueError) as error:
+            outcome.analysis_error = str(error)
+            print(f"[study] statistics not computed: {error}", file=stream)
+    with _timed(outcome, "nominal flight", stream):
+        outcome.fig6 = fly_to_folder(scenario.resolve(), out_dir / "fig6", options.backend)
+        outcome.hud = {k: str(v) for k, v in hud.write_hud(out_dir / "fig6", out_dir / "hud",
+                                                           every_s=10.0).items()}
+    if options.factor_runs:
+        from icerisk.study import factors
+
+        with _timed(outcome, "factor combinations", stream):
+            outcome.factors = factors.run_factors(
+                options.scenario, options.overrides, options.factor_runs, options.seed,
+                out_dir / "factors", executor, options.backend, n_boot_gof=options.n_boot_gof,
+                n_boot_risk=options.n_boot_risk, stream=stream)
+    for name in options.windows:
+        with _timed(outcome, name, stream):
+            outcome.windows[name] = _window(name, out_dir, options, stream)
+    if options.compare_runs:
+        with _timed(outcome, "JSBSim vs native", stream):
+            outcome.compare = _compare(options, out_dir / "compare")
+    outcome.report = {k: str(v) for k, v in build_report(outcome, scenario, options).items()}
+    return outcome
+
+
+def _window(name: str, out_dir: Path, options: StudyOptions, stream: TextIO) -> dict:
+    """Draw one safety window into ``out_dir / name``; return its files and wall time."""
+    spec = window_run.load_spec(name)
+    executor = campaign.make_executor(window_run.WINDOW_BACKENDS[options.backend],
+                                      options.workers, options.scheduler)
+    result = window_run.run_window(spec, out_dir / name, executor, options.backend,
+                                   grid=options.window_grid, stream=stream)
+    return {"title": spec.title, "files": [str(p) for p in result.files],
+            "cells": len(result.cells), "flown": result.flown,
+            "wall_time_s": result.wall_time_s, "folder": str(out_dir / name)}
+
+
+def _compare(options: StudyOptions, out_dir: Path) -> dict:
+    """JSBSim against the native model on the same draws (``icerisk compare``)."""
+    summary = run_compare(options.scenario, options.overrides, options.compare_runs,
+                          options.seed, out_dir)
+    figures = [str(p) for p in (out_dir / "qq.png", out_dir / "overlay.png") if p.is_file()]
+    return {**summary, "figures": figures}
+
+
+def summary_lines(outcome: StudyOutcome) -> Sequence[str]:
+    """Short text summary of a finished study for the terminal."""
+    lines = [f"study folder {outcome.out_dir}",
+             "runs: " + ", ".join(f"{n} {s}" for s, n in sorted(outcome.counts.items()))]
+    if outcome.analysis and outcome.analysis.get("risk"):
+        for key in ("v_min", "alpha_max", "joint", "empirical"):
+            r = outcome.analysis["risk"][key]
+            lines.append(f"risk {key:9s} p = {r['p']:.4g} [{r['ci_low']:.4g}, "
+                         f"{r['ci_high']:.4g}] MIL-STD-882 level {r['level']}")
+    elif outcome.analysis_error:
+        lines.append(f"statistics not computed: {outcome.analysis_error}")
+    if outcome.report:
+        lines.append(f"report {outcome.report['html']}")
+    return lines

@@ -1,0 +1,1 @@
+"""Flight safety windows: safety palette, safety spectra, the risk value R over command grids."""
