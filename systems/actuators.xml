@@ -284,11 +284,20 @@
         <max>1</max>
       </clipto>
     </switch>
-    <pure_gain name="fcs/rudder-cmd-deg">
+    <pure_gain name="fcs/rudder-pedal-cmd-deg">
       <description>right pedal (+1) = nose right = trailing edge right = -25 deg</description>
       <input>fcs/pedal-selected-norm</input>
       <gain>-25.0</gain>
     </pure_gain>
+    <summer name="fcs/rudder-cmd-deg">
+      <description>pedal command plus the yaw damper's series demand (yaw-damper.xml)</description>
+      <input>fcs/rudder-pedal-cmd-deg</input>
+      <input>fcs/yd/rudder-cmd-deg</input>
+      <clipto>
+        <min>-25</min>
+        <max>25</max>
+      </clipto>
+    </summer>
     <actuator name="fcs/rudder-act-deg">
       <input>fcs/rudder-cmd-deg</input>
       <lag>14.29</lag>

@@ -54,6 +54,11 @@
   <property value="0.0"> fault/rudder/stuck-deg </property>
   <property value="1.0"> fault/rudder/effectiveness </property>
   <property value="0.0"> fault/rudder/onset-s </property>
+  <!-- yaw-damper fault (Python): mode 0 none, 1 failed (no rudder demand) from onset-s on -->
+  <property value="0"> fault/yaw-damper/mode </property>
+  <property value="0.0"> fault/yaw-damper/onset-s </property>
+  <!-- yaw damper of the normal law (yaw-damper.xml): series rudder demand (deg) -->
+  <property value="0.0"> fcs/yd/rudder-cmd-deg </property>
   <!-- fly-by-wire pitch law (engage flag: Python; commands: fbw-pitch.xml) -->
   <property value="0"> fcs/fbw/engaged </property>  <!-- 0 direct law, 1 normal law -->
   <property value="0.0"> fcs/fbw/elevator-left-cmd-deg </property>

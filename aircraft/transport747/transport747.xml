@@ -266,6 +266,7 @@
   <system file="sensors"/>
   <system file="autopilot"/>
   <system file="fbw-pitch"/>
+  <system file="yaw-damper"/>
   <system file="actuators"/>
 
   <aerodynamics>
