@@ -1,17 +1,24 @@
-"""Stall limits of the aircraft, evaluated from its JSBSim XML (no retyped tables).
+"""Stall limits of the aircraft, read from the iced lift curve of its JSBSim XML (no retyped data).
 
-* :func:`stall_alpha_deg` is ``aero/alpha-stall-deg`` of ``transport747.xml``:
-  alpha_c(flaps, Mach, eta) = alpha_c0(Mach, flaps) - k_alpha_stall * eta.
-* :func:`stall_speed_mps` is the 1-g stall speed ``sqrt(2 W / (rho S CLmax))`` with CLmax the
-  model's ``aero/cl-max`` (wing-body lift at alpha_c, stabilizer and elevators at zero, thrust
-  not counted). ``aero/cl-max`` depends on the dynamic pressure through the aeroelastic
-  lift-slope factor, so the stall dynamic pressure ``W / (S CLmax)`` is found by fixed-point
-  iteration (it converges in a few steps: the factor changes by 5e-4 per psf).
+The wing-body lift curve is the sum of the three LIFT terms of ``transport747.xml``
+(``aero/coefficient/CL_0``, ``CL_alpha``, ``CL_flap``) over ``qbar S``, evaluated through
+:mod:`harness.xmlfunc` at the flap setting, Mach number, icing severity and ice shape asked,
+with the stabilizer and elevators at zero and no rates (the same ``<function>`` elements JSBSim
+flies):
 
-Both evaluate the same ``<function>`` elements JSBSim flies, through :mod:`harness.xmlfunc`; the
-icing factor of the lift slope comes from ``systems/icing.xml`` for the chosen ice shape and the
-default stall-AOA loss per unit eta from ``systems/interface.xml``. Inputs may be floats or
-numpy arrays that broadcast together.
+* :func:`lift_coefficient` is that curve CL_wb(alpha);
+* :func:`stall_alpha_deg` is its argmax alpha_c(eta), found by a grid over
+  ``ALPHA_SEARCH_DEG`` refined twice (to ``ALPHA_TOLERANCE_DEG``);
+* :func:`cl_max` is its maximum, CLmax(eta) (which the XML also publishes as ``aero/cl-max``);
+* :func:`stall_speed_mps` is the 1-g stall speed ``sqrt(2 W / (rho S CLmax))``. CLmax depends on
+  the dynamic pressure through the aeroelastic lift-slope factor, so the stall dynamic pressure
+  ``W / (S CLmax)`` is found by fixed-point iteration (it converges in a few steps: the factor
+  changes by 5e-4 per psf).
+
+The icing factors come from ``systems/icing.xml`` for the chosen ice shape (the CL_alpha set
+and the declared factors and slope-loss severity limit), the default stall-AOA loss per unit
+eta (an input of the curve's stall break) from ``systems/interface.xml``. Inputs may be floats
+or numpy arrays that broadcast together.
 """
 
 from __future__ import annotations
@@ -50,8 +57,15 @@ G0_MPS2 = 9.80665
 STALL_Q_ITERATIONS = 30
 STALL_Q_TOLERANCE_PSF = 1e-6
 
-ALPHA_STALL = "aero/alpha-stall-deg"
-CL_MAX = "aero/cl-max"
+#: Wing-body lift terms of the LIFT axis (stabilizer, elevator and rate terms excluded).
+LIFT_TERMS = ("aero/coefficient/CL_0", "aero/coefficient/CL_alpha", "aero/coefficient/CL_flap")
+#: Stall search: alpha grid (deg, FRL), two refinements around the best point, final step (deg).
+ALPHA_SEARCH_DEG = (-5.0, 35.0, 0.25)
+ALPHA_TOLERANCE_DEG = 1e-4
+#: Dynamic pressure of the stall-AOA search (psf); the argmax does not depend on it (the
+#: aeroelastic factor scales the alpha term only, which has its kink at the same alpha).
+SEARCH_QBAR_PSF = 150.0
+DEG_TO_RAD = np.pi / 180.0
 
 
 def _validate(name: str, value) -> np.ndarray:
@@ -91,16 +105,21 @@ def _icing_factor(root: Path, term: str) -> xmlfunc.XmlFunction:
 
 
 @cache
+def _declared(root: Path, system: str, name: str) -> float:
+    """Return the declared value of a top-level ``<property>`` of a system file."""
+    for prop in _system(root, system).findall("property"):
+        if (prop.text or "").strip() == name:
+            return float(prop.get("value"))
+    raise ValueError(f"{root / 'systems' / f'{system}.xml'}: {name} not declared")
+
+
+@cache
 def default_k_alpha_stall_deg(root: Path | None = None) -> float:
     """Return the declared default of ``icing/k-alpha-stall-deg`` (deg per unit eta).
 
     Read from ``systems/interface.xml``, where the property is declared.
     """
-    root = root or jsbsim_root()
-    for prop in _system(root, "interface").iter("property"):
-        if (prop.text or "").strip() == "icing/k-alpha-stall-deg":
-            return float(prop.get("value"))
-    raise ValueError(f"{root / 'systems' / 'interface.xml'}: icing/k-alpha-stall-deg not declared")
+    return _declared(root or jsbsim_root(), "interface", "icing/k-alpha-stall-deg")
 
 
 @cache
@@ -132,25 +151,91 @@ def _evaluate(functions: xmlfunc.FunctionSet, target: str, props: Mapping) -> np
     return np.asarray(value_of(target), dtype=float)
 
 
-def _inputs(root: Path, flaps_deg, mach, eta, shape: str, k_alpha_stall_deg) -> dict:
+def _inputs(root: Path, flaps_deg, mach, eta, shape: str, k_alpha_stall_deg, qbar_psf) -> dict:
     k_alpha = default_k_alpha_stall_deg(root) if k_alpha_stall_deg is None else k_alpha_stall_deg
+    eta = _validate("eta", eta)
+    flaps, mach, eta, qbar = np.broadcast_arrays(_validate("flaps_deg", flaps_deg),
+                                                 _validate("mach", mach), eta,
+                                                 np.asarray(qbar_psf, dtype=float))
+    k_cl_alpha = float(_icing_factor(root, "CL_alpha")({"icing/shape": float(_shape_index(shape))}))
     return {
-        "velocities/mach": _validate("mach", mach),
-        "fcs/flap-pos-deg": _validate("flaps_deg", flaps_deg),
-        "icing/eta": _validate("eta", eta),
-        "icing/k-alpha-stall-deg": np.asarray(float(k_alpha)),
-        "icing/k/CL_alpha": np.asarray(_icing_factor(root, "CL_alpha")(
-            {"icing/shape": float(_shape_index(shape))}), dtype=float),
-    }
+        "velocities/mach": mach.ravel(), "fcs/flap-pos-deg": flaps.ravel(),
+        "icing/eta": eta.ravel(),
+        "icing/eta-lift": np.minimum(eta.ravel(),
+                                     _declared(root, "icing", "icing/eta-lift-tested")),
+        "icing/k-alpha-stall-deg": float(k_alpha),
+        "icing/k/CL_alpha": k_cl_alpha,
+        "icing/k/CL_0": _declared(root, "icing", "icing/k/CL_0"),
+        "icing/k/CL_flap": _declared(root, "icing", "icing/k/CL_flap"),
+        "aero/qbar-psf": qbar.ravel(), "metrics/Sw-sqft": 1.0,
+    }, flaps.shape
 
 
-def _scalar_or_array(value: np.ndarray):
+def _curve(root: Path, props: dict, alpha_deg: np.ndarray) -> np.ndarray:
+    """Wing-body CL at ``alpha_deg`` (shape (B, G)) for the B conditions of ``props``."""
+    grid = alpha_deg.shape[1]
+    values = {name: (np.repeat(value, grid) if np.ndim(value) else value)
+              for name, value in props.items()}
+    values["aero/alpha-deg"] = alpha_deg.ravel()
+    values["aero/alpha-rad"] = alpha_deg.ravel() * DEG_TO_RAD
+    functions = _aero_functions(root)
+    total = sum(_evaluate(functions, term, values) for term in LIFT_TERMS)
+    return np.broadcast_to(total / values["aero/qbar-psf"], alpha_deg.size).reshape(
+        alpha_deg.shape)
+
+
+def _peak(root: Path, props: dict, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Argmax (deg) and maximum of the wing-body lift curve for n conditions."""
+    low, high, step = ALPHA_SEARCH_DEG
+    grid = np.arange(low, high + 0.5 * step, step)
+    alphas = np.broadcast_to(grid, (n, grid.size))
+    while True:
+        cl = _curve(root, props, alphas)
+        best = np.argmax(cl, axis=1)
+        centre = alphas[np.arange(n), best]
+        if step <= ALPHA_TOLERANCE_DEG:
+            return centre, cl[np.arange(n), best]
+        # refine around the best point: the curve is piecewise linear in alpha, its peak a kink
+        step_new = max(step / 50.0, ALPHA_TOLERANCE_DEG)
+        offsets = np.arange(-step, step + 0.5 * step_new, step_new)
+        alphas = centre[:, None] + offsets[None, :]
+        step = step_new
+
+
+def _scalar_or_array(value: np.ndarray, shape: tuple = ()):
+    value = np.asarray(value).reshape(shape)
     return float(value) if value.ndim == 0 else value
+
+
+def lift_coefficient(flaps_deg, mach, eta, alpha_deg, qbar_psf, *, shape: str = "all",
+                     k_alpha_stall_deg: float | None = None, root: Path | None = None):
+    """Return the wing-body lift coefficient CL_wb(alpha) of the XML's iced lift curve.
+
+    Parameters
+    ----------
+    flaps_deg, mach, eta, shape, k_alpha_stall_deg, root
+        As in :func:`stall_alpha_deg`.
+    alpha_deg : float or array_like
+        Angle of attack (deg, from the FRL).
+    qbar_psf : float or array_like
+        Dynamic pressure (lbf/ft^2), which sets the aeroelastic lift-slope factor.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        CL_0 + CL_alpha + CL_flap (-): stabilizer and elevators at zero, no rates.
+    """
+    root = root or jsbsim_root()
+    flaps, mach, eta, alpha, qbar = np.broadcast_arrays(
+        *(np.asarray(v, dtype=float) for v in (flaps_deg, mach, eta, alpha_deg, qbar_psf)))
+    props, out_shape = _inputs(root, flaps, mach, eta, shape, k_alpha_stall_deg, qbar)
+    cl = _curve(root, props, alpha.reshape(-1, 1))
+    return _scalar_or_array(cl, out_shape)
 
 
 def stall_alpha_deg(flaps_deg, mach, eta, *, shape: str = "all",
                     k_alpha_stall_deg: float | None = None, root: Path | None = None):
-    """Return the stall angle of attack alpha_c (deg, from the FRL).
+    """Return the stall angle of attack alpha_c (deg, from the FRL): argmax of the lift curve.
 
     Parameters
     ----------
@@ -161,16 +246,17 @@ def stall_alpha_deg(flaps_deg, mach, eta, *, shape: str = "all",
     eta : float or array_like
         Icing severity factor, 0-0.4.
     shape : {"all", "tail", "wing"}
-        Ice shape (does not change alpha_c; accepted for a uniform signature).
+        Ice shape (its CL_alpha factor scales the curve, which does not move its peak).
     k_alpha_stall_deg : float, optional
-        Stall AOA loss per unit eta (deg); default the XML's ``icing/k-alpha-stall-deg``.
+        Stall-break shift per unit eta (deg), an input of the XML curve; default the XML's
+        ``icing/k-alpha-stall-deg``.
     root : pathlib.Path, optional
         JSBSim root; default :func:`harness.paths.jsbsim_root`.
 
     Returns
     -------
     float or numpy.ndarray
-        alpha_c in degrees (an array if any input is one).
+        alpha_c in degrees, within ``ALPHA_TOLERANCE_DEG`` (an array if any input is one).
 
     Raises
     ------
@@ -178,13 +264,15 @@ def stall_alpha_deg(flaps_deg, mach, eta, *, shape: str = "all",
         If an input is outside its range (the message names it and the range).
     """
     root = root or jsbsim_root()
-    props = _inputs(root, flaps_deg, mach, eta, shape, k_alpha_stall_deg)
-    return _scalar_or_array(_evaluate(_aero_functions(root), ALPHA_STALL, props))
+    props, out_shape = _inputs(root, flaps_deg, mach, eta, shape, k_alpha_stall_deg,
+                               SEARCH_QBAR_PSF)
+    alpha, _ = _peak(root, props, int(np.prod(out_shape)))
+    return _scalar_or_array(alpha, out_shape)
 
 
 def cl_max(flaps_deg, mach, eta, qbar_psf, *, shape: str = "all",
            k_alpha_stall_deg: float | None = None, root: Path | None = None):
-    """Return the model's CLmax (``aero/cl-max``) at a dynamic pressure.
+    """Return CLmax, the maximum of the wing-body lift curve, at a dynamic pressure.
 
     Parameters
     ----------
@@ -199,9 +287,9 @@ def cl_max(flaps_deg, mach, eta, qbar_psf, *, shape: str = "all",
         Wing-body CLmax (-).
     """
     root = root or jsbsim_root()
-    props = _inputs(root, flaps_deg, mach, eta, shape, k_alpha_stall_deg)
-    props["aero/qbar-psf"] = np.asarray(qbar_psf, dtype=float)
-    return _scalar_or_array(_evaluate(_aero_functions(root), CL_MAX, props))
+    props, out_shape = _inputs(root, flaps_deg, mach, eta, shape, k_alpha_stall_deg, qbar_psf)
+    _, peak = _peak(root, props, int(np.prod(out_shape)))
+    return _scalar_or_array(peak, out_shape)
 
 
 def isa_density_kg_m3(altitude_m) -> np.ndarray:

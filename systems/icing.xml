@@ -24,7 +24,10 @@
   Terms with no published factor (CL_0, CL_flap, CL_alphadot, CD_flap, CD_gear, CD_stall, CD_beta,
   CD_de, CY_p, CY_r, Cl_r, Cm_0, Cm_flap, Cm_alphadot, Cn_p, Cn_da_*) still carry a
   factor property, declared here with K = 0: a study may write its own value after each reset.
-  The stall AOA loss per unit eta (icing/k-alpha-stall-deg) is declared in interface.xml.
+  The stall AOA loss per unit eta (icing/k-alpha-stall-deg) is declared in interface.xml. The
+  CL_alpha factor scales the whole wing-body lift (CL_0, CL_flap, CL_alpha: about the zero-lift
+  line) with the severity icing/eta-lift = min(eta, icing/eta-lift-tested) (see
+  transport747.xml aero/lift-ice-factor).
 
   The K of a set are constants: the "icing factors" channel runs (JSBSim channel attribute
   execute) only in a frame where icing/shape differs from the set selected last,
@@ -72,6 +75,15 @@
       </test>
       <output>icing/eta</output>
     </switch>
+    <fcs_function name="icing/eta-lift">
+      <description>severity of the lift-curve slope loss: min(eta, icing/eta-lift-tested)</description>
+      <function>
+        <min>
+          <property>icing/eta</property>
+          <property>icing/eta-lift-tested</property>
+        </min>
+      </function>
+    </fcs_function>
     <fcs_function name="icing/k-select">
       <description>1 when icing/shape is not the set selected last (the K are then selected)</description>
       <function>
@@ -87,6 +99,11 @@
     </fcs_function>
   </channel>
 
+  <!-- Severity up to which the Twin Otter lift-slope factor is applied (its tested eta); beyond it
+       the iced lift slope is held and the lift loss grows through the earlier stall only
+       (transport747.xml aero/lift-ice-factor, docs/aircraft.md). A study may raise it to 0.4 to
+       extrapolate the slope loss linearly. -->
+  <property value="0.0675"> icing/eta-lift-tested </property>
   <property value="0.0"> icing/k/CL_0 </property>
   <property value="0.0"> icing/k/CL_flap </property>
   <property value="0.0"> icing/k/CL_alphadot </property>

@@ -20,7 +20,11 @@
   <property value="300.0"> icing/tmax-s </property>  <!-- end of the ramp (s) -->
   <property value="0"> icing/shape </property>  <!-- 0 all iced, 1 tail iced, 2 wing iced -->
   <property value="0.0"> icing/eta </property>  <!-- written by icing.xml -->
-  <property value="10.0"> icing/k-alpha-stall-deg </property>  <!-- stall AOA loss per unit eta (deg); see docs/aircraft.md -->
+  <property value="0.0"> icing/eta-lift </property>  <!-- written by icing.xml: severity of the lift-slope loss -->
+  <!-- stall AOA loss per unit eta (deg): 22.5, 6.75 deg at eta 0.3, chosen with the CLmax loss it
+       gives on the iced lift curve (40 % at eta 0.3, flaps 10) from Lynch & Khodadoust 2001 and
+       Bragg, Broeren & Blumenthal 2005; see docs/aircraft.md -->
+  <property value="22.5"> icing/k-alpha-stall-deg </property>
   <!-- sensed values (sensors.xml) -->
   <property value="0.0"> sensors/alpha-deg </property>
   <property value="0.0"> sensors/theta-deg </property>

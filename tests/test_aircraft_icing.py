@@ -28,6 +28,8 @@ PUBLISHED_K = {
     "Cl_de_left": (-1.407, -1.056, -0.340), "Cl_de_right": (-1.407, -1.056, -0.340),
 }
 ALPHADOT_TERMS = ("CL_alphadot", "Cm_alphadot")
+#: Terms of the wing-body lift curve, scaled together about the zero-lift line by the lift factor.
+LIFT_CURVE_TERMS = ("CL_0", "CL_alpha", "CL_flap")
 
 
 def aero_terms() -> list[str]:
@@ -148,8 +150,15 @@ def test_every_term_scales_by_its_icing_factor(session):
             ratio = (iced[term] / alphadot_iced) / (clean[term] / alphadot_clean)
         else:
             ratio = iced[term] / clean[term]
+        expected = 1.0 + 0.3 * k
+        if term in LIFT_CURVE_TERMS:
+            # the whole wing-body lift also carries the lift-slope factor, at the severity
+            # min(eta, eta-lift-tested) (transport747.xml aero/lift-ice-factor)
+            eta_lift = min(0.3, session.get("icing/eta-lift-tested"))
+            lift_factor = 1.0 + eta_lift * session.get("icing/k/CL_alpha")
+            expected = lift_factor * (1.0 if term == "CL_alpha" else expected)
         # only float rounding separates the two: 1e-9 relative
-        assert ratio == pytest.approx(1.0 + 0.3 * k, rel=1e-9), f"{term}: K {k}, ratio {ratio}"
+        assert ratio == pytest.approx(expected, rel=1e-9), f"{term}: K {k}, ratio {ratio}"
 
 
 def test_stall_aoa_and_clmax_fall_with_icing(session):
@@ -159,8 +168,11 @@ def test_stall_aoa_and_clmax_fall_with_icing(session):
     trim_study(session, 0.3)
     alpha_iced, clmax_iced = session.get("aero/alpha-stall-deg"), session.get("aero/cl-max")
     assert alpha_iced == pytest.approx(alpha_clean - 0.3 * k_alpha, abs=1e-9)
-    assert 2.0 <= alpha_clean - alpha_iced <= 5.0  # "a few degrees at eta 0.2-0.3"
-    assert clmax_iced < 0.75 * clmax_clean
+    # the pairing chosen from the iced-wing reviews (docs/aircraft.md): horn/ridge ice that costs
+    # 40-60 % of CLmax moves the stall from 15-18 deg to about 6-10 deg; leading-edge ice on
+    # wings costs 30-50 % of CLmax
+    assert 6.0 <= alpha_iced <= 10.0
+    assert 0.50 <= clmax_iced / clmax_clean <= 0.70
 
 
 def test_clmax_is_the_peak_of_the_lift_curve(session):
@@ -187,7 +199,14 @@ def test_clmax_is_the_peak_of_the_lift_curve(session):
 def test_iced_trim_has_more_alpha_and_drag(session):
     clean = trim_study(session, 0.0)
     iced = trim_study(session, 0.3)
-    assert iced.alpha_deg > clean.alpha_deg + 1.0
+    # the iced curve keeps its zero-lift angle alpha_0 and has the slope factor f_L, so the same
+    # CL needs (alpha - alpha_0) / f_L; the extra drag is met by more thrust, whose lift and the
+    # re-trimmed tail take up to 0.3 deg of that
+    alpha_0 = clean.alpha_deg - clean.cl / (
+        session.get("aero/cl-alpha-rigid-per-rad") * session.get("aero/aeroelastic-factor")
+        * math.pi / 180.0)
+    f_l = session.get("aero/lift-ice-factor")
+    assert iced.alpha_deg == pytest.approx(alpha_0 + (clean.alpha_deg - alpha_0) / f_l, abs=0.3)
     assert iced.cd > 1.3 * clean.cd
     assert iced.throttle > clean.throttle
     # the study point keeps a margin to the iced stall AOA (docs/aircraft.md): > 5 deg

@@ -432,6 +432,27 @@
         <product><property>velocities/p-aero-rad_sec</property><sin><property>aero/alpha-rad</property></sin></product>
       </difference>
     </function>
+    <!-- Iced lift, one curve: CL_wb(alpha, eta) = f_L(eta) [CL_0 + CL_flap + CL_alpha (alpha + h(alpha - alpha_c(eta)))].
+         The lift factor f_L = 1 + eta_L K_CL_alpha multiplies the whole wing-body lift, so the ice
+         scales the curve about its zero-lift angle (alpha_0 = -(CL_0 + CL_flap)/CL_alpha, about
+         -4.9 deg FRL at flaps 10) and leaves alpha_0 unchanged, as iced-wing data show (Lynch &
+         Khodadoust 2001; Bragg, Broeren & Blumenthal 2005: at low alpha the iced curve stays close
+         to the clean one, its slope somewhat reduced, and it breaks earlier and lower).
+         eta_L = min(eta, icing/eta-lift-tested) (systems/icing.xml): the Twin Otter K_CL_alpha
+         (-1.481 all iced: -10 % at the tested eta 0.0675, Bragg et al. AIAA 2000-0360) is used up to
+         the tested eta and the slope is held there beyond it; past eta 0.0675 the lift loss grows
+         through the earlier stall only (alpha_c(eta), aero/alpha-stall-deg). The CLmax loss and
+         stall-AOA loss that result are in docs/aircraft.md. [I, extrapolated past eta 0.0675] -->
+    <function name="aero/lift-ice-factor">
+      <description>iced wing-body lift factor f_L = 1 + eta_L K_CL_alpha (-)</description>
+      <sum>
+        <value>1.0</value>
+        <product>
+          <property>icing/eta-lift</property>
+          <property>icing/k/CL_alpha</property>
+        </product>
+      </sum>
+    </function>
     <!-- CL0(Mach) at alpha_FRL = 0, clean: Heffley conditions 5, 7, 9, 10 [V], Hanke graph 2.0-8 at
          Mach 0.3 and Roskam Mach 0.65 [T]; the Mach 0.75 and 0.85 rows give CL_M = 0.205 about
          condition 9 (including the aeroelastic change of lift slope with qbar) [V]. -->
@@ -471,39 +492,51 @@
         </table>
     </function>
     <!-- CLmax of the wing-body (stabilizer and elevators at 0) at the current flap, Mach and icing:
-         the lift build-up evaluated at alpha = alpha_c, where h = h(0). -->
+         the wing-body lift build-up (CL_0 + CL_alpha + CL_flap, with their factors) at
+         alpha = alpha_c, where h = h(0) = -1.4 deg. tests/test_aircraft_icing.py and
+         tests/test_iced_lift.py check it against the peak of a sweep of the three terms. -->
     <function name="aero/cl-max">
       <description>CLmax at the current flaps, Mach and eta (-)</description>
-      <sum>
-        <property>aero/cl-zero-alpha</property>
-        <property>aero/cl-flap-increment</property>
-        <product>
-          <property>aero/cl-alpha-rigid-per-rad</property>
-          <property>aero/aeroelastic-factor</property>
-          <sum>
-          <value>1.0</value>
+      <product>
+        <property>aero/lift-ice-factor</property>
+        <sum>
           <product>
-            <property>icing/eta</property>
-            <property>icing/k/CL_alpha</property>
+            <property>aero/cl-zero-alpha</property>
+            <sum>
+              <value>1.0</value>
+              <product><property>icing/eta</property><property>icing/k/CL_0</property></product>
+            </sum>
+          </product>
+          <product>
+            <property>aero/cl-flap-increment</property>
+            <sum>
+              <value>1.0</value>
+              <product><property>icing/eta</property><property>icing/k/CL_flap</property></product>
+            </sum>
+          </product>
+          <product>
+            <property>aero/cl-alpha-rigid-per-rad</property>
+            <property>aero/aeroelastic-factor</property>
+            <value>0.017453292519943295</value>
+            <sum>
+              <property>aero/alpha-stall-deg</property>
+              <value>-1.4</value>
+            </sum>
           </product>
         </sum>
-          <value>0.017453292519943295</value>
-          <sum>
-            <property>aero/alpha-stall-deg</property>
-            <value>-1.4</value>
-          </sum>
-        </product>
-      </sum>
+      </product>
     </function>
 
     <axis name="LIFT">
-    <!-- aero/cl-zero-alpha (sources there); K = 0 (Twin Otter CL0 factor) -->
+    <!-- aero/cl-zero-alpha (sources there) * f_L (aero/lift-ice-factor: the iced curve keeps its zero-lift
+         angle); own factor K = 0 (Twin Otter CL0 factor), a study hook -->
     <function name="aero/coefficient/CL_0">
       <description>lift at zero alpha, clean</description>
       <product>
         <property>aero/qbar-psf</property>
         <property>metrics/Sw-sqft</property>
         <property>aero/cl-zero-alpha</property>
+        <property>aero/lift-ice-factor</property>
         <sum>
           <value>1.0</value>
           <product>
@@ -513,7 +546,8 @@
         </sum>
       </product>
     </function>
-    <!-- CL_alpha_rigid(M, flaps) * aeroelastic factor * (alpha + h(alpha - alpha_c)); see the intermediate functions -->
+    <!-- CL_alpha_rigid(M, flaps) * aeroelastic factor * (alpha + h(alpha - alpha_c)) * f_L; see the intermediate
+         functions (aero/lift-ice-factor carries the CL_alpha icing factor K, about the zero-lift line) -->
     <function name="aero/coefficient/CL_alpha">
       <description>lift due to alpha with stall break</description>
       <product>
@@ -522,22 +556,17 @@
         <property>aero/cl-alpha-rigid-per-rad</property>
         <property>aero/aeroelastic-factor</property>
         <property>aero/alpha-effective-rad</property>
-        <sum>
-          <value>1.0</value>
-          <product>
-            <property>icing/eta</property>
-            <property>icing/k/CL_alpha</property>
-          </product>
-        </sum>
+        <property>aero/lift-ice-factor</property>
       </product>
     </function>
-    <!-- aero/cl-flap-increment (sources there) -->
+    <!-- aero/cl-flap-increment (sources there) * f_L (aero/lift-ice-factor); own factor K = 0, a study hook -->
     <function name="aero/coefficient/CL_flap">
       <description>flap lift increment at fixed alpha</description>
       <product>
         <property>aero/qbar-psf</property>
         <property>metrics/Sw-sqft</property>
         <property>aero/cl-flap-increment</property>
+        <property>aero/lift-ice-factor</property>
         <sum>
           <value>1.0</value>
           <product>
