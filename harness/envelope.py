@@ -348,4 +348,4 @@ def stall_speed_mps(weight_lbf, flaps_deg, mach, eta, altitude_m, *, shape: str 
         raise ValueError("harness.envelope: stall dynamic-pressure iteration did not converge")
     speed = np.sqrt(2.0 * weight * LBF_TO_N / (isa_density_kg_m3(altitude) * wing_area_m2(root)
                                                * clmax))
-    return _scalar_or_array(np.asarray(speed))
+    return _scalar_or_array(speed, np.shape(speed))
