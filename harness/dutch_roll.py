@@ -17,8 +17,10 @@ linearised Dutch roll (tests/test_yaw_damper.py).
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
-from scipy.optimize import curve_fit
+from scipy.optimize import OptimizeWarning, curve_fit
 
 from harness.trim import _trim_session
 
@@ -74,8 +76,10 @@ def fit_damped_oscillation(time_s: np.ndarray, signal: np.ndarray) -> dict:
         for sigma0 in (0.02, 0.2, 0.6):
             for phase0 in (0.0, np.pi / 2, np.pi, -np.pi / 2):
                 try:
-                    params, _ = curve_fit(_damped, t, y, p0=(amplitude0, sigma0, omega0, phase0,
-                                                             float(trend[0]), 0.0), maxfev=20_000)
+                    with warnings.catch_warnings():  # the covariance is not used
+                        warnings.simplefilter("ignore", OptimizeWarning)
+                        params, _ = curve_fit(_damped, t, y, maxfev=20_000, p0=(
+                            amplitude0, sigma0, omega0, phase0, float(trend[0]), 0.0))
                 except RuntimeError:
                     continue
                 rms = float(np.sqrt(np.mean((_damped(t, *params) - y) ** 2)))
