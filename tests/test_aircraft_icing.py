@@ -222,10 +222,12 @@ def test_envelope_matches_jsbsim(session, flaps, mach, eta):
     props.update({"icing/eta-final": eta, "icing/tmax-s": 0.0})
     session.reset(props)
     qbar = session.get("aero/qbar-psf")
+    # the envelope finds the peak of the lift curve by a search to ALPHA_TOLERANCE_DEG; the
+    # curve's slope (under 0.1 per deg) turns that into under 1e-5 of CL
     assert envelope.stall_alpha_deg(flaps, mach, eta) == pytest.approx(
-        session.get("aero/alpha-stall-deg"), abs=1e-9)
+        session.get("aero/alpha-stall-deg"), abs=envelope.ALPHA_TOLERANCE_DEG)
     assert envelope.cl_max(flaps, mach, eta, qbar) == pytest.approx(
-        session.get("aero/cl-max"), rel=1e-9)
+        session.get("aero/cl-max"), abs=1e-5)
 
 
 def test_stall_speed_brackets_the_trim_limit(session):
