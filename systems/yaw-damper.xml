@@ -7,14 +7,18 @@
 
   Series damper: its rudder demand fcs/yd/rudder-cmd-deg is added to the pedal command in
   actuators.xml (rudder trailing edge left positive = nose left).
-    demand = K_r * washout(r) - K_beta * beta          (deg of rudder)
-    washout(s) = s / (s + 1/T_wo)                      (r: sensed body yaw rate, deg/s)
-    clipped to +-fcs/yd/param/authority-deg
+    demand = washout(K_r r - K_beta beta), clipped to +-fcs/yd/param/authority-deg  (deg)
+    washout(s) = s / (s + 1/T_wo), T_wo = 3 s  (r: sensed body yaw rate, deg/s; beta: sensed
+    sideslip, deg)
   A positive yaw rate (nose right) gives positive rudder (trailing edge left, nose-left moment:
-  Cn_dr < 0), which damps the Dutch roll; the washout lets a steady turn rate through. The
-  sideslip term (positive beta = wind from the right) adds directional stiffness
-  (Cn_dr * (-K_beta) > 0 adds to Cn_beta), which the ice takes away (Twin Otter all-iced
-  K_Cn_beta -2.963: 11 % of Cn_beta is left at eta 0.3).
+  Cn_dr < 0), which damps the Dutch roll. The sideslip term (positive beta = wind from the
+  right) adds directional stiffness (Cn_dr * (-K_beta) > 0 adds to Cn_beta), which the ice
+  takes away (Twin Otter all-iced K_Cn_beta -2.963: 11 % of Cn_beta is left at eta 0.3). The
+  washout on both terms lets a steady turn rate and a steady sideslip through: the rolling
+  moment of a one-sided elevator jam is then still held by the dihedral effect of a steady
+  sideslip (unwashed sideslip feedback drives it to zero and the aircraft rolls off).
+  Gains: K_r 2.0 deg per deg/s, K_beta 2.0 deg per deg, authority 6 deg ("a few degrees" of
+  rudder, as a 747 yaw damper) [I, tuned].
 
   Tuning target: MIL-F-8785C level 1, class III, categories B/C: Dutch roll zeta >= 0.08,
   zeta * wn >= 0.15 rad/s, wn >= 0.4 rad/s, at the study point (3000 m, 120 m/s, flaps 10,
@@ -27,7 +31,7 @@
   (autopilot.xml), so the two never act on the rudder at once.
   Fault channel (fault/yaw-damper/..., declared in interface.xml): mode 0 none, 1 failed (off:
   no rudder demand) from t >= fault/yaw-damper/onset-s on.
-  The washout runs in every frame, so it has tracked the yaw rate when the damper engages.
+  The washout runs in every frame, so it has tracked its input when the damper engages.
 -->
 <system name="yaw-damper">
   <property value="2.0">fcs/yd/param/yaw-rate-k-deg_per_deg_s</property>
