@@ -20,7 +20,11 @@
   <property value="300.0"> icing/tmax-s </property>  <!-- end of the ramp (s) -->
   <property value="0"> icing/shape </property>  <!-- 0 all iced, 1 tail iced, 2 wing iced -->
   <property value="0.0"> icing/eta </property>  <!-- written by icing.xml -->
-  <property value="10.0"> icing/k-alpha-stall-deg </property>  <!-- stall AOA loss per unit eta (deg); see docs/aircraft.md -->
+  <property value="0.0"> icing/eta-lift </property>  <!-- written by icing.xml: severity of the lift-slope loss -->
+  <!-- stall AOA loss per unit eta (deg): 22.5, 6.75 deg at eta 0.3, chosen with the CLmax loss it
+       gives on the iced lift curve (40 % at eta 0.3, flaps 10) from Lynch & Khodadoust 2001 and
+       Bragg, Broeren & Blumenthal 2005; see docs/aircraft.md -->
+  <property value="22.5"> icing/k-alpha-stall-deg </property>
   <!-- sensed values (sensors.xml) -->
   <property value="0.0"> sensors/alpha-deg </property>
   <property value="0.0"> sensors/theta-deg </property>
@@ -54,6 +58,11 @@
   <property value="0.0"> fault/rudder/stuck-deg </property>
   <property value="1.0"> fault/rudder/effectiveness </property>
   <property value="0.0"> fault/rudder/onset-s </property>
+  <!-- yaw-damper fault (Python): mode 0 none, 1 failed (no rudder demand) from onset-s on -->
+  <property value="0"> fault/yaw-damper/mode </property>
+  <property value="0.0"> fault/yaw-damper/onset-s </property>
+  <!-- yaw damper of the normal law (yaw-damper.xml): series rudder demand (deg) -->
+  <property value="0.0"> fcs/yd/rudder-cmd-deg </property>
   <!-- fly-by-wire pitch law (engage flag: Python; commands: fbw-pitch.xml) -->
   <property value="0"> fcs/fbw/engaged </property>  <!-- 0 direct law, 1 normal law -->
   <property value="0.0"> fcs/fbw/elevator-left-cmd-deg </property>

@@ -69,7 +69,7 @@ def test_cli_jsbsim_campaign_killed_and_rerun_equals_uninterrupted(tmp_path):
     from icerisk import scenario as sc
 
     sets = ["scenario.duration_s=100", "faults.aoa.onset_s=60", "faults.elevator_left.onset_s=60"]
-    command = [sys.executable, "-m", "icerisk.cli.main", "campaign", "paper-case", "--runs", "8",
+    command = [sys.executable, "-m", "icerisk", "campaign", "paper-case", "--runs", "8",
                "--seed", "8", "--workers", "2", *(f"--set={s}" for s in sets)]
     killed, whole = tmp_path / "killed", tmp_path / "whole"
     child = subprocess.Popen([*command, "--out", str(killed)], start_new_session=True,

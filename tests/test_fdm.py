@@ -245,7 +245,7 @@ def test_cli_accepts_feet_and_mach_and_refuses_both_forms(capsys):
 @pytest.mark.slow  # a fresh interpreter imports every sub-command (about 5 s)
 def test_cli_untrimmable_condition_exits_nonzero_without_traceback():
     completed = subprocess.run(
-        [sys.executable, "-m", "icerisk.cli.main", "trim", "--speed-mps", "50", "--json"],
+        [sys.executable, "-m", "icerisk", "trim", "--speed-mps", "50", "--json"],
         capture_output=True, text=True, timeout=120)
     assert completed.returncode == 1
     assert "cannot trim" in completed.stderr

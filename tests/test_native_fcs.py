@@ -18,11 +18,15 @@ import sys
 import numpy as np
 import pytest
 
-from icerisk import aircraft, paths
+from icerisk import aircraft, paths, xmlfunc
 from icerisk.native.fcs import load_systems
 from icerisk.xmlfunc import canonical_name
 
-SYSTEMS = ["interface", "icing", "sensors", "autopilot", "fbw-pitch", "actuators"]
+#: The aircraft's system files in its load order, read from the aircraft XML (the same list
+#: JSBSim loads), so a new system file cannot be left out of the comparison.
+SYSTEMS = [element.get("file") for element in xmlfunc.parse_xml_file(
+    paths.jsbsim_root() / "aircraft" / paths.AIRCRAFT_NAME / f"{paths.AIRCRAFT_NAME}.xml",
+).findall("system")]
 #: Properties the system files read that no component writes (found by the native loader),
 #: split by where JSBSim computes them in a frame.
 STATE_INPUTS = [

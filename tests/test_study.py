@@ -23,7 +23,7 @@ SECTIONS = {"scenario", "runs", "fig6", "marginals", "copulas", "risk", "factors
 
 
 def _icerisk(*args, check=True):
-    done = subprocess.run([sys.executable, "-m", "icerisk.cli.main", *args], capture_output=True,
+    done = subprocess.run([sys.executable, "-m", "icerisk", *args], capture_output=True,
                           text=True, timeout=1200)
     if check and done.returncode != 0:
         raise AssertionError(f"icerisk {' '.join(args)} failed:\n{done.stdout}\n{done.stderr}")
