@@ -1,4 +1,5 @@
-"""Small failure probabilities of a limit state: Monte-Carlo, subset simulation, importance sampling.
+"""Small failure probabilities of a limit state: Monte-Carlo, subset simulation, importance
+sampling.
 
 A limit state ``g`` maps an ``(n, d)`` array of inputs to ``n`` margins; ``g <= 0`` is a failure.
 The ``d`` inputs are independent, each described by a frozen continuous ``scipy.stats``
