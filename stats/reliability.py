@@ -809,7 +809,11 @@ def run(sampler: _Sampler, g: Callable, *, lookup: Callable | None = None,
                                      f" must have shape ({len(batch)},), got {values.shape}")
         missing = np.isnan(values)
         if missing.any():
-            values[missing] = np.asarray(g(batch.x[missing]), dtype=float).reshape(-1)
+            out = np.asarray(g(batch.x[missing]), dtype=float)
+            if out.shape != (int(missing.sum()),):
+                raise ValueError(f"g must return shape ({int(missing.sum())},) for "
+                                 f"{int(missing.sum())} points, got {out.shape}")
+            values[missing] = out
         sampler.tell(batch, values)
         if on_batch is not None:
             on_batch(batch, values, missing)

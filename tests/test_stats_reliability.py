@@ -1,0 +1,304 @@
+"""Rare-event estimators on limit states of known failure probability.
+
+References are closed forms (linear and series limit states in standard normals, a sum of
+exponentials: a gamma tail) or a one-dimensional quadrature (a parabolic limit state). The fast
+tier checks one seeded run per case, the API and the bookkeeping; the slow tier checks, over
+repeated seeded runs, that the stated 95 % interval covers the truth and that the stated CoV
+matches the spread of the estimates.
+"""
+
+import json
+
+import numpy as np
+import pytest
+from scipy import integrate
+from scipy import stats as sps
+
+from stats import reliability as rel
+from stats.risk import limit_events
+
+
+# ------------------------------------------------------------------------- reference cases
+def linear_case(beta, d=10):
+    a = np.ones(d) / np.sqrt(d)
+    return (lambda x: beta - x @ a), [sps.norm()] * d, float(sps.norm.sf(beta))
+
+
+def series_case(beta=4.0, d=5):
+    """Two orthogonal linear components: p = 1 - Phi(beta)^2."""
+    return ((lambda x: np.minimum(beta - x[:, 0], beta - x[:, 1])), [sps.norm()] * d,
+            float(1.0 - sps.norm.cdf(beta) ** 2))
+
+
+def expsum_case(p=1e-6, d=5):
+    """g = c - sum of d unit exponentials: p = P(Gamma(d) > c), nonlinear in u."""
+    c = sps.gamma(d).isf(p)
+    return (lambda x: c - x.sum(axis=1)), [sps.expon()] * d, p
+
+
+def parabola_case(beta=4.0, kappa=0.15):
+    """g = beta - u2 - kappa u1^2 / 2 in standard normals: p = E[Phi(kappa U^2 / 2 - beta)].
+
+    One design point, (0, beta), while kappa beta < 1 (at 1.2 there are two).
+    """
+    p, _ = integrate.quad(lambda t: sps.norm.pdf(t) * sps.norm.cdf(kappa * t * t / 2 - beta),
+                          -np.inf, np.inf, epsabs=1e-14, epsrel=1e-10)
+    return (lambda x: beta - x[:, 1] - kappa * x[:, 0] ** 2 / 2), [sps.norm()] * 2, float(p)
+
+
+CASES = {
+    "linear-1e-3": lambda: linear_case(3.0902),
+    "linear-1e-5": lambda: linear_case(4.2649),
+    "linear-1e-6": lambda: linear_case(4.7534),
+    "series-6e-5": series_case,
+    "expsum-1e-6": expsum_case,
+    "parabola": parabola_case,
+}
+
+
+def as_json(result):
+    """JSON text of a result (NaN-safe equality; also checks it is JSON-ready)."""
+    return json.dumps(result.to_dict(), sort_keys=True)
+
+
+def estimate(method, g, marginals, seed):
+    if method == "subset":
+        return rel.subset_simulation(g, marginals, seed=seed)
+    return rel.importance_sampling(g, marginals, seed=seed)
+
+
+# --------------------------------------------------------------------------- limit state
+def test_limit_state_closed_form_values():
+    g = rel.limit_state([100.0, 100.0, 80.0, np.nan, np.nan, np.nan],
+                        [90.0, 90.0, 90.0, 90.0, 90.0, 90.0],
+                        [10.0, 14.0, 5.0, np.nan, np.nan, np.nan],
+                        [15.0, 15.0, 15.0, 15.0, 15.0, 15.0],
+                        ["ok", "ok", "ok", "ground_impact", "non_finite", "trim_failed"])
+    # min(1 - 90/100, 1 - 10/15) = 0.1; min(0.1, 1 - 14/15); 1 - 90/80 = -0.125
+    np.testing.assert_allclose(g[:5], [0.1, 1 / 15, -0.125, -1.0, -1.0], rtol=1e-12)
+    assert np.isnan(g[5])
+    g2 = rel.limit_state(1.0, 1.0, 1.0, 1.0, ["worker_died", "error"], no_outcome=-1.0)
+    np.testing.assert_array_equal(g2, [-1.0, -1.0])
+
+
+def test_limit_state_sign_is_the_risk_event_of_stats_risk():
+    rng = np.random.default_rng(5)
+    v_min, a_max = rng.uniform(60, 120, 2000), rng.uniform(2, 20, 2000)
+    speed, stall = limit_events(v_min, 80.0, a_max, 15.0)
+    g = rel.limit_state(v_min, 80.0, a_max, 15.0, "ok")
+    np.testing.assert_array_equal(g <= 0, speed | stall)
+
+
+def test_limit_state_statuses_cover_the_harness():
+    from harness.backend import STATUSES
+
+    assert set(STATUSES) == {"ok", *rel.FAILURE_STATUSES, *rel.NO_OUTCOME_STATUSES}
+
+
+@pytest.mark.parametrize("args, match", [
+    ((1.0, 1.0, 1.0, 1.0, "crashed"), "unknown status"),
+    ((0.0, 1.0, 1.0, 1.0, "ok"), "v_min_mps"),
+    ((1.0, 1.0, np.nan, 1.0, "ok"), "alpha_max_deg"),
+    ((1.0, 1.0, 1.0, -2.0, "ok"), "alpha_c_deg"),
+])
+def test_limit_state_rejects_bad_input(args, match):
+    with pytest.raises(ValueError, match=match):
+        rel.limit_state(*args)
+
+
+# ------------------------------------------------------------------- correlation factors
+def test_gamma_of_frozen_chains_is_chain_length_minus_one():
+    # A chain that never moves repeats its seed: rho(k) = 1, gamma = 2 sum (1 - k/Ns) = Ns - 1,
+    # i.e. the level counts as Nc independent points.
+    ns = 10
+    ind = np.repeat((np.arange(50) % 5 == 0)[:, None], ns, axis=1)
+    assert rel.chain_gamma(ind) == pytest.approx(ns - 1, rel=1e-12)
+    assert rel.cluster_gamma(ind, np.arange(50)) == pytest.approx(ns - 1, rel=1e-12)
+
+
+def test_gamma_of_independent_states_is_near_zero():
+    # 200 x 10 independent Bernoulli(0.1): the estimates have sd ~ sqrt(2 * 9) / sqrt(2000) ~ 0.1
+    ind = np.random.default_rng(1).random((200, 10)) < 0.1
+    assert abs(rel.chain_gamma(ind)) < 0.35
+    assert abs(rel.cluster_gamma(ind, np.arange(200))) < 0.35
+
+
+def test_cluster_gamma_sees_chains_with_a_common_ancestor():
+    # Pairs of identical chains: each pair is one cluster of twice the weight, gamma = 1 (+ the
+    # within-chain part, none here as the states are independent along each chain).
+    base = np.random.default_rng(2).random((100, 10)) < 0.2
+    ind = np.repeat(base, 2, axis=0)
+    assert abs(rel.chain_gamma(ind)) < 0.35
+    assert rel.cluster_gamma(ind, np.repeat(np.arange(100), 2)) == pytest.approx(1.0, abs=0.35)
+
+
+# ---------------------------------------------------------------------------- Monte-Carlo
+def test_monte_carlo_is_the_binomial_fraction_of_its_seeded_normals():
+    g, marg, p_true = linear_case(2.0, d=3)
+    res = rel.monte_carlo(g, marg, n=20000, seed=11, batch_size=3000)
+    u = np.random.default_rng(np.random.SeedSequence(11)).standard_normal((20000, 3))
+    k = int((g(u) <= 0).sum())
+    assert res.p == k / 20000 and res.n_evaluations == 20000
+    lo, hi = sps.beta.ppf([0.025, 0.975], [k, k + 1], [20000 - k + 1, 20000 - k])
+    assert (res.ci_low, res.ci_high) == pytest.approx((lo, hi), rel=1e-12)
+    assert res.cov == pytest.approx(np.sqrt((1 - res.p) / (20000 * res.p)))
+    assert res.beta == pytest.approx(-sps.norm.ppf(res.p))
+    assert res.ci_low <= p_true <= res.ci_high
+    assert rel.monte_carlo(g, marg, n=20000, seed=11).p == res.p  # batch size changes nothing
+    assert res.history[-1].n_evaluations == 20000 and res.history[-1].p == res.p
+
+
+# ---------------------------------------------------------------------------- fast tier
+@pytest.mark.parametrize("method, case", [
+    ("subset", "linear-1e-3"), ("subset", "linear-1e-6"), ("subset", "series-6e-5"),
+    ("subset", "expsum-1e-6"), ("subset", "parabola"),
+    ("is", "linear-1e-3"), ("is", "linear-1e-6"), ("is", "parabola"),
+])
+def test_one_seeded_run_is_within_three_stated_sigmas(method, case):
+    # The slow tier measures the stated CoV against the spread; a 3-sigma band (on the log
+    # scale) fails for about 1 seed in 100 if the CoV is right.
+    g, marg, p_true = CASES[case]()
+    res = estimate(method, g, marg, seed=2024)
+    assert res.converged
+    s = np.sqrt(np.log1p(res.cov ** 2))
+    assert abs(np.log(res.p / p_true)) < 3 * s
+    assert res.ci_low < res.p < res.ci_high
+    assert res.beta == pytest.approx(sps.norm.isf(res.p))
+    # The defaults reach CoV ~0.3 or better within 20,000 evaluations down to 1e-6.
+    assert res.cov < 0.35 and res.n_evaluations <= 20000
+
+
+def test_subset_levels_and_batches_follow_the_algorithm():
+    g, marg, p_true = linear_case(4.0128, d=4)  # p = 3e-5
+    batches = []
+    res = rel.subset_simulation(g, marg, n_per_level=500, seed=3,
+                                on_batch=lambda b, v, e: batches.append((b.key, len(b), b.chain)))
+    m = len(res.levels)
+    assert m == 5  # 3e-5 = 0.1^4 * 0.3: four intermediate levels and the last
+    assert res.levels[-1].conditional_p >= 0.1  # the stopping rule: at least p0 N failures
+    assert batches[0][:2] == ((0, 0), 500)
+    assert [k for k, _, _ in batches[1:]] == [(lv, s) for lv in range(1, m) for s in range(1, 10)]
+    assert all(n == 50 and np.array_equal(c, np.arange(50)) for _, n, c in batches[1:])
+    assert res.n_evaluations == 500 + (m - 1) * 450
+    assert [lv.conditional_p for lv in res.levels[:-1]] == [0.1] * (m - 1)
+    thresholds = [lv.threshold for lv in res.levels]
+    assert all(np.diff(thresholds) < 0) and thresholds[-1] == 0.0
+    assert res.p == pytest.approx(0.1 ** (m - 1) * res.levels[-1].conditional_p)
+    assert [h.n_evaluations for h in res.history] == [500 + i * 450 for i in range(m)]
+    assert all(0.2 < lv.acceptance < 0.8 for lv in res.levels[1:])
+
+
+def test_same_seed_same_answer_other_seed_other_answer():
+    g, marg, _ = linear_case(3.5, d=3)
+    for method in ("subset", "is"):
+        a, b = estimate(method, g, marg, 7), estimate(method, g, marg, 7)
+        assert as_json(a) == as_json(b)
+        assert estimate(method, g, marg, 8).p != a.p
+
+
+@pytest.mark.parametrize("make", [
+    lambda: rel.SubsetSimulation([sps.norm()] * 3, n_per_level=400, seed=9),
+    lambda: rel.ImportanceSampling([sps.norm()] * 3, n_per_step=300, n_final=400,
+                                   batch_size=100, seed=9),
+])
+def test_a_killed_run_resumes_from_its_store_to_the_same_answer(make):
+    g, _, _ = linear_case(3.5, d=3)
+    reference = rel.run(make(), g)
+    store = {}
+
+    def record(batch, values, evaluated):
+        for c, v in zip(batch.chain, values, strict=True):
+            store[(batch.level, batch.step, int(c))] = float(v)
+
+    calls = {"n": 0}
+
+    def dying_g(x):
+        calls["n"] += 1
+        if calls["n"] == 4:  # killed at the fourth batch, after half of its points had flown
+            for row in range(len(x) // 2):
+                store[("partial", row)] = float(g(x[row:row + 1])[0])
+            raise KeyboardInterrupt
+        return g(x)
+
+    with pytest.raises(KeyboardInterrupt):
+        rel.run(make(), dying_g, on_batch=record)
+    n_stored = len(store)
+    partial = {k[1]: v for k, v in store.items() if k[0] == "partial"}
+
+    def lookup(batch):
+        out = np.array([store.get((batch.level, batch.step, int(c)), np.nan)
+                        for c in batch.chain])
+        if np.isnan(out).all() and partial:  # the batch the kill interrupted
+            out[list(partial)] = list(partial.values())
+            partial.clear()
+        return out
+
+    evaluated = []
+    resumed = rel.run(make(), lambda x: evaluated.append(len(x)) or g(x), lookup=lookup)
+    assert as_json(resumed) == as_json(reference)
+    assert sum(evaluated) == reference.n_evaluations - n_stored  # only the missing points
+
+
+def test_bad_arguments_are_named():
+    m = [sps.norm()] * 2
+    with pytest.raises(ValueError, match="p0"):
+        rel.SubsetSimulation(m, p0=0.7)
+    with pytest.raises(ValueError, match="p0 \\* n_per_level"):
+        rel.SubsetSimulation(m, n_per_level=1005)
+    with pytest.raises(ValueError, match=r"marginals\[1\]"):
+        rel.MonteCarlo([sps.norm(), sps.poisson(3)], n=10)
+    with pytest.raises(ValueError, match="marginals must be a sequence"):
+        rel.MonteCarlo(sps.norm, n=10)
+    with pytest.raises(ValueError, match="n must be an integer"):
+        rel.MonteCarlo(m, n=0)
+    with pytest.raises(ValueError, match="rho"):
+        rel.ImportanceSampling(m, rho=0.9)
+    with pytest.raises(ValueError, match=r"not finite at rows \[1\]"):
+        rel.monte_carlo(lambda x: np.where(np.arange(len(x)) == 1, np.nan, 1.0), m, n=5)
+    with pytest.raises(ValueError, match=r"shape \(5,\) for 5 points"):
+        rel.monte_carlo(lambda x: np.ones(4), m, n=5)
+    with pytest.raises(ValueError, match=r"must have shape \(5,\)"):
+        sampler = rel.MonteCarlo(m, n=5)
+        sampler.tell(sampler.ask(), np.ones(4))
+    sampler = rel.MonteCarlo(m, n=5)
+    other = rel.MonteCarlo(m, n=5).ask()
+    sampler.ask()
+    with pytest.raises(ValueError, match="not the batch last asked"):
+        sampler.tell(other, np.ones(5))
+    with pytest.raises(RuntimeError, match="not finished"):
+        sampler.result()
+
+
+def test_transform_keeps_the_far_upper_tail():
+    # u = 9: P(U > u) = 1.1e-19; through the cdf it would round to 1 and give inf.
+    x = rel.StandardNormalTransform([sps.expon()]).to_physical(np.array([[9.0], [-9.0]]))
+    np.testing.assert_allclose(x[:, 0], [-np.log(sps.norm.sf(9.0)), sps.norm.cdf(-9.0)],
+                               rtol=1e-10)
+
+
+# ---------------------------------------------------------------------------- slow tier
+SLOW = [("subset", "linear-1e-5", 200), ("subset", "series-6e-5", 150),
+        ("subset", "expsum-1e-6", 100), ("is", "linear-1e-5", 200), ("is", "parabola", 200)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method, case, runs", SLOW)
+def test_stated_interval_and_cov_over_repeated_runs(method, case, runs):
+    """Coverage >= 90 % of the nominal 95 % interval and stated CoV ~ spread.
+
+    Monte-Carlo error of the check: with a true coverage of 0.93-0.95 the measured fraction
+    over R runs has sd sqrt(c (1 - c) / R) = 0.015-0.026 (R = 200-100), so 0.90 lies 1.2-3
+    sd below it (the seeds are fixed, so the check does not flicker). The relative sd of
+    a sample CoV over R runs is about 0.05-0.1 here, so the 0.75-1.33 band on
+    spread / stated is 3-5 sd wide. The mean is checked within 3 standard errors.
+    """
+    g, marg, p_true = CASES[case]()
+    ss = np.random.SeedSequence(20260101)
+    res = [estimate(method, g, marg, child) for child in ss.spawn(runs)]
+    p = np.array([r.p for r in res])
+    cover = np.mean([r.ci_low <= p_true <= r.ci_high for r in res])
+    stated = np.mean([r.cov for r in res])
+    spread = p.std(ddof=1) / p_true
+    assert cover >= 0.90, (cover, spread, stated)
+    assert 0.75 <= spread / stated <= 1.33, (spread, stated)
+    assert abs(p.mean() / p_true - 1) < 3 * spread / np.sqrt(runs)
