@@ -21,9 +21,7 @@ from pathlib import Path
 import numpy as np
 from scipy import stats as sps
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from stats import reliability as rel  # noqa: E402
+from icerisk.stats import reliability as rel
 
 TARGET_COV = 0.3
 

@@ -65,10 +65,10 @@ def limit_state(v_min_mps, v_c_mps, alpha_max_deg, alpha_c_deg, status, *,
         Maximum angle of attack of each flight and its stall angle of attack (deg,
         ``alpha_c_deg > 0`` for ``ok`` flights).
     status : array_like of str
-        Run status (``harness.backend.STATUSES``): ``ok``; ``ground_impact`` or ``non_finite``,
-        a failed flight, margin :data:`FAILED_FLIGHT_MARGIN` (-1); ``trim_failed``, ``error`` or
-        ``worker_died``, no flight outcome, margin ``no_outcome``. The extremes of non-``ok``
-        rows are not read (they may be NaN).
+        Run status (``icerisk.flight.backend.STATUSES``): ``ok``; ``ground_impact`` or
+        ``non_finite``, a failed flight, margin :data:`FAILED_FLIGHT_MARGIN` (-1);
+        ``trim_failed``, ``error`` or ``worker_died``, no flight outcome, margin ``no_outcome``.
+        The extremes of non-``ok`` rows are not read (they may be NaN).
     no_outcome : float, optional
         Margin of a run without a flight outcome. NaN by default, which every estimator of this
         module rejects: a driver re-flies such runs or chooses a value (e.g. -1, conservative).

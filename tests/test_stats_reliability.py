@@ -14,8 +14,8 @@ import pytest
 from scipy import integrate
 from scipy import stats as sps
 
-from stats import reliability as rel
-from stats.risk import limit_events
+from icerisk.stats import reliability as rel
+from icerisk.stats.risk import limit_events
 
 
 # ------------------------------------------------------------------------- reference cases
@@ -90,7 +90,7 @@ def test_limit_state_sign_is_the_risk_event_of_stats_risk():
 
 
 def test_limit_state_statuses_cover_the_harness():
-    from harness.backend import STATUSES
+    from icerisk.flight.backend import STATUSES
 
     assert set(STATUSES) == {"ok", *rel.FAILURE_STATUSES, *rel.NO_OUTCOME_STATUSES}
 

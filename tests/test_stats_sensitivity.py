@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy import stats as sps
 
-from stats import sensitivity as sens
+from icerisk.stats import sensitivity as sens
 
 A, B = 7.0, 0.1
 PI_INPUTS = [sps.uniform(-np.pi, 2 * np.pi)] * 3
