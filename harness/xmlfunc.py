@@ -257,6 +257,26 @@ class Table:
         self._table_stride = grid.shape[1] * grid.shape[2]
         self._slices: dict[float, np.ndarray] = {}
 
+    def grid(self) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None, np.ndarray]:
+        """Breakpoints and values as interpolated: single-breakpoint axes widened to two.
+
+        Returns
+        -------
+        row_keys, column_keys, table_keys : numpy.ndarray or None
+            Breakpoints of each axis the table has (None for the axes it has not).
+        values : numpy.ndarray
+            Shape (K, R, C) with K = C = 1 for the axes the table has not.
+        """
+        rows = self._rows.size
+        columns = 1 if self.dimension == 1 else self._row_stride
+        tables = self._flat.size // (rows * columns)
+        return (
+            self._rows.keys,
+            None if self._columns is None else self._columns.keys,
+            None if self._tables is None else self._tables.keys,
+            self._flat.reshape(tables, rows, columns),
+        )
+
     def lookup(self, row: Value, column: Value | None = None, table: Value | None = None) -> Value:
         """Interpolate the table at the given keys (floats or arrays that broadcast).
 

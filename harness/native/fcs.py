@@ -146,6 +146,10 @@ class Component:
     clip: tuple[Parameter, Parameter] | None = None
     #: The channel's ``execute`` property (the component runs where it is non-zero), if any.
     execute: Parameter | None = None
+    #: The channel's ``execute`` text as written (``-name`` negated), if any.
+    execute_name: str | None = None
+    #: The component's XML element (read by the compiled-kernel generator).
+    element: object = field(default=None, repr=False, compare=False)
 
 
 def _child_text(element, tag: str) -> str | None:
@@ -457,6 +461,8 @@ def load_systems(paths: list[str | Path]) -> ControlSystem:
                         run=_BUILDERS[element.tag](element, name),
                         clip=_clip(element),
                         execute=execute,
+                        execute_name=execute_name,
+                        element=element,
                     )
                 )
     system.reset()
