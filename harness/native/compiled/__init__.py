@@ -173,3 +173,9 @@ def default_backend():
 
 
 __all__ = ["CompiledBackend", "CompiledSimulator", "default_backend"]
+
+
+#: Runs per ``fly`` call the campaign sends to :func:`default_backend` (it reads the factory).
+default_backend.preferred_batch_size = (
+    CompiledBackend.preferred_batch_size if numba_available() else NativeBackend.preferred_batch_size
+)

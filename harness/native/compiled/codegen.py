@@ -79,6 +79,36 @@ class Generator:
     def __init__(self):
         self.constants: list[str] = []
         self._tables = 0
+        self._axes: dict[tuple, str] = {}
+        #: bracket lines to emit before the current statement (:meth:`take_pending`)
+        self.pending: list[str] = []
+        self._brackets: dict[tuple[str, str], str] = {}
+
+    def new_function(self) -> None:
+        """Forget the brackets computed so far (a new function body starts)."""
+        self._brackets = {}
+
+    def take_pending(self) -> list[str]:
+        """The bracket lines the last expressions need, in order (then cleared)."""
+        lines, self.pending = self.pending, []
+        return lines
+
+    def _axis(self, keys: np.ndarray) -> str:
+        key = tuple(np.asarray(keys, dtype=float).tolist())
+        if key not in self._axes:
+            self._axes[key] = f"_AX{len(self._axes)}"
+            self.constants.append(f"{self._axes[key]} = {self.array(keys)}")
+        return self._axes[key]
+
+    def _bracket(self, keys: np.ndarray, ref: str) -> str:
+        """Variables ``i, f`` of the bracketing of ``ref`` on an axis, computed once a function."""
+        axis = self._axis(keys)
+        if (axis, ref) not in self._brackets:
+            name = f"b{len(self._brackets)}"
+            self.pending.append(f"{name}i, {name}f = bracket({axis}, {ref})")
+            self._brackets[(axis, ref)] = name
+        name = self._brackets[(axis, ref)]
+        return f"{name}i, {name}f"
 
     def array(self, values: np.ndarray) -> str:
         flat = ", ".join(number(v) for v in np.asarray(values, dtype=float).ravel())
@@ -94,33 +124,39 @@ class Generator:
         index = self._tables
         self._tables += 1
         prefix = f"_T{index}"
-        self.constants.append(f"{prefix}R = {self.array(rows)}")
         if table.dimension == 1:
             self.constants.append(f"{prefix}V = {self.array(grid[0, :, 0])}")
-            return f"table1({prefix}R, {prefix}V, {names.ref(keys['row'])})"
-        self.constants.append(f"{prefix}C = {self.array(columns)}")
+            return f"table1({self._axis(rows)}, {prefix}V, {names.ref(keys['row'])})"
+        row = self._bracket(rows, names.ref(keys["row"]))
+        column = self._bracket(columns, names.ref(keys["column"]))
         if table.dimension == 2:
             self.constants.append(f"{prefix}V = {self.array(grid[0])}")
-            return (f"table2({prefix}R, {prefix}C, {prefix}V, {names.ref(keys['row'])}, "
-                    f"{names.ref(keys['column'])})")  # fmt: skip
-        self.constants.append(f"{prefix}K = {self.array(tables)}")
+            return f"interpolate2({prefix}V, {row}, {column})"
+        sub = self._bracket(tables, names.ref(keys["table"]))
         self.constants.append(f"{prefix}V = {self.array(grid)}")
-        return (f"table3({prefix}R, {prefix}C, {prefix}K, {prefix}V, {names.ref(keys['row'])}, "
-                f"{names.ref(keys['column'])}, {names.ref(keys['table'])})")  # fmt: skip
+        return f"interpolate3({prefix}V, {row}, {column}, {sub})"
 
-    def expression(self, element, names: Namespace) -> str:
-        """Source of a ``<function>`` child element (the :mod:`harness.xmlfunc` subset)."""
+    def expression(self, element, names: Namespace, hoist=None) -> str:
+        """Source of a ``<function>`` child element (the :mod:`harness.xmlfunc` subset).
+
+        ``hoist(element)``, if given, may return the source of a slot that already holds the
+        element's value (a frame-constant sub-expression computed once a frame), or None.
+        """
         tag = element.tag
         if tag == "function":
             (child,) = [c for c in element if c.tag != "description"]
-            return self.expression(child, names)
+            return self.expression(child, names, hoist)
+        if hoist is not None:
+            hoisted = hoist(element)
+            if hoisted is not None:
+                return hoisted
         if tag in ("property", "p"):
             return names.ref(element.text or "")
         if tag in ("value", "v"):
             return number(float((element.text or "").strip()))
         if tag in ("table", "t"):
             return self._table(element, names)
-        args = [self.expression(c, names) for c in element if c.tag != "description"]
+        args = [self.expression(c, names, hoist) for c in element if c.tag != "description"]
         if tag == "product":
             return "(" + " * ".join(args) + ")"
         if tag == "sum":
@@ -273,7 +309,9 @@ def _control_system(system: fcs.ControlSystem, gen: Generator, names: Namespace
     lines = ["@njit(cache=True)", "def fcs_run(p, s, dt, first):"]
     for component in system.components:
         body = [f"# {component.kind} {component.name}"]
-        body += _component_body(component, gen, names, states)
+        gen.new_function()  # components may write the keys of later tables: no sharing
+        lines_of = _component_body(component, gen, names, states)
+        body += gen.take_pending() + lines_of
         if component.clip is not None:
             clipto = component.element.find("clipto")
             low = _parameter(_child(clipto, "min"), names)
@@ -291,12 +329,53 @@ def _control_system(system: fcs.ControlSystem, gen: Generator, names: Namespace
 
 
 # ------------------------------------------------------------------------- the module
+def _reads(element) -> set[str]:
+    """Canonical names of the properties an expression element reads."""
+    names = set()
+    for node in element.iter():
+        if node.tag in ("property", "p", "independentVar"):
+            names.add(xmlfunc.canonical_name((node.text or "").strip().lstrip("-")))
+    return names
+
+
 def _aero(airframe, gen: Generator, names: Namespace) -> list[str]:
-    lines = ["@njit(cache=True)", "def aero_eval(a):"]
+    """``aero_frame`` (what reads no flight-condition property: once a frame, the numpy
+    model's :meth:`~harness.xmlfunc.FunctionSet.freeze`), ``aero_stage`` (the rest, at every
+    RK4 stage), ``aero_eval`` (both) and ``aero_axes``."""
+    moving = set(dynamics.STATE_PROPERTIES)
+    frame, stage = [], []
+    frame_brackets: dict = {}
+    gen.new_function()
+
+    def hoist(element) -> str | None:
+        if element.tag in ("property", "p", "value", "v") or _reads(element) & moving:
+            return None
+        slot = names.slot(f"__frame__/{len(frame)}")
+        saved, gen.pending = gen.pending, []
+        brackets, gen._brackets = gen._brackets, frame_brackets
+        text = gen.expression(element, names)
+        frame.extend(f"    {line}" for line in gen.take_pending())
+        frame.append(f"    a[{slot}] = {text}")
+        gen.pending, gen._brackets = saved, brackets
+        return f"a[{slot}]"
+
     for name in airframe.aero.evaluation_order():
-        function = airframe.aero.functions[name]
-        lines.append(f"    a[{names.slot(name)}] = {gen.expression(function.element, names)}")
-    lines += ["    return None", "", "", "@njit(cache=True)", "def aero_axes(a):"]
+        element = airframe.aero.functions[name].element
+        if _reads(element) & moving:
+            moving.add(name)
+            text = gen.expression(element, names, hoist)
+            stage += [f"    {line}" for line in gen.take_pending()]
+            stage.append(f"    a[{names.slot(name)}] = {text}")
+        else:
+            brackets, gen._brackets = gen._brackets, frame_brackets
+            text = gen.expression(element, names)
+            frame += [f"    {line}" for line in gen.take_pending()]
+            gen._brackets = brackets
+            frame.append(f"    a[{names.slot(name)}] = {text}")
+    lines = ["@njit(cache=True)", "def aero_frame(a):", *frame, "    return None", "", "",
+             "@njit(cache=True)", "def aero_stage(a):", *stage, "    return None", "", "",
+             "@njit(cache=True)", "def aero_eval(a):", "    aero_frame(a)", "    aero_stage(a)",
+             "    return None", "", "", "@njit(cache=True)", "def aero_axes(a):"]  # fmt: skip
     sums = []
     for axis in ("DRAG", "SIDE", "LIFT", "ROLL", "PITCH", "YAW"):
         members = airframe.aero.axes.get(axis)
@@ -311,9 +390,11 @@ def _engines(airframe, gen: Generator, names: Namespace) -> list[str]:
     lines = ["@njit(cache=True)", "def engine_functions(a, i):"]
     for i, engine in enumerate(airframe.engines):
         t = engine.turbine
+        gen.new_function()
         parts = [gen.expression(f.element, names)
                  for f in (t.idle_thrust, t.mil_thrust, t.n2_spool_up, t.n2_spool_down)]  # fmt: skip
         lines += [f"    {'if' if i == 0 else 'elif'} i == {i}:",
+                  *(f"        {line}" for line in gen.take_pending()),
                   f"        return ({', '.join(parts)})"]  # fmt: skip
     return lines + ["    return (math.nan, math.nan, math.nan, math.nan)"]
 
@@ -391,7 +472,7 @@ def generate(airframe, system: fcs.ControlSystem, aero_controls, auxiliary_funct
         "",
         "from harness.native.compiled.scalar import (atmosphere, calibrated_airspeed_fps, "
         "maximum, minimum,",
-        "    quotient, solve3, sqrt_or_minus_inf, table1, table2, table3, truth)",
+        "    bracket, interpolate2, interpolate3, quotient, solve3, sqrt_or_minus_inf, table1, truth)",
         "",
         f"N_A = {len(a.slots)}",
         f"N_P = {len(p.slots)}",

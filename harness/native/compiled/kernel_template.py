@@ -85,10 +85,10 @@ def gravity(x, g_const):
 
 @njit(cache=True)
 def derivative(x, a, alphadot, mass, inertia, inertia_inv, arm, t_force, t_moment, g_const, out):
-    """State derivative into ``out`` (controls already in ``a``); return the aerodynamic
-    body force along z (lbf)."""
+    """State derivative into ``out`` (controls and ``aero_frame`` already in ``a``); return
+    the aerodynamic body force along z (lbf)."""
     condition(a, x, alphadot)
-    aero_eval(a)
+    aero_stage(a)
     drag, side, lift, roll, pitch, yaw = aero_axes(a)
     alpha, beta = a[11], a[13]
     w0, w1, w2 = -drag, side, -lift
@@ -222,6 +222,7 @@ def loads(x, p, a, throttle, mass, inertia, inertia_inv, arm, t_dir, t_arm, g_co
     condition(a, x, 0.0)
     thrust_loads(a, n2, throttle, False, 0.0, t_dir, t_arm, force, moment)
     copy_controls(p, a)
+    aero_frame(a)
     aero_z = derivative(x, a, 0.0, mass, inertia, inertia_inv, arm, force, moment, g_const, out)
     return -(aero_z + force[2]) / (mass * G0_FPS2)
 
@@ -260,6 +261,15 @@ def trim_residual(u, p0, p, s, a, x, altitude_ft, airspeed_fps, dt, mass, inerti
     loads(x, p, a, position, mass, inertia, inertia_inv, arm, t_dir, t_arm, g_const, xdot)
     r[0], r[1], r[2] = xdot[3], xdot[5], 100.0 * xdot[11]
     return None
+
+
+@njit(cache=True)
+def all_finite(x):
+    """Whether every element of ``x`` is finite."""
+    for value in x:
+        if not math.isfinite(value):
+            return False
+    return True
 
 
 @njit(cache=True)
@@ -305,15 +315,15 @@ def trim(p0, p, s, a, x, altitude_ft, airspeed_fps, dt, mass, inertia, inertia_i
 
 @njit(cache=True)
 def step(x, n2, alphadot, throttle, a, a_first, dt, mass, inertia, inertia_inv, arm,
-         t_dir, t_arm, g_const, x_new, xdot_first):
+         t_dir, t_arm, g_const, x_new, xdot_first, work):
     """One RK4 frame (controls in ``a``, thrust held); the condition and aerodynamic values
     at ``x`` go to ``a_first``, the first-stage derivative to ``xdot_first``; N2 advances in
-    place; return the new alpha-dot."""
-    force, moment = np.empty(3), np.empty(3)
+    place; return the new alpha-dot. ``work``: scratch array (6, 13)."""
+    force, moment = work[5, 0:3], work[5, 3:6]
     condition(a, x, 0.0)
     thrust_loads(a, n2, throttle, True, dt, t_dir, t_arm, force, moment)
-    k1, k2, k3, k4 = np.empty(13), np.empty(13), np.empty(13), np.empty(13)
-    stage = np.empty(13)
+    aero_frame(a)
+    k1, k2, k3, k4, stage = work[0], work[1], work[2], work[3], work[4]
     args = (mass, inertia, inertia_inv, arm, force, moment, g_const)
     derivative(x, a, alphadot, *args, k1)
     a_first[:] = a
@@ -349,6 +359,7 @@ def fly(p0, over_slots, over_values, altitude_ft, airspeed_fps, dt, n_frames, ma
     p, s, a = np.empty(N_P), np.zeros(N_S), np.zeros(N_A)
     a_first, x, x_new = np.zeros(N_A), np.zeros(13), np.zeros(13)
     xdot = np.zeros(13)
+    work = np.zeros((6, 13))
     trim(p0, p, s, a, x, altitude_ft, airspeed_fps, dt, mass, inertia, inertia_inv, arm, t_dir,
          t_arm, g_const, report)
     theta_trim_deg = report[0] * RAD_TO_DEG
@@ -381,13 +392,13 @@ def fly(p0, over_slots, over_values, altitude_ft, airspeed_fps, dt, n_frames, ma
         fcs_run(p, s, dt, False)
         throttles(p, throttle)
         copy_controls(p, a)
-        alphadot_new = step(x, n2, alphadot, throttle, a, a_first, dt, *args, x_new, xdot)
+        alphadot_new = step(x, n2, alphadot, throttle, a, a_first, dt, *args, x_new, xdot, work)
         phi, theta, _ = euler(x)
         gz = gravity(x, g_const) * (x[6] * x[6] - x[7] * x[7] - x[8] * x[8] + x[9] * x[9])
         nz = -(xdot[5] - gz + (x[10] * x[4] - x[11] * x[3])) / G0_FPS2
         altitude_m = -x[2] * M_PER_FT
         theta_sensed = p[P_THETA_SENSED]
-        finite = np.all(np.isfinite(x)) and np.isfinite(theta_sensed)
+        finite = all_finite(x) and np.isfinite(theta_sensed)
         if not finite:
             report[5], report[6], report[7] = NON_FINITE, k - 1, k
             return None
@@ -433,7 +444,7 @@ def fly(p0, over_slots, over_values, altitude_ft, airspeed_fps, dt, n_frames, ma
         older = history[(head - m - 1) % length]
         y = pilot[0] * y + pilot[4] * (pilot[1] * newer + pilot[2] * older)
         column = output if task[0] != 0.0 else 0.0
-        if np.all(np.isfinite(x_new)):
+        if all_finite(x_new):
             x[:] = x_new
         alphadot = _finite_or_clamped(alphadot_new)
     return None

@@ -85,8 +85,9 @@ def truth(x):
 
 
 @njit(cache=True)
-def _bracket(keys, x):
-    """Lower index (0..n-2) and fraction of ``x`` clamped to the breakpoints ``keys``."""
+def bracket(keys, x):
+    """Lower index (0..n-2) and fraction of ``x`` clamped to the breakpoints ``keys``
+    (:meth:`harness.xmlfunc._Axis.bracket`)."""
     n = keys.size
     clamped = minimum(maximum(x, keys[0]), keys[n - 1])
     low = 0
@@ -114,7 +115,8 @@ def table1(keys, values, x):
 
 
 @njit(cache=True)
-def _interpolate2(grid, r, rf, c, cf):
+def interpolate2(grid, r, rf, c, cf):
+    """2-D interpolation in ``grid`` (R, C) at brackets (:func:`bracket`): rows, then columns."""
     y00, y01 = grid[r, c], grid[r, c + 1]
     y10, y11 = grid[r + 1, c], grid[r + 1, c + 1]
     lower_column = rf * (y10 - y00) + y00
@@ -125,20 +127,26 @@ def _interpolate2(grid, r, rf, c, cf):
 @njit(cache=True)
 def table2(row_keys, column_keys, grid, row, column):
     """2-D table (rows first, then columns; clamped), ``grid`` of shape (R, C)."""
-    r, rf = _bracket(row_keys, row)
-    c, cf = _bracket(column_keys, column)
-    return _interpolate2(grid, r, rf, c, cf)
+    r, rf = bracket(row_keys, row)
+    c, cf = bracket(column_keys, column)
+    return interpolate2(grid, r, rf, c, cf)
+
+
+@njit(cache=True)
+def interpolate3(grid, r, rf, c, cf, k, kf):
+    """3-D interpolation in ``grid`` (K, R, C) at brackets: between the 2-D sub-tables."""
+    lower = interpolate2(grid[k], r, rf, c, cf)
+    upper = interpolate2(grid[k + 1], r, rf, c, cf)
+    return kf * (upper - lower) + lower
 
 
 @njit(cache=True)
 def table3(row_keys, column_keys, table_keys, grid, row, column, table):
     """3-D table: linear between the 2-D sub-tables of ``grid`` (K, R, C)."""
-    r, rf = _bracket(row_keys, row)
-    c, cf = _bracket(column_keys, column)
-    k, kf = _bracket(table_keys, table)
-    lower = _interpolate2(grid[k], r, rf, c, cf)
-    upper = _interpolate2(grid[k + 1], r, rf, c, cf)
-    return kf * (upper - lower) + lower
+    r, rf = bracket(row_keys, row)
+    c, cf = bracket(column_keys, column)
+    k, kf = bracket(table_keys, table)
+    return interpolate3(grid, r, rf, c, cf, k, kf)
 
 
 @njit(cache=True)
