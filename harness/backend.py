@@ -8,7 +8,8 @@ scenario, in order, whose :class:`RunRecord` has the fields of docs/interfaces.m
 raises for one bad run: a trim failure or an exception of one run is that run's status.
 
 Backends are named by a *spec* string, so a worker process can build its own: ``"jsbsim"``,
-``"native"`` (compiled kernels when numba is installed), ``"native-numpy"`` (the numpy model), or ``"package.module:factory"`` (a callable returning a backend; used by tests).
+``"native"`` (compiled kernels when numba is installed), ``"native-numpy"`` (the numpy model),
+or ``"package.module:factory"`` (a callable returning a backend; used by tests).
 """
 
 from __future__ import annotations

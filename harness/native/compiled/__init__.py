@@ -59,6 +59,26 @@ class CompiledSimulator(NativeSimulator):
         self.kernels = build.load_module(self.source, xml)
         self.generate_s = time.perf_counter() - start
         self._defaults = system.defaults
+        start = time.perf_counter()
+        with build.compile_lock(self.source):
+            self._warm_up()
+        #: time to compile the kernels (first use) or to load them from the cache (s)
+        self.compile_s = time.perf_counter() - start
+
+    def _warm_up(self) -> None:
+        """Compile (or load from the cache) :func:`fly` for the argument types of a flight,
+        by flying two frames of a placeholder aircraft."""
+        engines = len(self.airframe.engines)
+        record = np.full((2, len(CHANNELS) + len(DETAILS)), np.nan, dtype=np.float32)
+        try:
+            self.kernels.fly(
+                np.zeros(self.kernels.N_P), np.zeros(0, dtype=np.int64), np.zeros(0), 10000.0,
+                400.0, 0.02, 2, 1.0e4, np.eye(3) * 1e6, np.eye(3) * 1e-6, np.zeros(3),
+                np.zeros((engines, 3)), np.zeros((engines, 3)), math.nan, np.ones(7),
+                np.zeros(2), True, record, np.zeros(8),
+            )  # fmt: skip
+        except ValueError:  # a placeholder property out of a logical operator's range
+            pass
 
     def _draw_inputs(self, scenario: ResolvedScenario, run: dict) -> tuple:
         """Initial property vector and the properties written after the trim of one draw."""
@@ -87,7 +107,8 @@ class CompiledSimulator(NativeSimulator):
         """Fly scenarios of one configuration, duration and frame time, draw by draw."""
         first = scenarios[0]
         keys = {(s.duration_s, s.dt_s, s.initial.weight_lbf, s.initial.cg_mac,
-                 s.initial.flaps_deg, s.initial.gear_down, s.icing.shape) for s in scenarios}  # fmt: skip
+                 s.initial.flaps_deg, s.initial.gear_down, s.icing.shape)
+                for s in scenarios}  # fmt: skip
         if len(keys) != 1:
             raise ValueError(
                 "CompiledSimulator.fly: a batch needs one configuration, duration, "
@@ -97,15 +118,16 @@ class CompiledSimulator(NativeSimulator):
         run = [run_properties(s) for s in scenarios]
         airframe = self.airframe.loaded(run[0])
         inertia = np.ascontiguousarray(airframe.inertia_slugft2, dtype=float)
-        inertia_inv = np.linalg.inv(inertia)
-        arm = airframe.body_arm_ft(airframe.aero_rp_in)
-        t_dir = np.array([e.thrust_direction_body() for e in airframe.engines])
-        t_arm = np.array([airframe.body_arm_ft(e.location_in) for e in airframe.engines])
+        inertia_inv = np.ascontiguousarray(np.linalg.inv(inertia))
+        arm = np.ascontiguousarray(airframe.body_arm_ft(airframe.aero_rp_in), dtype=float)
+        t_dir = np.array([e.thrust_direction_body() for e in airframe.engines], dtype=float)
+        t_arm = np.array([airframe.body_arm_ft(e.location_in) for e in airframe.engines],
+                         dtype=float)  # fmt: skip
         g_const = math.nan if self.gravity_fps2 is None else float(self.gravity_fps2)
         n_frames = int(round(first.duration_s / first.dt_s)) + 1
         names = CHANNELS + (DETAILS if timeseries else ())
         data = {name: np.full((n_frames, n), np.nan, dtype=np.float32) for name in names}
-        record = np.empty((n_frames, len(names)), dtype=np.float32)
+        record = np.empty((n_frames, len(CHANNELS) + len(DETAILS)), dtype=np.float32)
         report = np.empty(8)
         trim = {key: np.empty(n) for key in ("alpha_rad", "throttle", "pitch_trim_norm",
                                              "residual")}  # fmt: skip
@@ -129,7 +151,7 @@ class CompiledSimulator(NativeSimulator):
                 p0, over_slots, over_values, scenario.initial.altitude_m / M_PER_FT,
                 scenario.initial.airspeed_mps / M_PER_FT, first.dt_s, n_frames,
                 airframe.mass_slug, inertia, inertia_inv, arm, t_dir, t_arm, g_const, pilot,
-                task, timeseries, record, report,
+                task, bool(timeseries), record, report,
             )  # fmt: skip
             for j, name in enumerate(names):
                 data[name][:, i] = record[:, j]
@@ -177,5 +199,5 @@ __all__ = ["CompiledBackend", "CompiledSimulator", "default_backend"]
 
 #: Runs per ``fly`` call the campaign sends to :func:`default_backend` (it reads the factory).
 default_backend.preferred_batch_size = (
-    CompiledBackend.preferred_batch_size if numba_available() else NativeBackend.preferred_batch_size
-)
+    CompiledBackend if numba_available() else NativeBackend
+).preferred_batch_size

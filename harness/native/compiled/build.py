@@ -11,6 +11,8 @@ files and their SHA-256 for each module.
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import hashlib
 import importlib.util
 import json
@@ -48,6 +50,19 @@ def _record_manifest(folder: Path, key: str, xml_files) -> None:
     temporary = manifest.with_suffix(f".{os.getpid()}.tmp")
     temporary.write_text(json.dumps(entries, indent=1, sort_keys=True))
     os.replace(temporary, manifest)
+
+
+@contextlib.contextmanager
+def compile_lock(source: str):
+    """Exclusive lock of one kernel version: one process compiles, the others wait and then
+    load the cached machine code."""
+    path = cache_folder() / f"icerisk_kernels_{kernel_key(source)}.lock"
+    with open(path, "a") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 def load_module(source: str, xml_files=()) -> ModuleType:

@@ -285,13 +285,14 @@ def _component_body(component, gen: Generator, names: Namespace, states: _States
     # lag_filter, lead_lag_filter, washout_filter, integrator (fcs._filter)
     k = states.take(3)  # has state, input, output
     c = {key: number(float(_child(element, key) or 0.0)) for key in ("c1", "c2", "c3", "c4")}
+    lead_lag = f"(2.0 * {c['c3']} + dt * {c['c4']})"
     coefficients = {
         "lag_filter": (f"dt * {c['c1']} / (2.0 + dt * {c['c1']})",
                        f"dt * {c['c1']} / (2.0 + dt * {c['c1']})",
                        f"(2.0 - dt * {c['c1']}) / (2.0 + dt * {c['c1']})"),
-        "lead_lag_filter": (f"(2.0 * {c['c1']} + dt * {c['c2']}) / (2.0 * {c['c3']} + dt * {c['c4']})",
-                            f"(dt * {c['c2']} - 2.0 * {c['c1']}) / (2.0 * {c['c3']} + dt * {c['c4']})",
-                            f"(2.0 * {c['c3']} - dt * {c['c4']}) / (2.0 * {c['c3']} + dt * {c['c4']})"),
+        "lead_lag_filter": (f"(2.0 * {c['c1']} + dt * {c['c2']}) / {lead_lag}",
+                            f"(dt * {c['c2']} - 2.0 * {c['c1']}) / {lead_lag}",
+                            f"(2.0 * {c['c3']} - dt * {c['c4']}) / {lead_lag}"),
         "washout_filter": (f"2.0 / (2.0 + dt * {c['c1']})", f"-2.0 / (2.0 + dt * {c['c1']})",
                            f"(2.0 - dt * {c['c1']}) / (2.0 + dt * {c['c1']})"),
         "integrator": (f"dt * {c['c1']} / 2.0", f"dt * {c['c1']} / 2.0", "1.0"),
@@ -391,8 +392,8 @@ def _engines(airframe, gen: Generator, names: Namespace) -> list[str]:
     for i, engine in enumerate(airframe.engines):
         t = engine.turbine
         gen.new_function()
-        parts = [gen.expression(f.element, names)
-                 for f in (t.idle_thrust, t.mil_thrust, t.n2_spool_up, t.n2_spool_down)]  # fmt: skip
+        functions = (t.idle_thrust, t.mil_thrust, t.n2_spool_up, t.n2_spool_down)
+        parts = [gen.expression(f.element, names) for f in functions]
         lines += [f"    {'if' if i == 0 else 'elif'} i == {i}:",
                   *(f"        {line}" for line in gen.take_pending()),
                   f"        return ({', '.join(parts)})"]  # fmt: skip
@@ -433,8 +434,8 @@ def generate(airframe, system: fcs.ControlSystem, aero_controls, auxiliary_funct
     for name in fcs_names:
         p.slot(name)
     engines = len(airframe.engines)
-    throttle_cmd = ["fcs/throttle-cmd-norm"] + [f"fcs/throttle-cmd-norm[{i}]" for i in range(1, engines)]
-    throttle_pos = ["fcs/throttle-pos-norm"] + [f"fcs/throttle-pos-norm[{i}]" for i in range(1, engines)]
+    throttle_cmd = [f"fcs/throttle-cmd-norm[{i}]" for i in range(engines)]
+    throttle_pos = [f"fcs/throttle-pos-norm[{i}]" for i in range(engines)]
     named = {
         "P_PHI_DEG": "attitude/phi-deg", "P_THETA_DEG": "attitude/theta-deg",
         "P_P": "velocities/p-rad_sec", "P_Q": "velocities/q-rad_sec", "P_R": "velocities/r-rad_sec",
@@ -470,9 +471,9 @@ def generate(airframe, system: fcs.ControlSystem, aero_controls, auxiliary_funct
         "import numpy as np",
         "from numba import njit",
         "",
-        "from harness.native.compiled.scalar import (atmosphere, calibrated_airspeed_fps, "
-        "maximum, minimum,",
-        "    bracket, interpolate2, interpolate3, quotient, solve3, sqrt_or_minus_inf, table1, truth)",
+        "from harness.native.compiled.scalar import (atmosphere, bracket, "
+        "calibrated_airspeed_fps, interpolate2,",
+        "    interpolate3, maximum, minimum, quotient, solve3, sqrt_or_minus_inf, table1, truth)",
         "",
         f"N_A = {len(a.slots)}",
         f"N_P = {len(p.slots)}",
