@@ -12,7 +12,7 @@ import argparse
 from pathlib import Path
 
 #: Flight models a sub-command can fly on.
-BACKENDS = ("jsbsim", "native")
+BACKENDS = ("jsbsim", "native", "native-compiled")
 
 
 def add_scenario(parser: argparse.ArgumentParser) -> None:
@@ -32,7 +32,8 @@ def add_overrides(parser: argparse.ArgumentParser) -> None:
 def add_backend(parser: argparse.ArgumentParser) -> None:
     """Add ``--backend jsbsim|native``."""
     parser.add_argument("--backend", default="jsbsim", choices=BACKENDS,
-                        help="flight model (default jsbsim, the reference)")
+                        help="flight model (default jsbsim, the reference; native: the numpy "
+                             "model; native-compiled: its numba kernels, needs icerisk[fast])")
 
 
 def add_execution(parser: argparse.ArgumentParser) -> None:

@@ -8,7 +8,8 @@ scenario, in order, whose :class:`RunRecord` has the fields of docs/interfaces.m
 raises for one bad run: a trim failure or an exception of one run is that run's status.
 
 Backends are named by a *spec* string, so a worker process can build its own: ``"jsbsim"``,
-``"native"``, or ``"package.module:factory"`` (a callable returning a backend; used by tests).
+``"native"`` (the numpy model), ``"native-compiled"`` (its numba kernels, generated from the same
+XML), or ``"package.module:factory"`` (a callable returning a backend; used by tests).
 """
 
 from __future__ import annotations
@@ -113,7 +114,12 @@ class Backend(Protocol):
         ...
 
 
-BACKENDS = {"jsbsim": "icerisk.fdm.fly:JSBSimBackend", "native": "icerisk.native:NativeBackend"}
+BACKENDS = {
+    "jsbsim": "icerisk.fdm.fly:JSBSimBackend",
+    "native": "icerisk.native:NativeBackend",
+    # the same native model as numba kernels generated from the same XML (needs numba)
+    "native-compiled": "icerisk.native.compiled:compiled_backend",
+}
 
 
 def resolve_factory(spec: str):
