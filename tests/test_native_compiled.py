@@ -16,6 +16,8 @@ import numpy as np
 import pytest
 
 pytest.importorskip("numba")
+#: compiling the kernels costs about a minute of CPU on a first use
+pytestmark = pytest.mark.slow
 
 from icerisk import scenario  # noqa: E402
 from icerisk.campaign import sampling  # noqa: E402
