@@ -87,6 +87,7 @@ HARNESS_PROPERTIES: tuple[str, ...] = (
     "sensors/airspeed-mps",
     "fault/aoa/mode", "fault/aoa/stuck-deg", "fault/aoa/scale", "fault/aoa/bias-deg",
     "fault/aoa/onset-s",
+    "fault/yaw-damper/mode", "fault/yaw-damper/onset-s", "fcs/fbw/param/ice-protection-norm",
     *_surface_properties(),
     "fcs/stabilizer-cmd-deg", "fcs/stabilizer-pos-deg", "fcs/stabilizer-pos-rad",
     "fcs/fbw/engaged", "fcs/fbw/elevator-left-cmd-deg", "fcs/fbw/elevator-right-cmd-deg",

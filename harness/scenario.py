@@ -26,10 +26,13 @@ from typing import Any
 import numpy as np
 from scipy import stats as sps
 
-from icerisk import aircraft
+from icerisk import aircraft, envelope
 
 #: Faulted channels (TOML name -> JSBSim name in ``fault/<name>/...``) and the modes of each.
 SENSOR_CHANNELS = {"aoa": "aoa", "theta": "theta"}
+#: States of the normal law's yaw damper (``law.yaw_damper``): on, or failed from
+#: ``law.yaw_damper_fail_s`` on (``fault/yaw-damper/...`` in systems/interface.xml).
+YAW_DAMPER_STATES = ("on", "failed")
 SURFACE_CHANNELS = {
     "elevator_left": "elevator-left",
     "elevator_right": "elevator-right",
@@ -98,6 +101,8 @@ def _fields() -> dict[str, FieldSpec]:
         "icing.tmax_s": FieldSpec("float", 300.0, 0.0, 3600.0, unit="s"),
         "icing.eta_final": FieldSpec("float", 0.0, 0.0, 0.4, unit="(eta)"),
         "icing.shape": FieldSpec("str", "all", choices=ICE_SHAPES),
+        "icing.k_alpha_stall_deg": FieldSpec("float", envelope.default_k_alpha_stall_deg(), 0.0,
+                                             60.0, unit="deg per unit eta"),
         "pilot.kp_norm_per_deg": FieldSpec("float", 0.1, 0.0, 1.0, unit="column-norm/deg"),
         "pilot.tau_s": FieldSpec("float", 0.2, 0.0, 1.0, unit="s"),
         "pilot.tn_s": FieldSpec("float", 0.15, 0.01, 1.0, unit="s"),
@@ -112,6 +117,9 @@ def _fields() -> dict[str, FieldSpec]:
         "autopilot.theta_cmd_deg": FieldSpec("float", 0.0, -15.0, 30.0, unit="deg"),
         "autopilot.phi_cmd_deg": FieldSpec("float", 0.0, -60.0, 60.0, unit="deg"),
         "sampling.method": FieldSpec("str", "mc", choices=SAMPLING_METHODS),
+        "law.ice_protection_norm": FieldSpec("float", 1.0, 0.0, 1.0, unit="(fraction)"),
+        "law.yaw_damper": FieldSpec("str", "on", choices=YAW_DAMPER_STATES),
+        "law.yaw_damper_fail_s": FieldSpec("float", 0.0, 0.0, 3600.0, unit="s"),
     }
     for channel in SENSOR_CHANNELS:
         specs[f"faults.{channel}.mode"] = FieldSpec("str", "none", choices=SENSOR_MODES)
@@ -195,12 +203,14 @@ class InitialCondition:
 
 @dataclass(frozen=True)
 class Icing:
-    """Icing ramp: eta = 0 before t0_s, linear to eta_final at tmax_s, held after; ice shape."""
+    """Icing ramp: eta = 0 before t0_s, linear to eta_final at tmax_s, held after; ice shape;
+    stall-AOA loss per unit eta (deg; ``icing/k-alpha-stall-deg``, a modelling choice)."""
 
     t0_s: float
     tmax_s: float
     eta_final: float
     shape: str
+    k_alpha_stall_deg: float
 
     def shape_index(self) -> int:
         """Return the ``icing/shape`` code (0 all iced, 1 tail iced, 2 wing iced)."""
@@ -262,6 +272,27 @@ class Autopilot:
 
 
 @dataclass(frozen=True)
+class ControlLaw:
+    """Settings of the normal law a scenario may change (docs/fbw-law.md).
+
+    Attributes
+    ----------
+    ice_protection_norm : float
+        Fraction (0..1) of the iced stall-AOA loss that the alpha protection knows: 1 is the
+        icing envelope protection (alpha_prot and alpha_max follow the iced stall AOA), 0 a law
+        that ignores the ice (limits from the clean stall AOA).
+    yaw_damper : str
+        ``"on"``, or ``"failed"`` from ``yaw_damper_fail_s`` on.
+    yaw_damper_fail_s : float
+        Time of the yaw-damper failure (s).
+    """
+
+    ice_protection_norm: float = 1.0
+    yaw_damper: str = "on"
+    yaw_damper_fail_s: float = 0.0
+
+
+@dataclass(frozen=True)
 class ResolvedScenario:
     """Everything one flight needs, with every random quantity replaced by its draw.
 
@@ -287,6 +318,7 @@ class ResolvedScenario:
     run_index: int = 0
     seed: int = 0
     draws: Mapping[str, Any] = field(default_factory=dict)
+    law: ControlLaw = field(default_factory=ControlLaw)
 
     def fault(self, channel: str) -> Fault:
         """Return the fault of ``channel`` (TOML name, e.g. ``elevator_left``)."""
@@ -358,6 +390,7 @@ class Scenario:
             autopilot=Autopilot(**_section(values, "autopilot")),
             run_index=int(run_index), seed=int(seed),
             draws={k: _plain(v) for k, v in sorted(draws.items())},
+            law=ControlLaw(**_section(values, "law")),
         )
 
 

@@ -40,6 +40,11 @@
  <property value="30.0">fcs/fbw/param/theta-max-deg</property>
  <property value="-15.0">fcs/fbw/param/theta-min-deg</property>
  <property value="0.20">fcs/fbw/param/theta-limit-gain-g_deg</property>
+ <!-- icing envelope protection: the fraction of the iced stall-AOA loss the alpha protection
+      knows (1: alpha_prot and alpha_max follow the iced stall AOA of the aircraft's own lift
+      curve, as an icing envelope protection with an on-line severity estimate would; 0: a law
+      that ignores the ice). Written per run by the harness (scenario law.ice_protection_norm). -->
+ <property value="1.0">fcs/fbw/param/ice-protection-norm</property>
  <property value="4.0">fcs/fbw/param/alpha-prot-margin-deg</property>
  <property value="2.0">fcs/fbw/param/alpha-max-margin-deg</property>
  <property value="0.5">fcs/fbw/param/alpha-phase-advance-s</property>
@@ -164,19 +169,30 @@
 
  <!-- ==================================================================== envelope protection -->
  <channel name="envelope protection">
-  <fcs_function name="fcs/fbw/alpha-stall-clean-deg">
-   <description>stall AOA of the ice-free aircraft at the current flap and Mach (deg), from the
-    aircraft's aero/alpha-stall-clean-deg: the law does not know the icing severity</description>
-   <function><property>aero/alpha-stall-clean-deg</property></function>
+  <fcs_function name="fcs/fbw/alpha-stall-ref-deg">
+   <description>stall AOA the protection works from (deg): the clean stall AOA at the current
+    flap and Mach (aero/alpha-stall-clean-deg) lowered by the fraction ice-protection-norm of the
+    iced stall-AOA loss (aero/alpha-stall-clean-deg - aero/alpha-stall-deg). Bragg et al.'s
+    smart icing system and the seed paper's icing envelope protection estimate that loss on line;
+    here the estimate is the model's own stall AOA at the current eta (a perfect estimator)</description>
+   <function>
+    <difference>
+     <property>aero/alpha-stall-clean-deg</property>
+     <product>
+      <property>fcs/fbw/param/ice-protection-norm</property>
+      <difference><property>aero/alpha-stall-clean-deg</property><property>aero/alpha-stall-deg</property></difference>
+     </product>
+    </difference>
+   </function>
   </fcs_function>
   <summer name="fcs/fbw/alpha-prot-deg">
    <description>alpha_prot: neutral column holds it (deg)</description>
-   <input>fcs/fbw/alpha-stall-clean-deg</input>
+   <input>fcs/fbw/alpha-stall-ref-deg</input>
    <input>-fcs/fbw/param/alpha-prot-margin-deg</input>
   </summer>
   <summer name="fcs/fbw/alpha-max-deg">
    <description>alpha_max: full aft column holds it (deg)</description>
-   <input>fcs/fbw/alpha-stall-clean-deg</input>
+   <input>fcs/fbw/alpha-stall-ref-deg</input>
    <input>-fcs/fbw/param/alpha-max-margin-deg</input>
   </summer>
   <fcs_function name="fcs/fbw/alpha-cmd-deg">

@@ -187,9 +187,29 @@ def test_alpha_protection_with_aoa_bias_acts_early_or_late(full_back_column):
     assert (late["aero/alpha-deg"] - late["aero/alpha-stall-deg"]).max() > 1.0
 
 
+#: The jam compensation is checked on the C* path alone: the icing protection (which would hold
+#: the iced alpha_prot here, test below) is switched off so that it cannot mask a slow trim.
 JAM_CASE = {"icing/eta-final": 0.3, "icing/t0-s": 0.0, "icing/tmax-s": 300.0, "icing/shape": 0.0,
             "fault/elevator-left/mode": 1.0, "fault/elevator-left/stuck-deg": -10.0,
-            "fault/elevator-left/onset-s": 300.0}
+            "fault/elevator-left/onset-s": 300.0, "fcs/fbw/param/ice-protection-norm": 0.0}
+
+
+@pytest.mark.parametrize("knows", [0.0, 0.5, 1.0])
+def test_icing_protection_lowers_the_alpha_limits_by_the_known_stall_loss(knows):
+    """alpha_prot = alpha_c0 - knows * (alpha_c0 - alpha_c(eta)) - margin, and alpha_max the
+    same with its margin: a closed form of the aircraft's own stall AOA (frozen ice, eta 0.25)."""
+    fdm, _ = _trimmed({"icing/eta-final": 0.25, "icing/t0-s": 0.0, "icing/tmax-s": 0.0,
+                       "fcs/fbw/param/ice-protection-norm": knows})
+    fdm.run(5)
+    clean, iced = fdm.get("aero/alpha-stall-clean-deg"), fdm.get("aero/alpha-stall-deg")
+    assert clean - iced > 3.0  # the ice takes several degrees off the stall AOA at eta 0.25
+    reference = clean - knows * (clean - iced)
+    # the law reads the stall AOAs of the previous frame, whose Mach differs by ~1e-7: the stall
+    # AOA moves by ~1e-8 deg in that frame; 1e-6 deg still fails any wrong knows or margin
+    assert fdm.get("fcs/fbw/alpha-prot-deg") == pytest.approx(
+        reference - fdm.get("fcs/fbw/param/alpha-prot-margin-deg"), abs=1e-6)
+    assert fdm.get("fcs/fbw/alpha-max-deg") == pytest.approx(
+        reference - fdm.get("fcs/fbw/param/alpha-max-margin-deg"), abs=1e-6)
 
 
 def jam_flight() -> dict:

@@ -102,7 +102,10 @@ def backend():
 def fly(backend, sets, **kwargs):
     from icerisk import scenario as sc
 
-    return backend.fly([sc.load("paper-case", sets).resolve()], timeseries=True, **kwargs)[0]
+    # the earlier paper case (flaps 10, protection on the clean stall AOA): far from the limits,
+    # so these checks see the harness and the pilot loop, not the protection
+    return backend.fly([sc.load("paper-case-flaps10", sets).resolve()], timeseries=True,
+                       **kwargs)[0]
 
 
 def test_undisturbed_flight_holds_the_trim(backend):
@@ -158,7 +161,7 @@ def test_sampled_pilot_gain_range_is_stable_at_the_slowest_pilot(backend):
     # stable one is down to hundredths of a degree 40 s after the step.
     from icerisk import scenario as sc
 
-    kp_max = sc.load("paper-case").distributions["pilot.kp_norm_per_deg"].params["high"]
+    kp_max = sc.load("paper-case-flaps10").distributions["pilot.kp_norm_per_deg"].params["high"]
     result = fly(backend, ["scenario.duration_s=80", "icing.eta_final=0.3", "icing.tmax_s=5",
                            "faults.aoa.mode=none", "faults.elevator_left.mode=none",
                            "faults.theta.mode=bias", "faults.theta.value_deg=2",

@@ -36,6 +36,7 @@ STATE_INPUTS = [
 AUXILIARY_INPUTS = [
     "accelerations/Nz", "aero/alpha-deg", "aero/beta-deg", "velocities/mach",
     "velocities/vc-fps", "velocities/vc-kts", "velocities/vt-fps", "aero/alpha-stall-clean-deg",
+    "aero/alpha-stall-deg",
 ]  # fmt: skip
 COMMAND_INPUTS = [
     "fcs/pitch-trim-cmd-norm", "fcs/throttle-cmd-norm[0]", "fcs/throttle-cmd-norm[1]",

@@ -28,7 +28,30 @@ def test_paper_case_is_the_seed_papers_case():
     assert "pilot.kp_norm_per_deg" in bounds
     study = aircraft.study_configuration()
     assert v["initial.weight_lbf"] == study.weight_lbf
-    assert v["initial.flaps_deg"] == study.flaps_deg
+    # flaps 1: the 747's configuration at its flaps-1 manoeuvring speed (docs/aircraft.md)
+    assert v["initial.flaps_deg"] == 1.0
+    assert v["law.ice_protection_norm"] == 1.0 and v["law.yaw_damper"] == "on"
+    earlier = sc.load("paper-case-flaps10").values
+    assert earlier["initial.flaps_deg"] == study.flaps_deg
+    assert earlier["law.ice_protection_norm"] == 0.0
+
+
+def test_paper_case_speed_is_the_flaps_1_manoeuvring_speed():
+    """120 m/s at 3000 m is about VREF30 + 60 kt CAS at 564,032 lbf, the flaps-1 speed of the
+    747's flap schedule (VREF30 = 1.3 x the flaps-30 stall speed): independent of the scenario
+    file, from the ISA and the model's own flaps-30 stall speed at sea level."""
+    from icerisk import envelope
+    from icerisk.native.atmosphere import standard_atmosphere
+
+    kt = 1.0 / 0.514444
+    air = standard_atmosphere(3000.0)
+    sea = standard_atmosphere(0.0)
+    eas_kt = 120.0 * (air.density_kgpm3 / sea.density_kgpm3) ** 0.5 * kt
+    # CAS = EAS plus the compressibility correction (about +1.5 kt at Mach 0.37, 3000 m)
+    v_s30_kt = float(envelope.stall_speed_mps(564_032.0, 30.0, 0.17, 0.0, 0.0)) * kt
+    vref30_kt = 1.3 * v_s30_kt
+    # the flap schedule is stated to the knot; the model's stall speed to a few per cent
+    assert eas_kt + 1.5 == pytest.approx(vref30_kt + 60.0, abs=10.0)
 
 
 def test_the_same_scenario_by_name_or_path():

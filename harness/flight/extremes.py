@@ -143,12 +143,12 @@ def run_extremes(series: Mapping[str, np.ndarray], scenario, status: str) -> tup
 
     init = scenario.initial
     found = extremes(series, init.altitude_m)
-    shape = scenario.icing.shape
+    ice = {"shape": scenario.icing.shape, "k_alpha_stall_deg": scenario.icing.k_alpha_stall_deg}
     note = ""
     try:
         found.update(stall_limits(found, init.weight_lbf, init.flaps_deg,
-                                  partial(envelope.stall_alpha_deg, shape=shape),
-                                  partial(envelope.stall_speed_mps, shape=shape)))
+                                  partial(envelope.stall_alpha_deg, **ice),
+                                  partial(envelope.stall_speed_mps, **ice)))
     except ValueError as error:
         found.update(alpha_c_deg=math.nan, v_c_mps=math.nan, stall_exceeded=False)
         note = f"stall limits not evaluated: {error}"

@@ -21,12 +21,16 @@ def run_properties(scenario: ResolvedScenario) -> dict[str, float]:
         "icing/tmax-s": scenario.icing.tmax_s,
         "icing/eta-final": scenario.icing.eta_final,
         "icing/shape": float(scenario.icing.shape_index()),
+        "icing/k-alpha-stall-deg": scenario.icing.k_alpha_stall_deg,
         "fcs/fbw/engaged": 0.0,
         "fcs/ap/engaged": 0.0,
         "pilot/column-norm": 0.0,
         "pilot/wheel-norm": 0.0,
         "pilot/pedal-norm": 0.0,
         "propulsion/fuel_freeze": 1.0,
+        "fcs/fbw/param/ice-protection-norm": scenario.law.ice_protection_norm,
+        "fault/yaw-damper/mode": 1.0 if scenario.law.yaw_damper == "failed" else 0.0,
+        "fault/yaw-damper/onset-s": scenario.law.yaw_damper_fail_s,
     }
     for fault in scenario.faults:
         prefix = f"fault/{fault.jsbsim_channel}"

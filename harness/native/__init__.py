@@ -54,7 +54,8 @@ class NativeBackend:
         groups: dict[tuple, list[int]] = {}
         for index, s in enumerate(scenarios):
             key = (s.duration_s, s.dt_s, s.initial.weight_lbf, s.initial.cg_mac,
-                   s.initial.flaps_deg, s.initial.gear_down, s.icing.shape)  # fmt: skip
+                   s.initial.flaps_deg, s.initial.gear_down, s.icing.shape,
+                   s.icing.k_alpha_stall_deg)  # fmt: skip
             groups.setdefault(key, []).append(index)
         results: list[FlightResult | None] = [None] * len(scenarios)
         for key, indices in groups.items():

@@ -231,7 +231,7 @@ class NativeSimulator:
                 trial["fcs/throttle-cmd-norm" + (f"[{i}]" if i else "")] = throttle
             condition = dynamics.flight_condition(self.airframe, rigid, 0.0)
             trial.update(self._state_inputs(rigid))
-            stall = {"aero/alpha-stall-clean-deg": np.zeros(n)}
+            stall = {name: np.zeros(n) for name in self.auxiliary_inputs}
             trial.update(self._auxiliary(condition, stall, np.ones(n)))
             system.reset()
             system.run(trial, model.dt_s, first=True)  # surfaces, flaps, icing for the aero
@@ -507,8 +507,10 @@ class NativeSimulator:
                         found_all,
                         np.array([scenarios[i].initial.weight_lbf for i in valid]),
                         np.array([scenarios[i].initial.flaps_deg for i in valid]),
-                        partial(envelope.stall_alpha_deg, shape=first.icing.shape),
-                        partial(envelope.stall_speed_mps, shape=first.icing.shape),
+                        partial(envelope.stall_alpha_deg, shape=first.icing.shape,
+                                k_alpha_stall_deg=first.icing.k_alpha_stall_deg),
+                        partial(envelope.stall_speed_mps, shape=first.icing.shape,
+                                k_alpha_stall_deg=first.icing.k_alpha_stall_deg),
                     )
                 )
             except ValueError as error:  # an extreme outside the envelope model's range
@@ -542,8 +544,10 @@ class NativeSimulator:
                             found,
                             scenario.initial.weight_lbf,
                             scenario.initial.flaps_deg,
-                            partial(envelope.stall_alpha_deg, shape=scenario.icing.shape),
-                            partial(envelope.stall_speed_mps, shape=scenario.icing.shape),
+                            partial(envelope.stall_alpha_deg, shape=scenario.icing.shape,
+                                    k_alpha_stall_deg=scenario.icing.k_alpha_stall_deg),
+                            partial(envelope.stall_speed_mps, shape=scenario.icing.shape,
+                                    k_alpha_stall_deg=scenario.icing.k_alpha_stall_deg),
                         )
                     )
                 except ValueError as error:
