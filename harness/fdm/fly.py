@@ -11,9 +11,18 @@ One flight
    frame: record the state, let the pilot read the displayed attitude ``sensors/theta-deg`` and
    write ``pilot/column-norm`` (and, with ``pilot.roll_kp_norm_per_deg`` > 0, hold the wings
    level on the displayed bank ``sensors/phi-deg`` with ``pilot/wheel-norm``), step JSBSim.
-4. JSBSim flies on through the ground and through NaN, so the run ends with status
-   ``ground_impact`` when the altitude above ground reaches 0 and ``non_finite`` when the state
-   stops being finite. The extremes are taken from the frames flown.
+4. JSBSim flies on through NaN and holds the aircraft on its contact points (the CG never
+   reaches the ground), so the harness ends the run: with status ``non_finite`` at the first
+   frame whose state is not finite (that frame left out), and with status ``ground_impact`` at
+   the first frame on which any contact point of ``<ground_reactions>`` (gear bogie or
+   structural point) touches the ground: a non-zero ground-reaction force
+   (``forces/fb[xyz]-gear-lbs``; a compressed contact always pushes) or the CG altitude above
+   ground <= 0. That frame is the last one recorded: its state was integrated from the
+   airborne frame before (JSBSim propagates before it computes the ground reactions, and its
+   ``accelerations/Nz`` is that of the previous frame's forces), so no crash load enters the
+   extremes. The reason gives the time, the true airspeed and the most compressed contact.
+   The extremes are taken from the frames flown, within the extremes window of
+   :mod:`icerisk.flight.extremes`.
 
 Recording goes into a preallocated list of per-frame tuples (turned into arrays at the end); a
 campaign records only the channels the extremes need,
@@ -31,6 +40,7 @@ import numpy as np
 
 from icerisk.fdm.session import FT_PER_M, FDMSession, session
 from icerisk.flight.backend import FlightResult, RunRecord, failed_record
+from icerisk.flight.contacts import impact_reason, load_contacts
 from icerisk.flight.extremes import run_extremes
 from icerisk.flight.run_properties import engage_properties, run_properties
 from icerisk.pilot import ScalarPilot, attitude_target_deg
@@ -77,6 +87,16 @@ class JSBSimBackend:
 
     def __init__(self, fdm: FDMSession | None = None):
         self.fdm = fdm or session()
+        contacts = load_contacts(self.fdm.root / "aircraft" / self.fdm.aircraft
+                                 / f"{self.fdm.aircraft}.xml")
+        units = int(self.fdm.get("gear/num-units"))
+        if units != len(contacts):
+            raise ValueError(f"JSBSim has {units} ground contacts, the aircraft file "
+                             f"{len(contacts)}")
+        #: (name, compression property) of each contact, in JSBSim's unit order.
+        self.contacts = tuple(
+            (c.name, f"{'gear' if c.kind == 'BOGEY' else 'contact'}/unit[{i}]/compression-ft")
+            for i, c in enumerate(contacts))
 
     def fly(self, scenarios: Sequence[ResolvedScenario], *,
             timeseries: bool = False) -> list[FlightResult]:
@@ -138,6 +158,7 @@ class JSBSimBackend:
         n_frames = int(round(scenario.duration_s / scenario.dt_s)) + 1
         (g_vt, g_alpha, g_theta, g_q, g_nz, g_phi, g_h, g_agl, g_mach, g_eta,
          g_theta_sensed, g_phi_sensed) = (self._fast_getter(prop) for _, prop, _ in CORE_CHANNELS)
+        g_fx, g_fy, g_fz = (self._fast_getter(f"forces/fb{axis}-gear-lbs") for axis in "xyz")
         details = [self._fast_getter(prop) for _, prop, _ in channels[len(CORE_CHANNELS):]]
         rows: list = [None] * n_frames
         nodes = self.fdm.exec.get_property_manager()
@@ -164,8 +185,9 @@ class JSBSimBackend:
             if not math.isfinite(vt + alpha + theta + h + theta_sensed):
                 status, reason = "non_finite", f"non-finite state at t = {k * scenario.dt_s:.2f} s"
                 return np.array(rows[:k], dtype=float).reshape(k, len(channels)), status, reason
-            if agl <= 0.0:
-                status, reason = "ground_impact", f"ground impact at t = {k * scenario.dt_s:.2f} s"
+            if agl <= 0.0 or g_fx() != 0.0 or g_fy() != 0.0 or g_fz() != 0.0:
+                status = "ground_impact"
+                reason = impact_reason(k * scenario.dt_s, vt * M_PER_FT, self._first_contact())
                 break
             if k == n_frames - 1:
                 break
@@ -179,6 +201,12 @@ class JSBSimBackend:
                     set_wheel(roll_step(-phi_sensed))  # wings level: bank target 0
             step()
         return np.array(rows[:k + 1], dtype=float), status, reason
+
+    def _first_contact(self) -> str:
+        """Name of the most compressed contact point (the CG itself if none is compressed)."""
+        compression = [self.fdm.get(prop) for _, prop in self.contacts]
+        deepest = max(range(len(compression)), key=compression.__getitem__)
+        return self.contacts[deepest][0] if compression[deepest] > 0.0 else "CG"
 
     @staticmethod
     def _series(rows: np.ndarray, channels, dt_s: float) -> dict[str, np.ndarray]:

@@ -31,7 +31,7 @@ EXTREME_FIELDS = (
     "v_c_mps", "alpha_c_deg",
 )
 #: Boolean flags of a run.
-FLAG_FIELDS = ("stall_exceeded", "ground_impact", "non_finite")
+FLAG_FIELDS = ("stall_exceeded", "ground_impact", "non_finite", "extreme_at_end")
 
 
 @dataclass

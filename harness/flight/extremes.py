@@ -1,7 +1,22 @@
 """Extremes and flags of a run from its time series (arrays ``(T,)`` or a batch ``(T, B)``).
 
 Frames after a run's end may be NaN (a batch whose members end at different times): every
-reduction ignores NaN. The stall limits are those of the aircraft model (:mod:`icerisk.envelope`)
+reduction ignores NaN.
+
+The extremes window
+-------------------
+The extremes are taken from t = 0 to the end of the *extremes window*, :data:`SETTLE_S` after
+the run's last scheduled event (the end of the icing ramp when eta_final > 0, the onset of
+every active fault; :func:`extremes_window_end_s`), or to the end of the run if it ends
+earlier (ground impact, non-finite state, or a run shorter than the window). A run without any
+event is taken whole. So a run flown longer than its window has the same extremes as one that
+stops at the window's end. ``extreme_at_end`` flags a run whose V_min or alpha_max lies on the
+last frame taken (the extreme was still developing there, so it depends on where the window or
+the run ends).
+
+Stall limits
+------------
+The stall limits are those of the aircraft model (:mod:`icerisk.envelope`)
 at the run's configuration, evaluated at the frame of the extreme they are compared with:
 
 - ``alpha_c_deg`` = stall AOA at the flap setting, the Mach number and the icing severity eta of
@@ -20,6 +35,14 @@ from functools import partial
 
 import numpy as np
 
+#: Settling period (s) of the extremes window after the last scheduled event: two periods of the
+#: short-period and roll transients and one full cycle of the phugoid (period about 60-70 s at
+#: the study point, docs/harness.md).
+SETTLE_S = 120.0
+
+#: Boolean results of :func:`extremes` and :func:`stall_limits`.
+FLAGS = ("stall_exceeded", "extreme_at_end")
+
 #: Time-series columns the extremes need (units in the names).
 REQUIRED = ("time_s", "airspeed_mps", "alpha_deg", "theta_deg", "q_deg_s", "nz_g", "phi_deg",
             "altitude_m", "mach", "eta")
@@ -29,8 +52,28 @@ def _take(values: np.ndarray, index: np.ndarray) -> np.ndarray:
     return np.take_along_axis(values, index[None, ...], axis=0)[0]
 
 
-def extremes(series: Mapping[str, np.ndarray], initial_altitude_m) -> dict[str, np.ndarray]:
-    """Return the extremes of the time series, one value per run.
+def extremes_window_end_s(scenario) -> float:
+    """Return the end (s) of a run's extremes window (see the module docstring).
+
+    Parameters
+    ----------
+    scenario : icerisk.scenario.ResolvedScenario
+        The run: its icing ramp and faults.
+
+    Returns
+    -------
+    float
+        Last event time plus :data:`SETTLE_S`, or ``inf`` for a run without events.
+    """
+    events = [fault.onset_s for fault in scenario.faults if fault.mode != "none"]
+    if scenario.icing.eta_final > 0.0:
+        events.append(scenario.icing.tmax_s)
+    return max(events) + SETTLE_S if events else math.inf
+
+
+def extremes(series: Mapping[str, np.ndarray], initial_altitude_m,
+             window_end_s=math.inf) -> dict[str, np.ndarray]:
+    """Return the extremes of the time series within the extremes window, one value per run.
 
     Parameters
     ----------
@@ -38,6 +81,9 @@ def extremes(series: Mapping[str, np.ndarray], initial_altitude_m) -> dict[str, 
         Columns of :data:`REQUIRED`, each ``(T,)`` or ``(T, B)``; NaN frames are ignored.
     initial_altitude_m : float or array_like, shape (B,)
         Altitude at the start (m), for the altitude loss.
+    window_end_s : float or array_like, shape (B,)
+        End of each run's extremes window (s, :func:`extremes_window_end_s`); frames later than
+        it are ignored. Default: the whole series.
 
     Returns
     -------
@@ -64,11 +110,15 @@ def extremes(series: Mapping[str, np.ndarray], initial_altitude_m) -> dict[str, 
     scalar = len(shape) == 1
     if scalar:
         arrays = {k: v[:, None] for k, v in arrays.items()}
+    late = arrays["time_s"] > np.asarray(window_end_s, dtype=float) + 1e-9
+    if np.any(late):
+        arrays = {k: np.where(late, np.nan, v) for k, v in arrays.items()}
     speed, alpha = arrays["airspeed_mps"], arrays["alpha_deg"]
     if np.any(np.all(np.isnan(speed), axis=0)) or np.any(np.all(np.isnan(alpha), axis=0)):
         raise ValueError("extremes: a run has no finite airspeed or alpha frame")
     i_vmin = np.nanargmin(speed, axis=0)
     i_amax = np.nanargmax(alpha, axis=0)
+    i_last = speed.shape[0] - 1 - np.argmax(np.isfinite(speed[::-1]), axis=0)
     out = {
         "v_min_mps": _take(speed, i_vmin),
         "t_v_min_s": _take(arrays["time_s"], i_vmin),
@@ -87,6 +137,7 @@ def extremes(series: Mapping[str, np.ndarray], initial_altitude_m) -> dict[str, 
         "altitude_at_v_min_m": _take(arrays["altitude_m"], i_vmin),
         "mach_at_alpha_max": _take(arrays["mach"], i_amax),
         "eta_at_alpha_max": _take(arrays["eta"], i_amax),
+        "extreme_at_end": (i_vmin == i_last) | (i_amax == i_last),
     }
     if scalar:
         out = {k: v.reshape(()) for k, v in out.items()}
@@ -142,7 +193,7 @@ def run_extremes(series: Mapping[str, np.ndarray], scenario, status: str) -> tup
     from icerisk import envelope
 
     init = scenario.initial
-    found = extremes(series, init.altitude_m)
+    found = extremes(series, init.altitude_m, extremes_window_end_s(scenario))
     shape = scenario.icing.shape
     note = ""
     try:
@@ -152,7 +203,8 @@ def run_extremes(series: Mapping[str, np.ndarray], scenario, status: str) -> tup
     except ValueError as error:
         found.update(alpha_c_deg=math.nan, v_c_mps=math.nan, stall_exceeded=False)
         note = f"stall limits not evaluated: {error}"
-    values = {k: float(v) for k, v in found.items() if k != "stall_exceeded"}
+    values = {k: float(v) for k, v in found.items() if k not in FLAGS}
     values.update(stall_exceeded=bool(found["stall_exceeded"]),
+                  extreme_at_end=bool(found["extreme_at_end"]),
                   ground_impact=status == "ground_impact", non_finite=status == "non_finite")
     return values, note

@@ -13,6 +13,13 @@ one column of the arrays. The sequence of one frame mirrors the JSBSim backend
 3. the frame is recorded and the pilot (:class:`icerisk.pilot.PilotModel`) reads
    ``sensors/theta-deg``.
 
+A draw ends, as on the JSBSim backend, with status ``non_finite`` at the first frame whose state
+is not finite (that frame left out) and with status ``ground_impact`` at the first frame on which
+the lowest contact point of the aircraft file's ``<ground_reactions>`` (the gear bogies with the
+gear down, the structural points always) is at or below the ground (flat, at sea level), from
+the CG altitude and the attitude of that frame (:mod:`icerisk.flight.contacts`); that frame is
+the last one recorded, and the reason gives the time, the true airspeed and the lowest contact.
+
 The trim is longitudinal, in the direct law with the column at 0, like the JSBSim backend's:
 alpha, the common throttle command and ``fcs/pitch-trim-cmd-norm`` are solved so that
 udot = wdot = qdot = 0, with the surfaces produced by the control system files themselves.
@@ -29,8 +36,9 @@ from pathlib import Path
 import numpy as np
 
 from icerisk import aircraft, envelope, paths, xmlfunc
+from icerisk.flight import contacts as ground
 from icerisk.flight.backend import FlightResult, RunRecord, failed_record
-from icerisk.flight.extremes import extremes, stall_limits
+from icerisk.flight.extremes import extremes, extremes_window_end_s, stall_limits
 from icerisk.flight.run_properties import engage_properties, run_properties
 from icerisk.native import dynamics, eom
 from icerisk.native.airframe import load_airframe
@@ -101,6 +109,7 @@ class NativeSimulator:
             for element in xmlfunc.parse_xml_file(path).findall("system")
         ]
         self.system_files = systems
+        self.contacts = ground.load_contacts(path)
         self.gravity_fps2 = gravity_fps2
         self.aero_controls = sorted(
             name for name in self.airframe.aero.inputs if name not in dynamics.STATE_PROPERTIES
@@ -311,6 +320,8 @@ class NativeSimulator:
         run = [run_properties(s) for s in scenarios]
         airframe = self.airframe.loaded(run[0])
         model = NativeAircraft(airframe, first.dt_s, self.gravity_fps2)
+        touching = ground.in_contact_set(self.contacts, first.initial.gear_down)
+        arms_ft = ground.body_arms_ft(touching, airframe.cg_in)
         system = self._new_system()
         props = {name: np.full(n, value) for name, value in system.defaults.items()}
         for name in run[0]:
@@ -386,7 +397,14 @@ class NativeSimulator:
             for name in names:
                 data[name][k] = np.where(active, row[name], np.nan)
             finite = np.all(np.isfinite(frame.rigid), axis=0) & np.isfinite(row["theta_sensed_deg"])
-            impact = active & finite & (row["altitude_agl_m"] <= 0.0)
+            with np.errstate(invalid="ignore"):
+                heights_ft = ground.contact_heights_ft(
+                    row["altitude_m"] / M_PER_FT, np.radians(row["phi_deg"]),
+                    np.radians(row["theta_deg"]), arms_ft)
+                lowest = np.argmin(np.nan_to_num(heights_ft, nan=np.inf), axis=0)
+                impact = active & finite & (
+                    (np.take_along_axis(heights_ft, lowest[None], axis=0)[0] <= 0.0)
+                    | (row["altitude_agl_m"] <= 0.0))
             lost = active & ~finite
             for i in np.flatnonzero(lost):
                 status[i], reasons[i] = (
@@ -397,10 +415,9 @@ class NativeSimulator:
                     data[name][k:, i] = np.nan
                 last_frame[i] = k - 1
             for i in np.flatnonzero(impact):
-                status[i], reasons[i] = (
-                    "ground_impact",
-                    f"ground impact at t = {k * first.dt_s:.2f} s",
-                )
+                status[i] = "ground_impact"
+                reasons[i] = ground.impact_reason(
+                    k * first.dt_s, row["airspeed_mps"][i], touching[lowest[i]].name)
                 last_frame[i] = k
             active &= ~(impact | lost)
             if k == n_frames - 1 or not active.any():
@@ -489,7 +506,8 @@ class NativeSimulator:
                 (np.arange(n_frames) * dt)[:, None], (n_frames, chunk.size)
             )
             altitude = np.array([scenarios[i].initial.altitude_m for i in chunk])
-            found = extremes(batch, altitude)
+            ends = np.array([extremes_window_end_s(scenarios[i]) for i in chunk])
+            found = extremes(batch, altitude, ends)
             parts.append({name: np.broadcast_to(v, chunk.shape) for name, v in found.items()})
         return {name: np.concatenate([part[name] for part in parts]) for name in parts[0]}
 
@@ -561,6 +579,7 @@ class NativeSimulator:
                 extremes={
                     **{k: float(v) for k, v in found.items()},
                     "stall_exceeded": bool(found["stall_exceeded"]),
+                    "extreme_at_end": bool(found["extreme_at_end"]),
                     "ground_impact": status[i] == "ground_impact",
                     "non_finite": status[i] == "non_finite",
                 },
