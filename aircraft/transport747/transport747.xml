@@ -168,7 +168,8 @@
       <brake_group> RIGHT </brake_group>
       <retractable> 1 </retractable>
     </contact>
-    <!-- structural contacts [I]: nose, tail-strike point, wing tips, outboard engine pods -->
+    <!-- structural contacts [I]: nose, tail-strike point, wing tips, all four engine pods
+         (nacelle bottoms 35 in below the thrust lines of <propulsion>) -->
     <contact type="STRUCTURE" name="NOSE_TIP">
       <location unit="IN"> <x> 20.0 </x> <y> 0.0 </y> <z> -60.0 </z> </location>
       <static_friction> 1.0 </static_friction>
@@ -206,6 +207,20 @@
     </contact>
     <contact type="STRUCTURE" name="RIGHT_OUTBOARD_POD">
       <location unit="IN"> <x> 1300.0 </x> <y> 830.0 </y> <z> -110.0 </z> </location>
+      <static_friction> 1.0 </static_friction>
+      <dynamic_friction> 1.0 </dynamic_friction>
+      <spring_coeff unit="LBS/FT"> 400000.0 </spring_coeff>
+      <damping_coeff unit="LBS/FT/SEC"> 80000.0 </damping_coeff>
+    </contact>
+    <contact type="STRUCTURE" name="LEFT_INBOARD_POD">
+      <location unit="IN"> <x> 1080.0 </x> <y> -470.0 </y> <z> -110.0 </z> </location>
+      <static_friction> 1.0 </static_friction>
+      <dynamic_friction> 1.0 </dynamic_friction>
+      <spring_coeff unit="LBS/FT"> 400000.0 </spring_coeff>
+      <damping_coeff unit="LBS/FT/SEC"> 80000.0 </damping_coeff>
+    </contact>
+    <contact type="STRUCTURE" name="RIGHT_INBOARD_POD">
+      <location unit="IN"> <x> 1080.0 </x> <y> 470.0 </y> <z> -110.0 </z> </location>
       <static_friction> 1.0 </static_friction>
       <dynamic_friction> 1.0 </dynamic_friction>
       <spring_coeff unit="LBS/FT"> 400000.0 </spring_coeff>

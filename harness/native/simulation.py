@@ -374,6 +374,7 @@ class NativeSimulator:
         status = np.array(["ok"] * n, dtype=object)
         reasons = [""] * n
         active = np.ones(n, dtype=bool)
+        diverged = np.zeros(n, dtype=bool)  # the integration of a draw gave a non-finite state
         last_frame = np.full(n, n_frames - 1)
 
         # the trimmed frame's loads give the auxiliary values the first frame reads
@@ -396,7 +397,9 @@ class NativeSimulator:
             row = self._row(frame.rigid, condition, props, nz, throttle, column, timeseries)
             for name in names:
                 data[name][k] = np.where(active, row[name], np.nan)
-            finite = np.all(np.isfinite(frame.rigid), axis=0) & np.isfinite(row["theta_sensed_deg"])
+            finite = (~diverged & np.all(np.isfinite(frame.rigid), axis=0)
+                      & np.isfinite(row["airspeed_mps"] + row["alpha_deg"]
+                                    + row["theta_sensed_deg"]))
             with np.errstate(invalid="ignore"):
                 heights_ft = ground.contact_heights_ft(
                     row["altitude_m"] / M_PER_FT, np.radians(row["phi_deg"]),
@@ -429,7 +432,11 @@ class NativeSimulator:
                 0.0,
             )
             column = np.where(flying, pilots.step(target - row["theta_sensed_deg"]), 0.0)
-            keep = np.where(np.all(np.isfinite(new.rigid), axis=0), new.rigid, frame.rigid)
+            # a draw whose next state is not finite keeps its last state (so the batch's other
+            # arrays stay finite) and ends as non_finite at the next frame, as on JSBSim
+            stepped = np.all(np.isfinite(new.rigid), axis=0)
+            diverged |= ~stepped
+            keep = np.where(stepped, new.rigid, frame.rigid)
             frame = FrameState(keep, new.n2_pct, np.nan_to_num(new.alphadot_rad_s), new.time_s)
         wall = (time.perf_counter() - start) / n
         return self._results(scenarios, data, status, reasons, last_frame, trim, timeseries, wall)
