@@ -1,4 +1,4 @@
-"""Ground contact of any part of the airframe ends a flight, on both backends.
+"""Abnormal endings on both backends: ground contact of any part of the airframe, non-finite state.
 
 References: the contact geometry against closed forms (a point ahead of the CG rises by
 L sin(theta), a wing tip falls by y sin(phi)); JSBSim's detection (ground-reaction forces)
@@ -136,6 +136,7 @@ def test_jsbsim_dive_ends_at_the_first_contact(jsbsim):
         300.0 - ts["altitude_m"].min(), abs=1e-9)
 
 
+@pytest.mark.slow
 def test_jsbsim_long_paper_case_ends_on_the_ground(jsbsim):
     # `icerisk fly paper-case --set scenario.duration_s=900` used to lose 2998 m and end `ok`
     long = jsbsim.fly([resolve(["scenario.duration_s=900"])], timeseries=True)[0]
@@ -155,6 +156,7 @@ def test_jsbsim_long_paper_case_ends_on_the_ground(jsbsim):
         assert rec.extremes[key] == short.extremes[key], key
 
 
+@pytest.mark.slow
 def test_jsbsim_low_campaign_runs_on_the_ground_are_ground_impacts(jsbsim):
     # `icerisk campaign paper-case --set initial.altitude_m=1000 --runs 20` had 9 runs on the
     # ground, all `ok`; 6 of its draws here. Each run's status must agree with the geometry of
@@ -173,39 +175,100 @@ def test_jsbsim_low_campaign_runs_on_the_ground_are_ground_impacts(jsbsim):
 
 
 # ---------------------------------------------------------------------- native vs JSBSim
-def check_same_ending(jsbsim_record, native_record):
-    assert native_record.status == jsbsim_record.status == "ground_impact"
-    t_j, v_j, name_j = REASON.match(jsbsim_record.reason).groups()
-    t_n, v_n, name_n = REASON.match(native_record.reason).groups()
-    # within one frame; speeds within 0.5 m/s (the backends' airspeeds agree to about 0.1 m/s
-    # over these flights, tests/test_native_flight.py)
-    assert abs(float(t_n) - float(t_j)) <= DT_S + 1e-9
-    assert float(v_n) == pytest.approx(float(v_j), abs=0.5)
+def check_same_ending(jsbsim_result, native_result):
+    """Same status, contact and speed; each backend stops at the first frame its own lowest
+    contact point is on the ground; return the two contact times (s)."""
+    times = []
+    for result in (jsbsim_result, native_result):
+        assert result.record.status == "ground_impact"
+        lowest, which = lowest_heights_ft(result.timeseries)
+        assert lowest[-1] <= 0.0 < np.min(lowest[:-1])
+        t, v, name = REASON.match(result.record.reason).groups()
+        assert name == which[-1]
+        times.append((float(t), float(v), name))
+    (t_j, v_j, name_j), (t_n, v_n, name_n) = times
     assert name_n == name_j
+    # speeds within 0.5 m/s (the backends' airspeeds agree to about 0.2 m/s over these
+    # flights, tests/test_native_flight.py)
+    assert v_n == pytest.approx(v_j, abs=0.5)
+    return t_j, t_n
 
 
 def test_native_dive_ends_like_jsbsim(jsbsim, native):
     scenario = resolve(DIVE)
-    j = jsbsim.fly([scenario])[0].record
+    j = jsbsim.fly([scenario], timeseries=True)[0]
     n = native.fly([scenario], timeseries=True)[0]
-    check_same_ending(j, n.record)
+    t_j, t_n = check_same_ending(j, n)
+    assert abs(t_n - t_j) <= DT_S + 1e-9  # within one frame
     assert n.timeseries["altitude_agl_m"][-1] > 20.0
     for key in ("nz_max_g", "nz_min_g", "theta_min_deg"):
         # extremes up to contact agree to the cross-check's precision
-        assert n.record.extremes[key] == pytest.approx(j.extremes[key], abs=0.05), key
+        assert n.record.extremes[key] == pytest.approx(j.record.extremes[key], abs=0.05), key
 
 
 @pytest.mark.slow
-def test_native_low_campaign_draws_end_like_jsbsim(jsbsim, native):
-    runs = resolved_runs(sc.load("paper-case", ["initial.altitude_m=1000"]), 0, 3)
-    jsb = [r.record for r in jsbsim.fly(runs)]
-    nat = [r.record for r in native.fly(runs)]
-    assert [r.status for r in jsb] == [r.status for r in nat]
-    impacts = [(a, b) for a, b in zip(jsb, nat, strict=True) if a.status == "ground_impact"]
-    assert impacts
-    for a, b in impacts:
-        t_a = float(REASON.match(a.reason).group(1))
-        t_b = float(REASON.match(b.reason).group(1))
-        # a shallow, slow descent after 300+ s of flight: the backends' altitudes differ by
-        # up to a few metres there, a fraction of a second at a 2-5 m/s sink rate
-        assert abs(t_a - t_b) < 2.0
+def test_native_contacts_in_a_batch_end_like_jsbsim(jsbsim, native):
+    # one batch of three draws that touch with different parts of the airframe: the nose (the
+    # dive), the right outboard pod (left elevator jammed down: a descending right turn) and
+    # the right wing tip (left aileron jammed: a spiral dive)
+    base = ["scenario.duration_s=60", "initial.altitude_m=300", "icing.eta_final=0",
+            "faults.aoa.mode=none", "pilot.task=none"]
+    scenarios = [
+        resolve([*DIVE, "scenario.duration_s=60"]),
+        resolve([*base, "faults.elevator_left.value_deg=15", "faults.elevator_left.onset_s=1"]),
+        resolve([*base, "faults.aileron_left.mode=stuck", "faults.aileron_left.value_deg=20",
+                 "faults.aileron_left.onset_s=1"]),
+    ]
+    jsb = jsbsim.fly(scenarios, timeseries=True)
+    nat = native.fly(scenarios, timeseries=True)
+    assert [REASON.match(r.record.reason).group(3) for r in jsb] == [
+        "NOSE_TIP", "RIGHT_OUTBOARD_POD", "RIGHT_WING_TIP"]
+    for a, b in zip(jsb, nat, strict=True):
+        t_j, t_n = check_same_ending(a, b)
+        # After 25-35 s the backends' altitudes differ by a few metres (flat Earth against
+        # WGS84: the ground falls d^2 / 2R = 1.8 m below a 4.8 km path, plus the integrators),
+        # so the contact times may differ by that height over the sink rate, plus one frame.
+        k = min(len(a.timeseries["time_s"]), len(b.timeseries["time_s"])) - 1
+        dh_m = abs(a.timeseries["altitude_m"][k] - b.timeseries["altitude_m"][k])
+        sink_mps = -np.diff(b.timeseries["altitude_m"][k - 1:k + 1])[0] / DT_S
+        assert abs(t_n - t_j) <= dh_m / sink_mps + DT_S + 1e-9, (t_j, t_n, dh_m, sink_mps)
+
+
+def test_non_finite_state_ends_both_backends_alike(jsbsim, native, monkeypatch):
+    # The same fault on both: the state turns NaN at frame 100 (t = 2.00 s). JSBSim: the
+    # airspeed reading is NaN from frame 100 on; native: the integration step of frame 99
+    # returns a NaN state (x_100). Both must stop there, keep frames 0..99 and say so.
+    from icerisk.fdm import fly as flight
+    from icerisk.native.model import FrameState, NativeAircraft
+
+    real_getter = flight.JSBSimBackend._fast_getter
+
+    def getter(self, name):
+        get = real_getter(self, name)
+        if name != "velocities/vt-fps":
+            return get
+        calls = iter(range(10**9))
+        return lambda: math.nan if next(calls) >= 100 else get()
+
+    real_step = NativeAircraft.step
+    steps = iter(range(10**9))
+
+    def step(self, frame, controls, throttle):
+        new, values = real_step(self, frame, controls, throttle)
+        if next(steps) >= 99:
+            new = FrameState(np.full_like(new.rigid, np.nan), new.n2_pct, new.alphadot_rad_s,
+                             new.time_s)
+        return new, values
+
+    monkeypatch.setattr(flight.JSBSimBackend, "_fast_getter", getter)
+    monkeypatch.setattr(NativeAircraft, "step", step)
+    scenario = resolve(["scenario.duration_s=20"])
+    from icerisk.fdm.fly import JSBSimBackend
+
+    j = JSBSimBackend(jsbsim.fdm).fly([scenario], timeseries=True)[0]
+    n = native.fly([scenario], timeseries=True)[0]
+    for result in (j, n):
+        assert result.record.status == "non_finite" and result.record.extremes["non_finite"]
+        assert result.record.reason == "non-finite state at t = 2.00 s"
+        assert len(result.timeseries["time_s"]) == 100
+        assert np.all(np.isfinite(result.timeseries["airspeed_mps"]))
