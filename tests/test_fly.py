@@ -7,7 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from icerisk.flight.extremes import REQUIRED, extremes, stall_limits
+from icerisk.flight.extremes import (
+    REQUIRED,
+    SETTLE_S,
+    extremes,
+    extremes_window_end_s,
+    stall_limits,
+)
 
 DT_S = 0.02
 
@@ -78,6 +84,61 @@ def test_stall_limits_use_the_frame_of_each_extreme():
     assert calls["speed"][4] == pytest.approx(3000.0 - 2.0 * 2.5)
     assert not bool(stall_limits(found, 5.6e5, 10.0, lambda *a: 9.0,
                                  lambda *a: 100.0)["stall_exceeded"])
+
+
+def test_extremes_window_ignores_frames_after_its_end():
+    series = synthetic()  # 20 s
+    found = extremes(series, 3000.0, window_end_s=7.0)
+    alone = extremes({k: v[:351] for k, v in series.items()}, 3000.0)  # frames 0..350: 0..7 s
+    assert found == alone
+    assert found["altitude_loss_m"] == pytest.approx(14.0, abs=1e-9)  # 2 m/s over 7 s, not 40
+    # a batch with one window per run: each run as if flown alone to its window's end
+    batch = {k: np.stack([v, v], axis=1) for k, v in series.items()}
+    both = extremes(batch, np.array([3000.0, 3000.0]), window_end_s=np.array([7.0, np.inf]))
+    whole = extremes(series, 3000.0)
+    for key in alone:
+        assert both[key][0] == alone[key] and both[key][1] == whole[key], key
+
+
+def test_extreme_at_end_flags_an_extreme_on_the_last_frame_taken():
+    series = synthetic()
+    # to 5 s: V_min 110 m/s and alpha_max 8 deg at 2.5 s, inside the window
+    assert not extremes(series, 3000.0, window_end_s=5.0)["extreme_at_end"]
+    # to 2 s: the speed still falls, so V_min is the last frame's 120 - 10 sin(0.4 pi)
+    early = extremes(series, 3000.0, window_end_s=2.0)
+    assert bool(early["extreme_at_end"])
+    assert early["v_min_mps"] == pytest.approx(120.0 - 10.0 * math.sin(0.4 * math.pi), abs=1e-12)
+    assert early["t_v_min_s"] == pytest.approx(2.0, abs=1e-12)
+    # each extreme on its own: V_min at the end with alpha_max inside, and the reverse
+    t = series["time_s"]
+    peaked = {**series, "alpha_deg": 5.0 + np.exp(-((t - 1.0) ** 2))}  # alpha_max at 1 s
+    assert bool(extremes(peaked, 3000.0, window_end_s=2.0)["extreme_at_end"])
+    dipped = {**series, "airspeed_mps": 120.0 - np.exp(-((t - 1.0) ** 2))}  # V_min at 1 s
+    assert bool(extremes(dipped, 3000.0, window_end_s=2.0)["extreme_at_end"])  # alpha rises
+    assert not extremes({**dipped, "alpha_deg": peaked["alpha_deg"]}, 3000.0,
+                        window_end_s=2.0)["extreme_at_end"]
+    # a run that ended early (NaN tail) is judged at its own last frame
+    tail = {k: v.copy() for k, v in series.items()}
+    for name in REQUIRED:
+        tail[name][101:] = np.nan  # ended at 2 s
+    assert bool(extremes(tail, 3000.0)["extreme_at_end"])
+
+
+def test_extremes_window_closes_a_settling_period_after_the_last_event():
+    from icerisk import scenario as sc
+
+    def end(sets):
+        return extremes_window_end_s(sc.load("paper-case", sets).resolve())
+
+    assert SETTLE_S == 120.0
+    assert end([]) == 420.0  # icing ramp and both faults at 300 s
+    assert end(["faults.aoa.onset_s=250", "faults.elevator_left.onset_s=100"]) == 420.0
+    assert end(["icing.tmax_s=350"]) == 470.0
+    assert end(["icing.eta_final=0", "faults.elevator_left.onset_s=20"]) == 420.0  # AOA at 300
+    assert end(["icing.eta_final=0", "faults.aoa.mode=none",
+                "faults.elevator_left.onset_s=20"]) == 140.0
+    assert end(["icing.eta_final=0", "faults.aoa.mode=none",
+                "faults.elevator_left.mode=none"]) == math.inf
 
 
 def test_extremes_refuse_incomplete_series():
@@ -207,9 +268,24 @@ def test_ground_impact_ends_the_run(backend):
                            "faults.elevator_right.onset_s=1", "pilot.task=none"])
     rec, ts = result.record, result.timeseries
     assert rec.status == "ground_impact" and rec.extremes["ground_impact"]
-    assert ts["altitude_agl_m"][-1] <= 0.0 < ts["altitude_agl_m"][-2]
-    assert rec.extremes["altitude_loss_m"] >= 300.0 - 1.0  # terrain at sea level here
+    assert rec.reason.startswith(f"ground impact at t = {ts['time_s'][-1]:.2f} s")
+    # the nose touches first, with the CG still about 27 m up (tests/test_ground_contact.py
+    # checks the contact geometry)
+    assert ts["altitude_agl_m"][-1] > 20.0 and rec.extremes["altitude_loss_m"] > 250.0
     assert ts["time_s"][-1] < 120.0
+
+
+def test_a_longer_run_has_the_extremes_of_its_window(backend):
+    # events at 1 s: the window closes at 121 s; a 161 s flight must give the 121 s flight's
+    # extremes, while the whole 161 s series would give others
+    sets = ["icing.t0_s=0", "icing.tmax_s=1", "faults.aoa.onset_s=1",
+            "faults.elevator_left.onset_s=1"]
+    short = fly(backend, [*sets, "scenario.duration_s=121"])
+    long = fly(backend, [*sets, "scenario.duration_s=161"])
+    assert long.record.status == short.record.status == "ok"
+    assert long.record.extremes == short.record.extremes
+    whole = extremes(long.timeseries, 3000.0)
+    assert float(whole["v_min_mps"]) != short.record.extremes["v_min_mps"]
 
 
 def test_non_finite_state_ends_the_run(backend, monkeypatch):

@@ -39,6 +39,34 @@ def test_extremes_in_chunks_equal_the_whole_batch(monkeypatch):
         assert a.record.status == b.record.status
 
 
+def test_native_extremes_use_each_draws_window():
+    """The batch extremes take each draw's own window (icerisk.flight.extremes): a draw whose
+    faults start at 1 s (window to 121 s) and one with faults at 300 s (window to 420 s) over
+    the same 200 s recording equal the single-series extremes cut at 121 s and uncut."""
+    import numpy as np
+
+    from icerisk.flight.extremes import REQUIRED, extremes
+    from icerisk.native.simulation import NativeSimulator
+
+    early = scenario.load("paper-case", ["icing.tmax_s=1", "faults.aoa.onset_s=1",
+                                         "faults.elevator_left.onset_s=1"]).resolve()
+    late = scenario.load("paper-case", []).resolve()
+    t = np.arange(10001) * 0.02
+    series = {"airspeed_mps": 120.0 - 0.05 * t, "alpha_deg": 4.0 + 0.01 * t,
+              "theta_deg": np.cos(t), "q_deg_s": np.sin(t), "nz_g": 1.0 + 0.1 * np.sin(t),
+              "phi_deg": np.sin(t / 7.0), "altitude_m": 3000.0 - t, "mach": 0.36 + 0 * t,
+              "eta": 0.3 + 0 * t}
+    data = {k: np.stack([v, v], axis=1).astype(np.float32) for k, v in series.items()}
+    found = NativeSimulator._extremes([early, late], data, np.array([0, 1]), 0.02, t.size)
+    single = {k: v.astype(np.float32).astype(float) for k, v in series.items()}
+    single["time_s"] = t
+    cut = extremes({k: single[k][:6051] for k in REQUIRED}, 3000.0)  # 0..121 s
+    whole = extremes({k: single[k] for k in REQUIRED}, 3000.0)
+    for key in cut:
+        assert found[key][0] == cut[key] and found[key][1] == whole[key], key
+    assert found["v_min_mps"][0] == pytest.approx(120.0 - 0.05 * 121.0, abs=1e-4)  # float32
+
+
 def test_native_backend_returns_one_record_per_scenario_in_order():
     runs = paper_runs(3)
     results = make_backend("native").fly(runs, timeseries=True)
