@@ -17,7 +17,7 @@ from collections.abc import Sequence
 #: Sub-command modules, in the order ``icerisk --help`` lists them.
 COMMAND_MODULES: tuple[str, ...] = (
     "trim", "modes", "fly", "campaign", "export", "analyze", "window", "hud", "compare",
-    "study", "factors",
+    "study", "factors", "reliability", "sensitivity",
 )
 
 

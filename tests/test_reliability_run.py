@@ -1,0 +1,101 @@
+"""The simulator-side reliability and sensitivity drivers on a closed-form 'flight' of known risk.
+
+The toy backend of tests/test_campaign.py flies v_min = 100 - 100 eta (V_c = 75 m/s) and
+alpha_max = 10 + 20 tau (alpha_c = 15 deg). With eta ~ N(0.2, 0.02) and tau ~ N(0.2, 0.01) the
+risk event (V_min < V_c or alpha_max > alpha_c) is eta > 0.25 or tau > 0.25: p = 1 - Phi(2.5)
+Phi(5) = 6.2099e-3, exact.
+"""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+
+import pytest
+from scipy import stats as sps
+
+from icerisk.campaign.runner import SerialExecutor
+from icerisk.study import reliability as drv
+from icerisk.study import sensitivity as sensitivity_drv
+
+TOY = "test_campaign:ToyBackend"
+EXACT_P = 1.0 - sps.norm.cdf(2.5) * sps.norm.cdf(5.0)
+
+
+@pytest.fixture()
+def toy_file(tmp_path):
+    path = tmp_path / "toy.toml"
+    path.write_text(
+        '[scenario]\nname = "toy"\nduration_s = 10.0\n[icing]\neta_final = 0.2\n'
+        '[distributions]\n"icing.eta_final" = { dist = "normal", mean = 0.2, std = 0.02 }\n'
+        '"pilot.tau_s" = { dist = "normal", mean = 0.2, std = 0.01 }\n')
+    return str(path)
+
+
+def _run(toy_file, out, **kw):
+    options = drv.ReliabilityOptions(**{"method": "subset", "runs_per_level": 200, "p0": 0.1,
+                                        "max_runs": 2000, "seed": 4, **kw})
+    return drv.run_reliability(toy_file, [], options, out, SerialExecutor(TOY), TOY,
+                               stream=open("/dev/null", "w"))
+
+
+def test_subset_simulation_on_the_driver_finds_the_exact_risk(toy_file, tmp_path):
+    summary = _run(toy_file, tmp_path / "ss")
+    assert summary["converged"]
+    # the stated 95 % interval covers the exact value (a single seeded run: the estimator's
+    # coverage is measured in tests/test_stats_reliability.py; here the driver's plumbing)
+    assert summary["ci_low"] <= EXACT_P <= summary["ci_high"]
+    assert summary["p"] == pytest.approx(EXACT_P, rel=0.6)
+    assert summary["beta"] == pytest.approx(-sps.norm.ppf(summary["p"]), rel=1e-12)
+    db = sqlite3.connect(tmp_path / "ss" / "results.sqlite")
+    n_runs = db.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
+    n_points = db.execute("SELECT COUNT(*) FROM reliability_points").fetchone()[0]
+    levels = db.execute("SELECT COUNT(DISTINCT level) FROM reliability_points").fetchone()[0]
+    assert n_runs == n_points == summary["n_flights"] and levels == len(summary["levels"])
+    assert (tmp_path / "ss" / "convergence.png").stat().st_size > 10_000
+
+
+def test_a_killed_run_resumes_to_the_same_answer(toy_file, tmp_path):
+    whole = _run(toy_file, tmp_path / "whole")
+    part = tmp_path / "part"
+    _run(toy_file, part)
+    db = sqlite3.connect(part / "results.sqlite")
+    cut = whole["n_flights"] // 2  # as if killed half-way through: later flights never stored
+    db.execute("DELETE FROM runs WHERE run_index >= ?", (cut,))
+    db.execute("DELETE FROM reliability_points WHERE run_index >= ?", (cut,))
+    db.commit()
+    db.close()
+    resumed = _run(toy_file, part)
+    assert resumed["flown_now"] == whole["n_flights"] - cut
+    for key in ("p", "cov", "ci_low", "ci_high", "n_flights"):
+        assert resumed[key] == whole[key], key
+
+
+def test_a_folder_of_another_run_is_refused_before_any_flight(toy_file, tmp_path):
+    _run(toy_file, tmp_path / "r", max_runs=400)
+    with pytest.raises(drv.ReliabilityError, match="seed = 4, this command has 5"):
+        _run(toy_file, tmp_path / "r", max_runs=400, seed=5)
+    with pytest.raises(drv.ReliabilityError, match="p0 N and 1/p0 must be integers"):
+        drv.ReliabilityOptions(runs_per_level=25, p0=0.3).check()
+
+
+def test_monte_carlo_stops_at_the_target_cov(toy_file, tmp_path):
+    summary = _run(toy_file, tmp_path / "mc", method="mc", target_cov=0.5, max_runs=4000)
+    k = summary["details"]["n_failures"]
+    # the first batch whose CoV sqrt((1 - p) / k) is <= 0.5 ends the run: k >= 4 failures
+    assert k >= 4 and summary["n_flights"] < 4000
+    assert summary["cov"] == pytest.approx(((1 - summary["p"]) / k) ** 0.5, rel=1e-12)
+    assert summary["ci_low"] <= EXACT_P <= summary["ci_high"]
+
+
+def test_given_data_indices_of_a_campaign_rank_the_driving_input(toy_file, tmp_path):
+    """V_min depends on eta only: its first-order index of eta is ~1, of tau ~0."""
+    _run(toy_file, tmp_path / "c", method="mc", max_runs=1000, target_cov=0.01)
+    result = sensitivity_drv.from_campaign(tmp_path / "c", seed=1)
+    v = result["indices"]["v_min_mps"]
+    by_name = dict(zip(result["inputs"], v["first"], strict=True))
+    # binning estimator on 1000 runs: bias and noise of a few hundredths
+    assert by_name["icing.eta_final"] == pytest.approx(1.0, abs=0.05)
+    assert abs(by_name["pilot.tau_s"]) < 0.05
+    written = sensitivity_drv.write(result, tmp_path / "s")
+    assert json.loads(written[0].read_text())["method"] == "given-data"
