@@ -11,6 +11,7 @@ import pytest
 
 from icerisk import envelope
 from icerisk.study.hud import (
+    FRAME_DPI,
     ICING_CAUTION_ETA,
     ICING_HEX,
     ICING_WARNING_ETA,
@@ -21,6 +22,7 @@ from icerisk.study.hud import (
     load_run,
     prepare,
     render_frame,
+    status_messages,
     write_hud,
 )
 from icerisk.window.palette import SHADE_HEX
@@ -28,7 +30,7 @@ from icerisk.window.palette import SHADE_HEX
 WEIGHT_LBF, FLAPS_DEG, MACH = 450_000.0, 10.0, 0.3
 
 
-def _write_run(folder, shape="all"):
+def _write_run(folder, shape="all", phi_deg=None, theta_deg=None):
     """A 20 s synthetic flight: eta ramps 0 -> 0.3, alpha climbs through the iced stall AOA.
 
     Alpha is placed relative to the stall AOA of the aircraft model at each instant, so the
@@ -40,8 +42,9 @@ def _write_run(folder, shape="all"):
     offset = np.where(t < 5, -8.0, np.where(t < 10, -3.0, np.where(t < 15, -1.0, 1.0)))
     columns = {
         "time_s": t, "airspeed_mps": np.full_like(t, 125.0), "alpha_deg": alpha_c + offset,
-        "theta_deg": np.full_like(t, 5.0), "phi_deg": np.where(t < 15, 0.0, 50.0),
-        "nz_g": np.ones_like(t), "altitude_m": np.full_like(t, 3000.0), "eta": eta,
+        "theta_deg": np.full_like(t, 5.0 if theta_deg is None else theta_deg),
+        "phi_deg": np.where(t < 15, 0.0, 50.0) if phi_deg is None else np.full_like(t, phi_deg),
+        "nz_g": np.ones_like(t), "altitude_m": 3000.0 - 2.0 * t, "eta": eta,
         "mach": np.full_like(t, MACH),
     }
     with (folder / "timeseries.csv").open("w", newline="") as handle:
@@ -140,3 +143,131 @@ def test_write_hud_outputs_and_errors(tmp_path):
         write_hud(run_dir, tmp_path / "out", time_s=99.0)
     with pytest.raises(HudError, match="timeseries.csv: missing"):
         load_run(tmp_path)
+
+
+# Attitude display geometry, from the pilot's view: display units span -1..1 over
+# _PITCH_SPAN = 40 deg of pitch, so one degree of pitch is 0.05 display units.
+UNITS_PER_DEG = 2.0 / 40.0
+
+
+def _expected_horizon(theta_deg, phi_deg):
+    """Centre and unit direction of the horizon line as the pilot must see it.
+
+    Banked right by phi, the world turns counter-clockwise by phi on the screen: the horizon
+    direction is (cos phi, sin phi) (right end up). Pitched up by theta, the horizon lies
+    theta * UNITS_PER_DEG below the aircraft symbol, measured along the horizon's normal,
+    which points to the sky at (-sin phi, cos phi).
+    """
+    p = np.deg2rad(phi_deg)
+    direction = np.array([np.cos(p), np.sin(p)])
+    sky_normal = np.array([-np.sin(p), np.cos(p)])
+    return -theta_deg * UNITS_PER_DEG * sky_normal, direction, sky_normal
+
+
+def _line(fig, gid):
+    return next(line for ax in fig.axes for line in ax.lines if line.get_gid() == gid)
+
+
+@pytest.mark.parametrize(("theta_deg", "phi_deg"), [(0.0, 30.0), (6.0, 42.6), (-4.0, -20.0)])
+def test_horizon_and_bank_pointer_follow_the_pilots_view(tmp_path, theta_deg, phi_deg):
+    replay = prepare(load_run(_write_run(tmp_path, phi_deg=phi_deg, theta_deg=theta_deg)))
+    fig, _ = render_frame(replay, 0, dpi=60)
+    try:
+        centre, direction, sky_normal = _expected_horizon(theta_deg, phi_deg)
+        line = _line(fig, "horizon")
+        ends = np.column_stack([line.get_xdata(), line.get_ydata()])
+        # both drawn end points lie on the expected horizon (rounding only: 1e-9 units)
+        offsets = (ends - centre) @ sky_normal
+        np.testing.assert_allclose(offsets, 0.0, atol=1e-9)
+        left, right = sorted(ends, key=lambda e: e[0])
+        # banked right: right end higher; banked left: right end lower
+        assert np.sign(right[1] - left[1]) == np.sign(phi_deg)
+        # the bank pointer's tip points to the sky, along the horizon's normal
+        tip = _patch(fig, "bank-pointer").get_xy()[0]
+        np.testing.assert_allclose(tip / np.linalg.norm(tip), sky_normal, atol=1e-9)
+        # and the pixels: ground below the horizon on the low wing's side, sky opposite.
+        # Sample 0.5 units either side of the horizon's centre, 0.12 units below and above it
+        # (clear of the aircraft symbol and the ladder); the ground and sky colours differ by
+        # > 100 in their channel sum, antialiasing cannot confuse them.
+        ax = next(a for a in fig.axes if any(p.get_gid() == "ground" for p in a.patches))
+        fig.canvas.draw()
+        buffer = np.asarray(fig.canvas.buffer_rgba())[:, :, :3].astype(int)
+        sky, ground = _hex_rgb("#3b7dd8"), _hex_rgb("#8c5a2b")
+        for side in (-1.0, 1.0):
+            x = centre[0] + side * 0.5
+            y_line = centre[1] + (x - centre[0]) * np.tan(np.deg2rad(phi_deg))
+            px, py = ax.transData.transform((x, y_line - 0.12))
+            rgb = buffer[int(buffer.shape[0] - py), int(px)]
+            assert np.abs(rgb - ground).sum() < np.abs(rgb - sky).sum(), (side, rgb)
+            px, py = ax.transData.transform((x, y_line + 0.12))
+            rgb = buffer[int(buffer.shape[0] - py), int(px)]
+            assert np.abs(rgb - sky).sum() < np.abs(rgb - ground).sum(), (side, rgb)
+    finally:
+        plt.close(fig)
+
+
+def test_pitch_up_moves_the_horizon_down_by_the_pitch_scale(tmp_path):
+    replay = prepare(load_run(_write_run(tmp_path, phi_deg=0.0, theta_deg=8.0)))
+    fig, _ = render_frame(replay, 0, dpi=60)
+    try:
+        ys = _line(fig, "horizon").get_ydata()
+        np.testing.assert_allclose(ys, -8.0 * UNITS_PER_DEG, atol=1e-12)
+    finally:
+        plt.close(fig)
+
+
+def test_status_messages_follow_the_channels(tmp_path):
+    replay = prepare(load_run(_write_run(tmp_path)))
+    run = replay.run
+    early = {m.system: m for m in status_messages(replay, frame_index(run, 0.0))}
+    assert early["ICING"].level == "normal" and early["DE-ICING"].level == "normal"
+    caution = {m.system: m for m in status_messages(replay, frame_index(run, 2.0))}
+    assert caution["ICING"].level == "caution" and "eta 0.060" in caution["ICING"].text
+    assert caution["DE-ICING"].level == "caution"  # ice present, eta not decreasing
+    # 125 m/s is below the flaps-10 placard (240 KCAS = 134 m/s TAS at 3000 m ISA)
+    assert caution["FLAPS"].level == "normal"
+    late = {m.system: m for m in status_messages(replay, frame_index(run, 18.0))}
+    assert late["ICING"].level == "warning" and "wing + tail" in late["ICING"].text
+    # alpha_prot = clean stall AOA - 4 deg (systems/fbw-pitch.xml); at eta 0.3 the iced stall
+    # AOA falls below it, which the display must call a degraded protection
+    clean = envelope.stall_alpha_deg(FLAPS_DEG, MACH, 0.0)
+    iced = envelope.stall_alpha_deg(FLAPS_DEG, MACH, 0.3)
+    assert (late["ENV PROT"].level == "warning") == (iced <= clean - 4.0)
+    state = hud_state(replay, frame_index(run, 18.0))
+    # altitude falls 2 m/s in the synthetic flight: 36 m lost at 18 s
+    assert state.derived["altitude_change_m"] == pytest.approx(-36.0, abs=1e-9)
+    assert state.derived["vertical_speed_mps"] == pytest.approx(-2.0, abs=1e-9)
+
+
+def test_heading_integrates_the_coordinated_turn_rate(tmp_path):
+    replay = prepare(load_run(_write_run(tmp_path, phi_deg=30.0)))
+    # psi_dot = g tan(phi) / V = 9.80665 * tan 30 deg / 125 m/s = 2.595 deg/s, 20 s: 51.9 deg
+    expected = np.degrees(9.80665 * np.tan(np.deg2rad(30.0)) / 125.0) * 20.0
+    assert replay.heading_deg[-1] == pytest.approx(expected, rel=1e-9)
+    assert not replay.heading_measured
+
+
+def test_spectrum_strip_stops_at_the_cursor(tmp_path):
+    replay = prepare(load_run(_write_run(tmp_path)))
+    fig, _ = render_frame(replay, frame_index(replay.run, 8.0), dpi=60)
+    try:
+        image = next(ax.images[0] for ax in fig.axes if ax.images)
+        data = image.get_array()
+        # frames 0..16 (t = 0..8 s) shown, frames 17.. (the future) masked
+        assert not np.ma.getmaskarray(data)[:, :17].any()
+        assert np.ma.getmaskarray(data)[:, 17:].all()
+        assert fig.dpi >= 60 and FRAME_DPI >= 100
+    finally:
+        plt.close(fig)
+
+
+def test_replay_page_has_playback_controls(tmp_path):
+    (tmp_path / "run").mkdir()
+    paths = write_hud(_write_run(tmp_path / "run"), tmp_path / "out", every_s=10.0)
+    page = paths["html"].read_text()
+    for needle in ('id="play"', 'id="speed"', "setTimeout(step", 'id="t"'):
+        assert needle in page
+    from PIL import Image
+
+    with Image.open(paths["png"]) as image:
+        assert image.info["dpi"][0] == pytest.approx(FRAME_DPI, abs=0.5)

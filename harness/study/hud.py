@@ -5,15 +5,25 @@ primary-flight-display-style head-up picture:
 
 - attitude (horizon, pitch ladder, bank scale), airspeed and angle of attack, each with its
   over-limit indication in the colour of the safety palette (``harness/window/palettes``);
-- icing severity ``eta`` and position (wing, tail, all) with a caution / warning message;
+  altitude, vertical speed and heading;
+- the status messages of the paper's icing warning system: icing position and severity,
+  de-icing, (icing) envelope protection and flap limit, each driven by the flight's channels
+  (:func:`status_messages`);
 - a planform of the aircraft whose control surfaces take the icing colour: green no icing,
   yellow medium icing (caution), red severe icing (warning); a jammed surface is marked;
 - the spectrum of the six safety parameters and the integrated safety spectrum (paper Eq. 28)
-  over the whole flight, with a cursor at the displayed instant.
+  from the start of the flight up to the displayed instant (the future is not shown).
+
+Display conventions (those of a primary flight display): the aircraft symbol is fixed, the
+horizon moves. With the aircraft banked right (phi > 0, right wing down) the horizon line turns
+counter-clockwise by phi on the screen (its right end higher) and the ground fills the lower
+right; a pitch-up (theta > 0) moves the horizon down by theta times the pitch scale. The bank
+pointer is the sky pointer: it stays perpendicular to the horizon, at 90 + phi deg on the fixed
+bank scale. :func:`horizon_points` gives the geometry (tested against the drawn line).
 
 :func:`hud_state` computes what the display shows at one instant (a pure function, tested);
 :func:`render_frame` draws it; :func:`write_hud` writes a still PNG and a self-contained HTML
-page with a time slider.
+page with a time slider and playback (play / pause, speed).
 """
 
 from __future__ import annotations
@@ -25,6 +35,7 @@ import json
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from xml.etree import ElementTree
 
 import matplotlib
 
@@ -34,6 +45,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Patch, Polygon, Rectangle  # noqa: E402
 
+from icerisk.paths import jsbsim_root  # noqa: E402
 from icerisk.window.palette import (  # noqa: E402
     CLASS_NAMES,
     PARAMETERS,
@@ -65,8 +77,14 @@ CLASS_LEGEND = tuple(
     f"{name} ({('normal', 'attention', 'danger', 'catastrophe')[SHADE_CLASS[i]]})"
     for i, name in enumerate(SHADE_NAMES)
 )
+#: Standard gravity (m/s^2), for the coordinated-turn heading rate.
+G_MPS2 = 9.80665
 _SKY, _GROUND, _SYMBOL = "#3b7dd8", "#8c5a2b", "#ffffff"
 _PITCH_SPAN_DEG = 40.0  # pitch angle across the full height of the attitude display
+#: Pitch scale of the attitude display (display units per degree; the display spans -1..1).
+PITCH_SCALE_PER_DEG = 2.0 / _PITCH_SPAN_DEG
+#: Vertical speed (m/s) below which the vertical-speed box turns red (a 2,000 ft/min descent).
+SINK_WARNING_MPS = -10.0
 
 
 class HudError(ValueError):
@@ -97,6 +115,7 @@ class Run:
     icing_shape: str
     jammed: tuple[tuple[str, float], ...]
     title: str
+    heading0_deg: float = 0.0
 
 
 def load_run(run_dir: Path) -> Run:
@@ -136,6 +155,7 @@ def load_run(run_dir: Path) -> Run:
         icing_shape=str(scenario["icing"].get("shape", "all")),
         jammed=jammed,
         title=str(scenario.get("name", run_dir.name)),
+        heading0_deg=float(scenario["initial"].get("heading_deg", 0.0)),
     )
 
 
@@ -170,6 +190,12 @@ class HudState:
         Surfaces jammed at this instant.
     limits : dict of str to float
         Stall AOA ``alpha_stall_deg`` and stall speed ``stall_speed_mps`` now.
+    derived : dict
+        ``altitude_change_m`` (since the first frame), ``vertical_speed_mps`` (+ up),
+        ``heading_deg`` (0..360) and ``heading_measured`` (False: integrated from the bank
+        angle, see :func:`heading_deg`).
+    messages : tuple of StatusMessage
+        The warning system's status messages now (:func:`status_messages`).
     """
 
     index: int
@@ -180,6 +206,18 @@ class HudState:
     surfaces: dict[str, str]
     jammed: tuple[str, ...]
     limits: dict[str, float]
+    derived: dict
+    messages: tuple
+
+
+@dataclass(frozen=True)
+class StatusMessage:
+    """One line of the icing warning system: ``system`` (ICING, DE-ICING, ENV PROT, FLAPS),
+    its ``text`` and its ``level`` (``normal``, ``caution`` or ``warning``)."""
+
+    system: str
+    text: str
+    level: str
 
 
 @dataclass(frozen=True)
@@ -191,15 +229,108 @@ class Replay:
     integrated: np.ndarray
     references: dict[str, np.ndarray]
     labels: dict[str, str]
+    heading_deg: np.ndarray
+    heading_measured: bool
+
+
+def alpha_protection_margin_deg() -> float:
+    """Margin (deg) of the pitch law's alpha_prot below the clean stall AOA.
+
+    Read from ``systems/fbw-pitch.xml``, property ``fcs/fbw/param/alpha-prot-margin-deg``.
+    """
+    path = jsbsim_root() / "systems" / "fbw-pitch.xml"
+    for element in ElementTree.parse(path).iter("property"):
+        if (element.text or "").strip() == "fcs/fbw/param/alpha-prot-margin-deg":
+            return float(element.get("value"))
+    raise HudError(f"{path}: no property fcs/fbw/param/alpha-prot-margin-deg")
+
+
+def heading_deg(run: Run) -> tuple[np.ndarray, bool]:
+    """Heading (deg, 0..360) at every frame and whether it was recorded.
+
+    The recorded ``psi_deg`` channel when the flight has it; otherwise the heading of a
+    coordinated turn, psi(t) = psi_0 + integral of g tan(phi) / V dt (trapezoidal rule), from the
+    scenario's initial heading.
+    """
+    h = run.history
+    if "psi_deg" in h:
+        return np.mod(h["psi_deg"], 360.0), True
+    t = h["time_s"]
+    rate = np.degrees(G_MPS2 * np.tan(np.radians(np.clip(h["phi_deg"], -80.0, 80.0)))
+                      / np.maximum(h["airspeed_mps"], 1.0))
+    psi = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(t))])
+    return np.mod(run.heading0_deg + psi, 360.0), False
 
 
 def prepare(run: Run, palette_name: str = "default") -> Replay:
     """Colour the whole flight with the safety palette (envelope at the run's eta, per frame)."""
+    from icerisk import envelope
+
     palette = load_palette(palette_name)
-    references = envelope_references(run.history, run.weight_lbf, run.flaps_deg, run.icing_shape)
+    references = dict(envelope_references(run.history, run.weight_lbf, run.flaps_deg,
+                                          run.icing_shape))
+    mach = np.clip(np.nan_to_num(run.history["mach"], nan=0.0), 0.0, 0.95)
+    references["alpha_prot_deg"] = (
+        np.broadcast_to(envelope.stall_alpha_deg(run.flaps_deg, mach, 0.0), mach.shape)
+        - alpha_protection_margin_deg())
     spectrum = assess(run.history, palette, references)
     labels = {p.name: PARAMETERS[p.name][1] for p in palette.parameters}
-    return Replay(run, spectrum.shades, spectrum.integrated, dict(references), labels)
+    heading, measured = heading_deg(run)
+    return Replay(run, spectrum.shades, spectrum.integrated, references, labels, heading,
+                  measured)
+
+
+def status_messages(replay: Replay, index: int) -> tuple[StatusMessage, ...]:
+    """The warning system's messages at frame ``index`` (seed paper section 5.3).
+
+    - ICING: position (the iced parts of the run's ice shape) and severity eta, caution from
+      :data:`ICING_CAUTION_ETA`, warning from :data:`ICING_WARNING_ETA`;
+    - DE-ICING: active while eta decreases; off (caution) while ice is present and not shed;
+    - ENV PROT: the pitch law's alpha protection limits the sensed AOA to alpha_prot, set from
+      the clean stall AOA; a warning when the iced stall AOA lies at or below alpha_prot (the
+      protection no longer keeps the aircraft from the stall), a caution while the sensed AOA is
+      at or above alpha_prot (protection active);
+    - FLAPS: with flaps extended, a warning when the airspeed is above the flap placard speed.
+    """
+    run = replay.run
+    h = run.history
+    eta = float(h["eta"][index])
+    level = icing_level(eta)
+    parts = " + ".join(SHAPE_PARTS[run.icing_shape])
+    icing = {"green": StatusMessage("ICING", "no icing", "normal"),
+             "yellow": StatusMessage("ICING", f"medium icing on {parts}, eta {eta:.3f}",
+                                     "caution"),
+             "red": StatusMessage("ICING", f"severe icing on {parts}, eta {eta:.3f}",
+                                  "warning")}[level]
+    previous = float(h["eta"][max(index - 1, 0)])
+    if eta < previous:
+        deice = StatusMessage("DE-ICING", "active: ice shedding", "normal")
+    elif level != "green":
+        deice = StatusMessage("DE-ICING", "off: ice not shed", "caution")
+    else:
+        deice = StatusMessage("DE-ICING", "off", "normal")
+    alpha_prot = float(replay.references["alpha_prot_deg"][index])
+    alpha_stall = float(np.asarray(replay.references["alpha_stall_deg"])[index])
+    sensed = float(h.get("alpha_sensed_deg", h["alpha_deg"])[index])
+    if alpha_stall <= alpha_prot:
+        prot = StatusMessage("ENV PROT", f"degraded: iced stall AOA {alpha_stall:.1f} deg <= "
+                             f"alpha_prot {alpha_prot:.1f} deg", "warning")
+    elif sensed >= alpha_prot:
+        prot = StatusMessage("ENV PROT", f"alpha protection active (sensed AOA {sensed:.1f} "
+                             f"deg)", "caution")
+    else:
+        prot = StatusMessage("ENV PROT", f"normal, alpha_prot {alpha_prot:.1f} deg", "normal")
+    placard = float(replay.references["max_operating_speed_mps"][index])
+    speed = float(h["airspeed_mps"][index])
+    if run.flaps_deg == 0.0:
+        flaps = StatusMessage("FLAPS", "up", "normal")
+    elif speed > placard:
+        flaps = StatusMessage("FLAPS", f"FLAP LIMIT: {speed:.1f} m/s above the flaps "
+                              f"{run.flaps_deg:g} placard {placard:.1f} m/s", "warning")
+    else:
+        flaps = StatusMessage("FLAPS", f"{run.flaps_deg:g} deg, placard {placard:.1f} m/s",
+                              "normal")
+    return (icing, deice, prot, flaps)
 
 
 def frame_index(run: Run, time_s: float) -> int:
@@ -226,6 +357,12 @@ def hud_state(replay: Replay, index: int) -> HudState:
     jammed = tuple(name for name, onset in run.jammed if values["time_s"] >= onset)
     limits = {key: float(np.asarray(replay.references[key])[index])
               for key in ("alpha_stall_deg", "stall_speed_mps")}
+    derived = {
+        "altitude_change_m": values["altitude_m"] - float(run.history["altitude_m"][0]),
+        "vertical_speed_mps": values["climb_rate_mps"],
+        "heading_deg": float(replay.heading_deg[index]),
+        "heading_measured": replay.heading_measured,
+    }
     return HudState(
         index=index,
         values=values,
@@ -235,6 +372,8 @@ def hud_state(replay: Replay, index: int) -> HudState:
         surfaces=surfaces,
         jammed=jammed,
         limits=limits,
+        derived=derived,
+        messages=status_messages(replay, index),
     )
 
 
@@ -243,73 +382,125 @@ def _class_hex(name: str) -> str:
             "black": SHADE_HEX[6]}[name]
 
 
+def screen_point(x, y, theta_deg: float, phi_deg: float):
+    """Map a point of the pitch-ladder frame to the display.
+
+    Parameters
+    ----------
+    x, y : float or numpy.ndarray
+        Point in the pitch-ladder frame (display units, the display spans -1..1): ``x`` along
+        the horizon (right positive), ``y`` up, the horizon at ``y = 0``, the pitch line of
+        ``p`` deg at ``y = p * PITCH_SCALE_PER_DEG``.
+    theta_deg, phi_deg : float
+        Pitch attitude (deg, + nose up) and bank angle (deg, + right wing down).
+
+    Returns
+    -------
+    (x, y) on the display (display units, right and up positive): the frame shifted down by
+    ``theta * PITCH_SCALE_PER_DEG`` and turned counter-clockwise by ``phi``.
+    """
+    rot = np.deg2rad(phi_deg)
+    c, s = np.cos(rot), np.sin(rot)
+    y = np.asarray(y, dtype=float) - theta_deg * PITCH_SCALE_PER_DEG
+    x = np.asarray(x, dtype=float)
+    return c * x - s * y, s * x + c * y
+
+
+def _status_level_hex(level: str) -> str:
+    return {"normal": "#1a7837", "caution": "#b35806", "warning": "#d7301f"}[level]
+
+
 def _draw_attitude(ax, state: HudState) -> None:
-    """Horizon, pitch ladder and bank scale, airspeed and AOA boxes (axes units -1..1)."""
+    """Horizon, pitch ladder, bank scale; speed, AOA, altitude, vertical speed and heading."""
     v = state.values
     theta, phi = v["theta_deg"], v["phi_deg"]
-    scale = 2.0 / _PITCH_SPAN_DEG
-    rot = np.deg2rad(-phi)
-    c, s = np.cos(rot), np.sin(rot)
+    scale = PITCH_SCALE_PER_DEG
 
     def to_screen(x, y):
-        y = y - theta * scale
-        return c * x - s * y, s * x + c * y
+        return screen_point(x, y, theta, phi)
 
-    ax.add_patch(Rectangle((-3, -3), 6, 6, color=_SKY, zorder=0))
+    window = Rectangle((-0.92, -0.92), 1.84, 1.84, transform=ax.transData, fill=False)
+    sky = ax.add_patch(Rectangle((-3, -3), 6, 6, color=_SKY, zorder=0, gid="sky"))
     ground = [to_screen(x, y) for x, y in ((-4, 0), (4, 0), (4, -8), (-4, -8))]
-    ax.add_patch(Polygon(ground, closed=True, color=_GROUND, zorder=1))
+    ground = ax.add_patch(Polygon(ground, closed=True, color=_GROUND, zorder=1, gid="ground"))
+    clipped = [sky, ground]
     for pitch in range(-30, 35, 5):
         if pitch == 0:
             xs = (-3.0, 3.0)
         else:
             xs = (-0.25, 0.25) if pitch % 10 else (-0.4, 0.4)
         (x0, y0), (x1, y1) = to_screen(xs[0], pitch * scale), to_screen(xs[1], pitch * scale)
-        ax.plot([x0, x1], [y0, y1], color=_SYMBOL, lw=1.6 if pitch == 0 else 1.0, zorder=2)
+        (line,) = ax.plot([x0, x1], [y0, y1], color=_SYMBOL, lw=1.8 if pitch == 0 else 1.0,
+                          zorder=2, gid="horizon" if pitch == 0 else None)
+        clipped.append(line)
         if pitch and pitch % 10 == 0:
             tx, ty = to_screen(xs[1] + 0.08, pitch * scale)
-            ax.text(tx, ty, f"{pitch:d}", color=_SYMBOL, fontsize=8, va="center", zorder=2)
+            clipped.append(ax.text(tx, ty, f"{pitch:d}", color=_SYMBOL, fontsize=9,
+                                   va="center", zorder=2))
+    for artist in clipped:
+        artist.set_clip_path(window)
+    ax.add_patch(Rectangle((-0.92, -0.92), 1.84, 1.84, fill=False, ec="k", lw=1.5, zorder=4))
     ax.plot([-0.45, -0.12, -0.06], [0, 0, -0.06], color="#ffd700", lw=3, zorder=5)
     ax.plot([0.45, 0.12, 0.06], [0, 0, -0.06], color="#ffd700", lw=3, zorder=5)
-    # Bank scale at the top: ticks every 10 deg to 60, pointer in the bank angle's colour.
+    # Fixed bank scale at the top (ticks every 10 deg to 30, then 45 and 60); the sky pointer
+    # stays perpendicular to the horizon, at 90 + phi deg, in the bank angle's colour.
     for bank in (-60, -45, -30, -20, -10, 0, 10, 20, 30, 45, 60):
         a = np.deg2rad(90 + bank)
         ax.plot([0.78 * np.cos(a), 0.85 * np.cos(a)], [0.78 * np.sin(a), 0.85 * np.sin(a)],
                 color=_SYMBOL, lw=1.2, zorder=4)
-    a = np.deg2rad(90 - phi)
+    a = np.deg2rad(90 + phi)
     bank_colour = _class_hex(state.classes.get("phi", "green"))
     ax.add_patch(Polygon([(0.76 * np.cos(a), 0.76 * np.sin(a)),
-                          (0.68 * np.cos(a + 0.05), 0.68 * np.sin(a + 0.05)),
-                          (0.68 * np.cos(a - 0.05), 0.68 * np.sin(a - 0.05))],
+                          (0.66 * np.cos(a + 0.06), 0.66 * np.sin(a + 0.06)),
+                          (0.66 * np.cos(a - 0.06), 0.66 * np.sin(a - 0.06))],
                          color=bank_colour, ec="k", zorder=5, gid="bank-pointer"))
-    _value_box(ax, (-0.98, -0.08), f"{v['airspeed_mps']:.1f}\nm/s",
+    # Left of the display: airspeed and angle of attack with their limits.
+    _value_box(ax, (-1.52, 0.02), f"{v['airspeed_mps']:.1f} m/s", "airspeed",
                _class_hex(state.classes["airspeed"]), "airspeed-box")
-    ax.text(-0.83, 0.12, f"V_c {state.limits['stall_speed_mps']:.1f}", color=_SYMBOL,
-            ha="center", fontsize=8, zorder=6)
-    _value_box(ax, (0.68, -0.08), f"{v['alpha_deg']:.1f}\ndeg AOA",
+    ax.text(-1.28, -0.03, f"V_c {state.limits['stall_speed_mps']:.1f} m/s", color="k",
+            ha="center", va="top", fontsize=9, zorder=6)
+    alpha = v.get("alpha_sensed_deg", v["alpha_deg"])
+    _value_box(ax, (-1.52, -0.52), f"{v['alpha_deg']:.1f} deg", "AOA (true)",
                _class_hex(state.classes["alpha"]), "alpha-box")
-    ax.text(0.83, 0.12, f"alpha_c {state.limits['alpha_stall_deg']:.1f}", color=_SYMBOL,
-            ha="center", fontsize=8, zorder=6)
+    ax.text(-1.28, -0.57, f"alpha_c {state.limits['alpha_stall_deg']:.1f} deg\n"
+            f"sensed {alpha:.1f} deg", color="k", ha="center", va="top", fontsize=9, zorder=6)
+    # Right of the display: altitude, its change since the start, vertical speed.
+    _value_box(ax, (1.04, 0.02), f"{v['altitude_m']:.0f} m", "altitude", "#ffffff",
+               "altitude-box")
+    ax.text(1.28, -0.03, f"{state.derived['altitude_change_m']:+.0f} m since start",
+            color="k", ha="center", va="top", fontsize=9, zorder=6)
+    vs = state.derived["vertical_speed_mps"]
+    _value_box(ax, (1.04, -0.52), f"{vs:+.1f} m/s", "vertical speed",
+               "#ffffff" if vs > SINK_WARNING_MPS else _class_hex("red"), "vs-box")
+    # Bottom: heading.
+    label = "heading" if state.derived["heading_measured"] else "heading (est.)"
+    _value_box(ax, (-0.24, -1.17), f"{state.derived['heading_deg']:03.0f} deg", label,
+               "#ffffff", "heading-box")
     warnings = [label for key, label in (("airspeed", "SPEED"), ("alpha", "AOA"),
                                          ("phi", "BANK"), ("theta", "PITCH"), ("nz", "G"))
                 if state.classes.get(key, "green") in ("red", "black")]
     if warnings:
-        ax.text(0, -0.62, " ".join(warnings), color="#ff2020", ha="center", fontsize=14,
+        ax.text(0, -0.55, " ".join(warnings), color="#ff2020", ha="center", fontsize=15,
                 weight="bold", zorder=6,
                 bbox={"facecolor": "black", "edgecolor": "#ff2020", "alpha": 0.8})
-    ax.set_xlim(-1.05, 1.05)
-    ax.set_ylim(-1.0, 1.0)
+    ax.set_xlim(-1.6, 1.6)
+    ax.set_ylim(-1.2, 1.0)
     ax.set_aspect("equal")
     ax.axis("off")
-    ax.set_title(f"t = {v['time_s']:.1f} s   theta {theta:.1f} deg   phi {phi:.1f} deg   "
-                 f"nz {v['nz_g']:.2f} g", color="k", fontsize=10)
+    ax.set_title(f"t = {v['time_s']:.1f} s   pitch {theta:+.1f} deg   bank {phi:+.1f} deg "
+                 f"(+ right)   n_z {v['nz_g']:.2f} g", color="k", fontsize=11)
 
 
-def _value_box(ax, corner, text, colour, gid) -> None:
-    ax.add_patch(Rectangle(corner, 0.30, 0.16, facecolor=colour, edgecolor="k", lw=1.5,
+def _value_box(ax, corner, text, title, colour, gid) -> None:
+    """A value box 0.48 x 0.2 display units with its name above the value."""
+    ax.add_patch(Rectangle(corner, 0.48, 0.20, facecolor=colour, edgecolor="k", lw=1.5,
                            zorder=6, gid=gid))
     brightness = sum(int(colour[i:i + 2], 16) for i in (1, 3, 5)) / 3
-    ax.text(corner[0] + 0.15, corner[1] + 0.08, text, ha="center", va="center", fontsize=9,
-            color="k" if brightness > 110 else "w", zorder=7, weight="bold")
+    ink = "k" if brightness > 110 else "w"
+    ax.text(corner[0] + 0.24, corner[1] + 0.155, title, ha="center", va="center", fontsize=8,
+            color=ink, zorder=7)
+    ax.text(corner[0] + 0.24, corner[1] + 0.065, text, ha="center", va="center", fontsize=11,
+            color=ink, zorder=7, weight="bold")
 
 
 #: Planform outlines (x to the right, y forward, arbitrary units), by surface.
@@ -344,13 +535,13 @@ def _draw_icing(ax, state: HudState, shape: str) -> None:
     handles = [Patch(facecolor=ICING_HEX[k], edgecolor="k", label=label) for k, label in
                (("green", "no icing"), ("yellow", "medium icing (caution)"),
                 ("red", "severe icing (warning)"))]
-    ax.legend(handles=handles, loc="lower center", ncol=3, fontsize=8, frameon=False,
+    ax.legend(handles=handles, loc="lower center", ncol=3, fontsize=9, frameon=False,
               bbox_to_anchor=(0.5, -0.08))
     level = icing_level(state.values["eta"])
     message = {"green": "NO ICING", "yellow": "ICING CAUTION", "red": "SEVERE ICING WARNING"}
     parts = " + ".join(SHAPE_PARTS[shape])
     ax.set_title(f"{message[level]}   eta = {state.values['eta']:.3f}   position: {parts}",
-                 fontsize=10, color={"green": "#1a7837", "yellow": "#b35806",
+                 fontsize=11, color={"green": "#1a7837", "yellow": "#b35806",
                                      "red": "#d7301f"}[level], weight="bold")
     ax.set_xlim(-5.2, 5.2)
     ax.set_ylim(-4.3, 3.9)
@@ -358,27 +549,54 @@ def _draw_icing(ax, state: HudState, shape: str) -> None:
     ax.axis("off")
 
 
-def _draw_spectrum(ax, replay: Replay, index: int) -> None:
-    from matplotlib.colors import ListedColormap
+def _draw_messages(ax, state: HudState) -> None:
+    """The warning system's status messages, one coloured line per system."""
+    for row, message in enumerate(state.messages):
+        y = 1.0 - (row + 0.5) / len(state.messages)
+        colour = _status_level_hex(message.level)
+        ax.text(0.0, y, f"{message.system:9s}", family="monospace", fontsize=10, va="center",
+                weight="bold", color="k", transform=ax.transAxes)
+        ax.text(0.2, y, message.text.upper() if message.level == "warning" else message.text,
+                fontsize=10, va="center", color="w" if message.level != "normal" else colour,
+                weight="bold" if message.level != "normal" else "normal",
+                transform=ax.transAxes, gid=f"message-{message.system}",
+                bbox=({"facecolor": colour, "edgecolor": "none", "pad": 2}
+                      if message.level != "normal" else None))
+    ax.set_title("icing warning system status", fontsize=10, loc="left")
+    ax.axis("off")
 
-    cmap = ListedColormap(SHADE_HEX)
-    rows = [*replay.spectrum_shades.values(), replay.integrated]
+
+def _draw_spectrum(ax, replay: Replay, index: int) -> None:
+    """Spectrum strips from the start of the flight up to the cursor (the future stays blank)."""
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+
+    cmap = ListedColormap(SHADE_HEX).with_extremes(bad="white")
+    norm = BoundaryNorm(np.arange(len(SHADE_HEX) + 1) - 0.5, cmap.N)
+    rows = np.vstack([*replay.spectrum_shades.values(), replay.integrated]).astype(float)
+    rows[:, index + 1:] = np.nan
     names = [*replay.labels.values(), "integrated spectrum"]
     t = replay.run.history["time_s"]
-    ax.imshow(np.vstack(rows), aspect="auto", cmap=cmap, vmin=-0.5, vmax=len(SHADE_HEX) - 0.5,
-              interpolation="nearest", extent=(t[0], t[-1], len(rows) - 0.5, -0.5))
+    half = 0.5 * (t[1] - t[0]) if t.size > 1 else 0.5
+    ax.imshow(np.ma.masked_invalid(rows), aspect="auto", cmap=cmap, norm=norm,
+              interpolation="nearest",
+              extent=(t[0] - half, t[-1] + half, rows.shape[0] - 0.5, -0.5))
     ax.axvline(t[index], color="#2166ac", lw=2)
-    ax.axhline(len(rows) - 1.5, color="white", lw=2)
-    ax.set_yticks(range(len(rows)), names, fontsize=8)
-    ax.set_xlabel("time (s)")
-    ax.set_title("safety spectra of the six parameters (cursor: now)", fontsize=10)
+    ax.axhline(rows.shape[0] - 1.5, color="white", lw=2)
+    ax.set_yticks(range(rows.shape[0]), names, fontsize=9)
+    ax.tick_params(axis="x", labelsize=9)
+    ax.set_xlabel("time (s)", fontsize=9)
+    ax.set_title("safety spectra up to now (cursor)", fontsize=10)
     handles = [Patch(facecolor=SHADE_HEX[i], edgecolor="k", label=name)
                for i, name in enumerate(CLASS_LEGEND)]
-    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.3, -0.3), ncol=4,
-              fontsize=7, frameon=False)
+    ax.legend(handles=handles, loc="upper right", bbox_to_anchor=(1.0, -0.36), ncol=4,
+              fontsize=8, frameon=False)
 
 
-def render_frame(replay: Replay, index: int, path: Path | None = None, dpi: int = 80):
+#: Resolution (dots per inch) of every frame: the still PNG and the replay page.
+FRAME_DPI = 100
+
+
+def render_frame(replay: Replay, index: int, path: Path | None = None, dpi: int = FRAME_DPI):
     """Draw the display at frame ``index``; save it as PNG when ``path`` is given.
 
     Returns
@@ -387,11 +605,12 @@ def render_frame(replay: Replay, index: int, path: Path | None = None, dpi: int 
         The figure (closed by the caller) and the state it shows.
     """
     state = hud_state(replay, index)
-    fig = plt.figure(figsize=(13, 6.4), dpi=dpi)
-    _draw_attitude(fig.add_axes((0.01, 0.03, 0.44, 0.86)), state)
-    _draw_icing(fig.add_axes((0.50, 0.50, 0.48, 0.40)), state, replay.run.icing_shape)
-    _draw_spectrum(fig.add_axes((0.63, 0.17, 0.35, 0.25)), replay, index)
-    fig.suptitle(f"{replay.run.title}: icing indication and warning display", fontsize=12)
+    fig = plt.figure(figsize=(14, 7.4), dpi=dpi)
+    _draw_attitude(fig.add_axes((0.01, 0.03, 0.46, 0.87)), state)
+    _draw_icing(fig.add_axes((0.50, 0.53, 0.48, 0.36)), state, replay.run.icing_shape)
+    _draw_messages(fig.add_axes((0.50, 0.35, 0.48, 0.14)), state)
+    _draw_spectrum(fig.add_axes((0.64, 0.12, 0.34, 0.18)), replay, index)
+    fig.suptitle(f"{replay.run.title}: icing indication and warning display", fontsize=13)
     if path is not None:
         fig.savefig(path, dpi=dpi)
     return fig, state
@@ -405,31 +624,68 @@ def _png_bytes(replay: Replay, index: int, dpi: int) -> bytes:
     return buffer.getvalue()
 
 
+#: Playback speeds offered by the replay page (multiples of real time).
+PLAYBACK_SPEEDS = (1, 5, 10, 20, 50)
+
+
 def _html_page(title: str, times: list[float], frames: list[bytes]) -> str:
     images = json.dumps([base64.b64encode(f).decode("ascii") for f in frames])
+    options = "".join(f'<option value="{k}"{" selected" if k == 10 else ""}>{k} x</option>'
+                      for k in PLAYBACK_SPEEDS)
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{title}</title>
-<style>body{{font-family:system-ui,sans-serif;margin:1rem}} img{{max-width:100%}}</style>
+<style>body{{font-family:system-ui,sans-serif;margin:1rem}} img{{max-width:100%}}
+.controls{{display:flex;gap:1rem;align-items:center;flex-wrap:wrap}}</style>
 </head><body><h1>{title}</h1>
+<div class="controls">
+<button id="play" type="button">play</button>
+<label for="speed">speed</label><select id="speed">{options}</select>
 <label for="t">time <span id="label"></span> s</label>
-<input id="t" type="range" min="0" max="{len(frames) - 1}" value="0" style="width:80%">
+<input id="t" type="range" min="0" max="{len(frames) - 1}" value="0" style="flex:1">
+</div>
 <div><img id="frame" alt="display frame"></div>
 <script>
 const frames = {images};
 const times = {json.dumps(times)};
 const slider = document.getElementById('t');
+const button = document.getElementById('play');
+const speed = document.getElementById('speed');
+let timer = null;
 function show() {{
   document.getElementById('frame').src = 'data:image/png;base64,' + frames[slider.value];
   document.getElementById('label').textContent = times[slider.value].toFixed(1);
 }}
-slider.addEventListener('input', show);
+function step() {{
+  const i = Number(slider.value);
+  if (i >= frames.length - 1) {{ pause(); return; }}
+  slider.value = i + 1;
+  show();
+  // wait the flight time between this frame and the next, divided by the playback speed
+  const dt = (times[i + 1] - times[i]) * 1000 / Number(speed.value);
+  timer = setTimeout(step, Math.max(dt, 20));
+}}
+function play() {{
+  if (Number(slider.value) >= frames.length - 1) {{ slider.value = 0; show(); }}
+  button.textContent = 'pause';
+  timer = setTimeout(step, 0);
+}}
+function pause() {{
+  clearTimeout(timer);
+  timer = null;
+  button.textContent = 'play';
+}}
+button.addEventListener('click', () => (timer === null ? play() : pause()));
+slider.addEventListener('input', () => {{ pause(); show(); }});
 show();
 </script></body></html>"""
 
 
 def write_hud(run_dir: Path, out_dir: Path, time_s: float | None = None, every_s: float = 5.0,
               palette_name: str = "default") -> Mapping[str, Path]:
-    """Write the still frame ``hud-<t>s.png`` and the slider page ``hud.html``.
+    """Write the still frame ``hud-<t>s.png`` and the replay page ``hud.html``.
+
+    The page holds a frame every ``every_s`` seconds of flight, a time slider, and a play /
+    pause button with a playback speed (multiples of real time).
 
     Parameters
     ----------
@@ -457,12 +713,12 @@ def write_hud(run_dir: Path, out_dir: Path, time_s: float | None = None, every_s
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     png = out_dir / f"hud-{t[index]:.1f}s.png"
-    fig, _ = render_frame(replay, index, png, dpi=100)
+    fig, _ = render_frame(replay, index, png)
     plt.close(fig)
     step = max(int(round(every_s / float(t[1] - t[0]))), 1) if t.size > 1 else 1
     indices = list(range(0, t.size, step))
     page = _html_page(f"{run.title}: icing display replay", [float(t[i]) for i in indices],
-                      [_png_bytes(replay, i, dpi=60) for i in indices])
+                      [_png_bytes(replay, i, dpi=FRAME_DPI) for i in indices])
     html_path = out_dir / "hud.html"
     html_path.write_text(page, encoding="utf-8")
     return {"png": png, "html": html_path}
