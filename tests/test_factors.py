@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
-from icerisk.study.factors import COMBINATIONS, monotonicity
+import numpy as np
+import pytest
+
+from icerisk.study.document import format_cell
+from icerisk.study.factors import COMBINATIONS, monotonicity, plot_factors, table_rows
 
 
 def _records(p_by_name, width=0.001):
@@ -40,3 +44,48 @@ def test_overlapping_intervals_are_not_separated():
          "icing-aoa-jam": 0.005}
     verdict = monotonicity(_records(p, width=0.01))["joint"]
     assert verdict["strict"] and not verdict["separated"]
+
+
+def _study_records():
+    """Five combinations as the factor study writes them: model risks and 0..3 of 30 runs."""
+    from icerisk.stats.risk import empirical_risk
+
+    records = []
+    for i, combo in enumerate(COMBINATIONS):
+        k = max(i - 1, 0)
+        emp = empirical_risk(np.arange(30) < k)
+        model = {key: {"p": 10.0 ** (-8 + 1.5 * i), "ci_low": 10.0 ** (-9 + 1.5 * i),
+                       "ci_high": 10.0 ** (-7 + 1.5 * i), "level": "E"}
+                 for key in ("v_min", "alpha_max", "joint")}
+        records.append({"name": combo.name, "label": combo.label, "factors": list(combo.factors),
+                        "note": "", "risk": {**model, "empirical": emp}})
+    return records
+
+
+def test_table_gives_the_level_of_the_upper_bound_and_no_raw_missing_values():
+    header, rows = table_rows(_study_records())
+    baseline = next(r for r in rows if r[0] == "no icing, no fault" and r[1] == "empirical")
+    # 0 of 30 runs: Clopper-Pearson upper bound 1 - 0.025^(1/30) = 0.1157 (closed form), so the
+    # estimate is level E but its upper bound is level A (> 0.1)
+    assert baseline[4] == pytest.approx(1 - 0.025 ** (1 / 30), rel=1e-9)
+    assert header[5:7] == ["MIL-STD-882 level", "level of ci high"]
+    assert baseline[5:7] == ["E", "A"] and baseline[7] == "0/30 runs"
+    text = " ".join(format_cell(v) for row in rows for v in row)
+    assert "None" not in text and "nan" not in text
+
+
+def test_factor_chart_is_on_a_log_axis_within_the_probability_range(tmp_path, monkeypatch):
+    import matplotlib.pyplot as plt
+
+    seen = {}
+    monkeypatch.setattr(plt, "close", lambda fig: seen.setdefault("fig", fig))
+    plot_factors(_study_records(), tmp_path / "f.png")
+    ax = seen["fig"].axes[0]
+    assert ax.get_yscale() == "log"
+    low, high = ax.get_ylim()
+    # the smallest plotted value is the 1e-9 interval end: the floor is the decade below / 3
+    assert 0 < low <= 1e-9 and high == 1.0
+    labels = [t.get_text() for t in ax.texts]
+    assert any(t.startswith("MIL-STD-882 D/E") for t in labels)
+    assert "0/30" in labels and "3/30" in labels
+    assert (tmp_path / "f.png").read_bytes()[:4] == b"\x89PNG"

@@ -173,18 +173,27 @@ def monotonicity(records: Sequence[dict]) -> dict:
 
 
 def table_rows(records: Sequence[dict]) -> tuple[list[str], list[list]]:
-    """Rows of the Table 6 analogue: one per combination and risk measure."""
-    header = ["combination", "risk", "p", "ci low", "ci high", "MIL-STD-882 level", "note"]
+    """Rows of the Table 6 analogue: one per combination and risk measure.
+
+    Each row gives the MIL-STD-882 level of the estimate and of the interval's upper bound: a
+    risk seen 0 times in 30 runs has level E as estimate but level A at its upper bound.
+    """
+    header = ["combination", "risk", "p", "ci low", "ci high", "MIL-STD-882 level",
+              "level of ci high", "note"]
     rows = []
     for entry in records:
         for key in RISK_KEYS:
             r = entry["risk"].get(key)
             if r is None:
-                rows.append([entry["label"], key, math.nan, math.nan, math.nan, "n/a",
+                rows.append([entry["label"], key, math.nan, math.nan, math.nan, "n/a", "n/a",
                              entry["note"]])
                 continue
+            upper = r.get("level_upper") or risk_mod.risk_level(float(r["ci_high"]))
+            note = entry["note"] if key == "empirical" else ""
+            if key == "empirical" and "k" in r:
+                note = f"{r['k']}/{r['n']} runs" + (f"; {note}" if note else "")
             rows.append([entry["label"], key, r["p"], r["ci_low"], r["ci_high"], r["level"],
-                         entry["note"] if key == "empirical" else ""])
+                         upper, note])
     return header, rows
 
 
@@ -193,29 +202,70 @@ def write_table(records: Sequence[dict], out_dir: Path) -> None:
     analysis.write_table(Path(out_dir) / "table6_factors", *table_rows(records))
 
 
+#: Model-based risks drawn as bars in the factor chart (the empirical one is drawn as points).
+MODEL_KEYS = ("v_min", "alpha_max", "joint")
+
+
 def plot_factors(records: Sequence[dict], path: Path) -> None:
-    """Grouped bar chart of the risk of each combination with its interval."""
-    fig, ax = plt.subplots(figsize=(10, 5))
-    width = 0.2
+    """Risk of each combination on a log axis: model-based risks as bars with their 95 %
+    intervals, the empirical fraction k/n as points with Clopper-Pearson intervals.
+
+    A zero (0 of n runs, or a model risk below the axis) sits on the axis floor, marked by a
+    downward triangle and its k/n; the MIL-STD-882 level borders are dashed lines labelled at
+    the right edge.
+    """
+    values = [v for e in records for key in RISK_KEYS
+              for v in (_p(e, key), e["risk"].get(key, {}).get("ci_low", math.nan))
+              if math.isfinite(v) and v > 0]
+    floor = 10.0 ** math.floor(math.log10(min([*values, 1e-6]))) / 3.0
+    fig, ax = plt.subplots(figsize=(11, 6.4))
+    width = 0.22
     x = np.arange(len(records))
-    hatches = ("", "//", "xx", "..")
-    for j, key in enumerate(RISK_KEYS):
+    hatches = ("", "//", "xx")
+    for j, key in enumerate(MODEL_KEYS):
         p = np.array([_p(e, key) for e in records])
         low = np.array([e["risk"].get(key, {}).get("ci_low", math.nan) for e in records])
         high = np.array([e["risk"].get(key, {}).get("ci_high", math.nan) for e in records])
-        err = np.vstack([np.clip(p - low, 0, None), np.clip(high - p, 0, None)])
-        ax.bar(x + (j - 1.5) * width, np.nan_to_num(p), width, yerr=np.nan_to_num(err),
-               capsize=3, label=f"{key.replace('_', ' ')} risk", color=f"C{j}",
-               hatch=hatches[j], edgecolor="k", linewidth=0.5)
-    for level, bound in (("A/B", 0.1), ("B/C", 0.01)):
-        ax.axhline(bound, color="0.3", ls="--", lw=0.8)
-        ax.text(len(records) - 0.5, bound, f" MIL-STD-882 {level} ({bound:g})", va="bottom",
-                ha="right", fontsize=8, color="0.3")
-    ax.set_xticks(x, [e["label"] for e in records], rotation=15, ha="right", fontsize=9)
-    ax.set_ylabel("flight risk probability (-)")
+        shown = np.where(np.isfinite(p), np.maximum(p, floor), np.nan)
+        err = np.vstack([shown - np.maximum(np.nan_to_num(low, nan=floor), floor),
+                         np.maximum(np.nan_to_num(high, nan=floor), floor) - shown])
+        xs = x + (j - 1.5) * width
+        ax.bar(xs, shown - floor, width, bottom=floor, color=f"C{j}", hatch=hatches[j],
+               edgecolor="k", linewidth=0.5, label=f"{key.replace('_', ' ')} risk (model)")
+        ax.errorbar(xs, shown, yerr=np.clip(np.nan_to_num(err), 0, None), fmt="none",
+                    ecolor="k", capsize=3, lw=1)
+    emp = [e["risk"].get("empirical", {}) for e in records]
+    xe = x + 1.5 * width
+    p = np.array([r.get("p", math.nan) for r in emp])
+    high = np.array([r.get("ci_high", math.nan) for r in emp])
+    low = np.array([r.get("ci_low", math.nan) for r in emp])
+    positive = p > 0
+    ax.errorbar(xe[positive], p[positive],
+                yerr=np.vstack([p[positive] - np.maximum(low[positive], floor),
+                                high[positive] - p[positive]]),
+                fmt="o", color="C3", ecolor="C3", capsize=4, ms=6,
+                label="observed k/n with 95 % Clopper-Pearson interval")
+    ax.vlines(xe[~positive], floor, high[~positive], color="C3", lw=1.2)
+    ax.plot(xe[~positive], high[~positive], "_", color="C3", ms=10, mew=1.5)
+    ax.plot(xe[~positive], np.full((~positive).sum(), floor), "v", color="C3", ms=8,
+            label="0 runs past a limit: upper bound only")
+    for xi, r in zip(xe, emp, strict=True):
+        if "k" in r:
+            ax.annotate(f"{r['k']}/{r['n']}", (xi, r["ci_high"]), xytext=(0, 4),
+                        textcoords="offset points", ha="center", fontsize=8, color="C3")
+    for level, bound in (("A/B", 0.1), ("B/C", 0.01), ("C/D", 1e-3), ("D/E", 1e-6)):
+        if bound > floor:
+            ax.axhline(bound, color="0.35", ls="--", lw=0.8, zorder=0)
+            ax.text(1.01, bound, f"MIL-STD-882 {level}\np = {bound:g}", va="center",
+                    ha="left", fontsize=8, color="0.2", transform=ax.get_yaxis_transform())
+    ax.set_yscale("log")
+    ax.set_ylim(floor, 1.0)
+    ax.set_xlim(-0.5, len(records) - 0.5)
+    ax.set_xticks(x, [e["label"] for e in records], rotation=12, ha="right", fontsize=9)
+    ax.set_ylabel("flight risk probability per flight of the scenario (-)")
     ax.set_title("Flight risk under combinations of unfavourable factors (95 % intervals)")
-    ax.legend(fontsize=8)
-    ax.grid(True, axis="y", alpha=0.3)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=3)
+    ax.grid(True, axis="y", which="major", alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
