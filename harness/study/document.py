@@ -1,6 +1,8 @@
 """Self-contained HTML and Markdown reports.
 
-A report is a list of :class:`Section` objects, each holding paragraphs, tables and figures.
+A report is a list of :class:`Section` objects, each holding warnings, paragraphs, tables and
+figures. The first ``lead`` sections come before the table of contents (the answer on the first
+screen), the others after it.
 :func:`write_report` renders the same content twice: ``report.html`` with every figure embedded
 as a base64 PNG (readable offline, no external resource) and ``report.md`` that links the
 figure files beside it.
@@ -29,6 +31,8 @@ figure img { max-width: 100%; border: 1px solid #ddd; }
 figcaption { font-size: .85rem; color: #444; }
 nav ul { columns: 2; }
 .note { color: #555; font-size: .9rem; }
+.warnings { border: 2px solid #b2182b; background: #fdf0ef; padding: .4rem 1rem; }
+.warnings li { margin: .3rem 0; }
 """
 
 
@@ -69,6 +73,7 @@ class Section:
     title: str
     anchor: str
     paragraphs: list[str] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
     tables: list[Table] = field(default_factory=list)
     figures: list[Figure] = field(default_factory=list)
 
@@ -76,14 +81,19 @@ class Section:
 def format_cell(value: object, digits: int = 4) -> str:
     """Return the text of one table cell.
 
-    Floats get ``digits`` significant digits (scientific notation below 1e-3), NaN prints as
-    ``n/a``, booleans as ``yes``/``no``; everything else uses ``str``.
+    Floats get ``digits`` significant digits (scientific notation below 1e-3), NaN and ``None``
+    (a value the statistics could not compute) print as ``n/a``, infinities as ``inf`` /
+    ``-inf``, booleans as ``yes``/``no``; everything else uses ``str``.
     """
+    if value is None:
+        return "n/a"
     if isinstance(value, bool):
         return "yes" if value else "no"
     if isinstance(value, float):
         if math.isnan(value):
             return "n/a"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
         if value != 0.0 and abs(value) < 1e-3:
             return f"{value:.{max(digits - 1, 1)}e}"
         return f"{value:.{digits}g}"
@@ -110,8 +120,26 @@ def _html_figure(figure: Figure) -> str:
     )
 
 
-def render_html(title: str, sections: Sequence[Section], subtitle: str = "") -> str:
-    """Return the report as one self-contained HTML document (figures embedded)."""
+def _html_section(section: Section) -> list[str]:
+    parts = [f'<section id="{html.escape(section.anchor)}">',
+             f"<h2>{html.escape(section.title)}</h2>"]
+    if section.warnings:
+        items = "".join(f"<li>{html.escape(w)}</li>" for w in section.warnings)
+        parts.append(f'<div class="warnings" role="alert"><strong>Warnings: the data cannot '
+                     f"fully carry the numbers below</strong><ul>{items}</ul></div>")
+    parts.extend(f"<p>{html.escape(p)}</p>" for p in section.paragraphs)
+    parts.extend(_html_table(t) for t in section.tables)
+    parts.extend(_html_figure(f) for f in section.figures)
+    parts.append("</section>")
+    return parts
+
+
+def render_html(title: str, sections: Sequence[Section], subtitle: str = "",
+                lead: int = 0) -> str:
+    """Return the report as one self-contained HTML document (figures embedded).
+
+    The first ``lead`` sections are placed before the table of contents.
+    """
     toc = "".join(
         f'<li><a href="#{html.escape(s.anchor)}">{html.escape(s.title)}</a></li>' for s in sections
     )
@@ -123,14 +151,12 @@ def render_html(title: str, sections: Sequence[Section], subtitle: str = "") -> 
     ]
     if subtitle:
         parts.append(f'<p class="note">{html.escape(subtitle)}</p>')
-    parts.append(f"<nav><ul>{toc}</ul></nav>")
-    for section in sections:
-        parts.append(f'<section id="{html.escape(section.anchor)}">')
-        parts.append(f"<h2>{html.escape(section.title)}</h2>")
-        parts.extend(f"<p>{html.escape(p)}</p>" for p in section.paragraphs)
-        parts.extend(_html_table(t) for t in section.tables)
-        parts.extend(_html_figure(f) for f in section.figures)
-        parts.append("</section>")
+    for index, section in enumerate(sections):
+        if index == lead:
+            parts.append(f"<nav><h2>Contents</h2><ul>{toc}</ul></nav>")
+        parts.extend(_html_section(section))
+    if lead >= len(sections):
+        parts.append(f"<nav><h2>Contents</h2><ul>{toc}</ul></nav>")
     parts.append("</body></html>")
     return "\n".join(parts)
 
@@ -148,6 +174,8 @@ def render_markdown(
         lines += [subtitle, ""]
     for section in sections:
         lines += [f"## {section.title}", ""]
+        for warning in section.warnings:
+            lines += [f"> **Warning:** {warning}", ""]
         for paragraph in section.paragraphs:
             lines += [paragraph, ""]
         for table in section.tables:
@@ -169,7 +197,7 @@ def render_markdown(
 
 
 def write_report(
-    out_dir: Path, title: str, sections: Sequence[Section], subtitle: str = ""
+    out_dir: Path, title: str, sections: Sequence[Section], subtitle: str = "", lead: int = 0
 ) -> Mapping[str, Path]:
     """Write ``report.html`` and ``report.md`` into ``out_dir``.
 
@@ -183,6 +211,8 @@ def write_report(
         The content, in order.
     subtitle : str, optional
         A line under the title (e.g. scenario and code version).
+    lead : int, optional
+        Sections shown before the table of contents of the HTML page.
 
     Returns
     -------
@@ -193,6 +223,6 @@ def write_report(
     out_dir.mkdir(parents=True, exist_ok=True)
     html_path = out_dir / "report.html"
     md_path = out_dir / "report.md"
-    html_path.write_text(render_html(title, sections, subtitle), encoding="utf-8")
+    html_path.write_text(render_html(title, sections, subtitle, lead), encoding="utf-8")
     md_path.write_text(render_markdown(title, sections, out_dir, subtitle), encoding="utf-8")
     return {"html": html_path, "md": md_path}

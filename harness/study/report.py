@@ -1,45 +1,364 @@
 """Assemble the study report (``report.html`` and ``report.md``) from a study's outputs.
 
 Every number in the report is read from the JSON the stages wrote (``analysis/analysis.json``,
-``factors/factors.json``, the campaign manifest, ``fig6/summary.json``) and formatted by
-:func:`icerisk.study.document.format_cell`, so the report and the JSON cannot disagree.
+``factors/factors.json``, the campaign manifest, ``fig6/summary.json``, ``window-*/window.csv``)
+and formatted by :func:`icerisk.study.document.format_cell`, so the report and the JSON cannot
+disagree.
+
+The first screen is the answer: warnings whenever the data cannot carry the claim
+(:func:`claim_warnings`, and any ``warnings`` the statistics wrote, :func:`statistics_warnings`),
+then each risk with its interval and the MIL-STD-882 level of the estimate and of its upper
+bound, the scenario in one line, date and seed, and the risk matrix. Provenance (versions,
+hashes) comes last.
 """
 
 from __future__ import annotations
 
+import csv
+import datetime
 import json
 import math
+from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from icerisk.stats.analysis import tables as analysis_tables
-from icerisk.study.document import Figure, Section, Table, write_report
+from icerisk.stats.copulas import THETA_BOUNDS
+from icerisk.stats.risk import LEVELS, level_name, risk_level
+from icerisk.study.document import Figure, Section, Table, format_cell, write_report
 from icerisk.study.factors import table_rows
 
 if TYPE_CHECKING:
     from icerisk.scenario import Scenario
     from icerisk.study.options import StudyOptions, StudyOutcome
 
+
+#: Significance level of the goodness-of-fit tests behind the "fails its test" warning.
+ALPHA_TEST = 0.05
+#: Sarle's bimodality coefficient of a uniform law; above it a sample is likely bimodal or a
+#: mixture (Pfister et al. 2013, Front. Psychol. 4:700).
+BIMODALITY_THRESHOLD = 5.0 / 9.0
+#: The GEV shape's lower bound of the fit (the likelihood is unbounded below xi = -1).
+GEV_XI_BOUND = -1.0
+#: Relative distance to a bound (of the bound's range) below which a fit counts as "at a bound".
+BOUND_TOLERANCE = 1e-6
+#: Marginal tests reported by the statistics: (p-value field, test name).
+MARGINAL_TESTS = (("ks_p", "Kolmogorov-Smirnov"), ("ad_p", "Anderson-Darling"),
+                  ("chi2_p", "chi-square"))
+#: Human names of the two extremes.
+VARIABLE_NAMES = {"v_min_mps": "V_min", "alpha_max_deg": "alpha_max"}
+
+
+def bimodality_coefficient(n: int, skewness: float, kurtosis: float) -> float:
+    """Sarle's sample bimodality coefficient b = (g^2 + 1) / (k + 3 (n-1)^2 / ((n-2)(n-3))).
+
+    Parameters
+    ----------
+    n : int
+        Sample size, >= 4.
+    skewness : float
+        Bias-corrected sample skewness g.
+    kurtosis : float
+        Bias-corrected Pearson kurtosis (3 for a normal law); k = kurtosis - 3.
+
+    Returns
+    -------
+    float
+        b in (0, 1]; 1/3 for a normal law, 5/9 for a uniform law, near 1 for two separated modes.
+    """
+    if n < 4:
+        raise ValueError(f"bimodality coefficient needs n >= 4, got n = {n}")
+    correction = 3.0 * (n - 1) ** 2 / ((n - 2) * (n - 3))
+    return (skewness ** 2 + 1.0) / (kurtosis - 3.0 + correction)
+
+
+def _selected_marginal(analysis: Mapping, name: str) -> Mapping | None:
+    fits = analysis.get("marginals", {}).get(name, {})
+    return next((r for r in fits.values() if r.get("rank") == 1), None)
+
+
+def _selected_copula(analysis: Mapping) -> Mapping | None:
+    return next((c for c in analysis.get("copulas") or [] if c.get("rank") == 1), None)
+
+
+def copula_at_bound(record: Mapping) -> bool:
+    """True when a copula fit's ``theta`` sits on a bound of its family's range (rotation 0 sign).
+
+    Rotations by 90 and 270 deg fit ``-theta`` of the family's range, so the bound is checked on
+    ``|theta|`` for the one-sided families (Clayton, Gumbel, Joe).
+    """
+    if "at_bound" in record:
+        return bool(record["at_bound"])
+    theta = record.get("theta")
+    if theta is None or not math.isfinite(theta):
+        return False
+    lo, hi = THETA_BOUNDS[record["family"]]
+    value = abs(theta) if lo >= 0.0 else theta
+    return min(abs(value - lo), abs(hi - value)) <= BOUND_TOLERANCE * (hi - lo)
+
+
+def _marginal_at_bound(record: Mapping) -> bool:
+    if "at_bound" in record:
+        return bool(record["at_bound"])
+    xi = record.get("params", {}).get("xi")
+    return record.get("family") == "gev" and xi is not None and xi <= GEV_XI_BOUND + 1e-3
+
+
+def _level_upper(record: Mapping) -> str:
+    return record.get("level_upper") or risk_level(float(record["ci_high"]))
+
+
+def claim_warnings(analysis: Mapping | None, counts: Mapping[str, int]) -> list[str]:
+    """Sentences warning that the data cannot carry the stated risk.
+
+    Parameters
+    ----------
+    analysis : mapping or None
+        The content of ``analysis.json`` (None: statistics not computed).
+    counts : mapping of str to int
+        Runs of the campaign by status (``ok``, ``ground_impact``, ...).
+
+    Returns
+    -------
+    list of str
+        Tail extrapolation (no exceedance, or a model risk outside the empirical interval), a
+        level that the interval does not settle, a selected family that fails a test, a fit at a
+        parameter bound, a bimodal or mixed sample, excluded runs; empty when none applies.
+    """
+    out: list[str] = []
+    total = sum(counts.values())
+    excluded = {s: n for s, n in counts.items() if s != "ok" and n}
+    if excluded:
+        listed = ", ".join(f"{n} {s.replace('_', ' ')}" for s, n in sorted(excluded.items()))
+        out.append(f"Excluded runs: {sum(excluded.values())} of {total} runs ({listed}) are left "
+                   "out of the statistics; if they are losses of control the risk below is "
+                   "too low.")
+    if not analysis or not analysis.get("risk"):
+        return out
+    risk = analysis["risk"]
+    emp = risk["empirical"]
+    model_keys = [k for k in ("v_min", "alpha_max", "joint") if k in risk]
+    above = [k for k in model_keys if risk[k]["p"] > emp["ci_high"]]
+    below = [k for k in model_keys if risk[k]["p"] < emp["ci_low"]]
+    if emp.get("k", 1) == 0:
+        closest = "; ".join(
+            f"largest {info['fitted_variable']} = {analysis['describe_oriented'][name]['max']:.3g}"
+            f" (limit {info['limit']:g})"
+            for name, info in analysis.get("variables", {}).items()
+            if name in analysis.get("describe_oriented", {}))
+        sentence = (f"Tail extrapolation: no run crossed a limit (0/{emp['n']}, empirical upper "
+                    f"bound {emp['ci_high']:.3g}); the model risks come from the fitted tails "
+                    f"beyond the data ({closest}).")
+        if above:
+            sentence += (" The model risk of " + ", ".join(above) + " is above the empirical "
+                         "upper bound: the data contradict it.")
+        out.append(sentence)
+    elif above or below:
+        out.append("Model and data disagree: the model risk of "
+                   + ", ".join(above + below) + " lies outside the empirical 95 % interval "
+                   f"[{emp['ci_low']:.3g}, {emp['ci_high']:.3g}] of {emp['k']}/{emp['n']}.")
+    for key in (*model_keys, "empirical"):
+        r = risk[key]
+        if r["level"] != _level_upper(r):
+            out.append(f"The level of the {key} risk is not settled: estimate level {r['level']}, "
+                       f"upper bound {r['ci_high']:.3g} level {_level_upper(r)}.")
+    for name, label in VARIABLE_NAMES.items():
+        best = _selected_marginal(analysis, name)
+        if best is None:
+            continue
+        failed = [f"{test} p = {best[field]:.3g}" for field, test in MARGINAL_TESTS
+                  if best.get(field) is not None and best[field] < ALPHA_TEST]
+        if failed:
+            out.append(f"The selected {best['family']} marginal of {label} fails its test at "
+                       f"{ALPHA_TEST:g}: " + ", ".join(failed) + ".")
+        if _marginal_at_bound(best):
+            out.append(f"The selected {best['family']} marginal of {label} sits at a parameter "
+                       f"bound ({best['params']}): its tail, hence the risk, is not estimated.")
+        if best.get("n_boot_failed") and best.get("n_boot"):
+            out.append(f"{best['n_boot_failed']} of {best['n_boot']} goodness-of-fit resamples "
+                       f"of the {best['family']} marginal of {label} failed to fit.")
+    copula = _selected_copula(analysis)
+    if copula is not None:
+        if copula.get("p") is not None and copula["p"] < ALPHA_TEST:
+            out.append(f"The selected {copula['family']} copula (rotation {copula['rotation']} "
+                       f"deg) fails its chi-square test: p = {copula['p']:.3g}.")
+        if copula_at_bound(copula):
+            out.append(f"The selected {copula['family']} copula sits at a parameter bound "
+                       f"(theta = {copula['theta']:.4g}).")
+    for name, label in VARIABLE_NAMES.items():
+        d = analysis.get("describe", {}).get(name)
+        if d and d["n"] >= 4:
+            b = bimodality_coefficient(d["n"], d["skewness"], d["kurtosis"])
+            if b > BIMODALITY_THRESHOLD:
+                out.append(f"The {label} sample looks bimodal or mixed (bimodality coefficient "
+                           f"{b:.2f} > 5/9): one family fitted to it mixes two behaviours.")
+    return out
+
+
+def statistics_warnings(analysis: Mapping | None) -> list[str]:
+    """The ``warnings`` entries of ``analysis.json`` as sentences (empty when it has none).
+
+    An entry is a string, or a mapping with a ``message`` (or ``text``) and optionally a
+    ``code`` or ``kind``; any other mapping is shown as its ``key: value`` pairs.
+    """
+    out = []
+    for entry in (analysis or {}).get("warnings") or []:
+        if isinstance(entry, Mapping):
+            text = entry.get("message") or entry.get("text")
+            code = entry.get("code") or entry.get("kind")
+            if text is None:
+                text = ", ".join(f"{k}: {v}" for k, v in entry.items())
+            out.append(f"{code}: {text}" if code else str(text))
+        else:
+            out.append(str(entry))
+    return out
+
+
+#: Severity of the hazard the risk measures: a stall or a speed below the stall speed under
+#: icing is a loss of control, MIL-STD-882 severity category I.
+SEVERITY = ("I", "Catastrophic", "loss of control (stall or speed below the stall speed)")
+#: MIL-STD-882E Table III, risk assessment matrix: risk level by probability level (rows A-E)
+#: and severity category (columns I-IV).
+RISK_MATRIX = {
+    "A": ("High", "High", "Serious", "Medium"),
+    "B": ("High", "High", "Serious", "Medium"),
+    "C": ("High", "Serious", "Medium", "Low"),
+    "D": ("Serious", "Medium", "Medium", "Low"),
+    "E": ("Medium", "Medium", "Medium", "Low"),
+}
+SEVERITY_COLUMNS = ("I Catastrophic", "II Critical", "III Marginal", "IV Negligible")
+#: Risk measures of the headline: (key of analysis["risk"], what it is).
+HEADLINE = (
+    ("v_min", "speed: V_min below V_c (fitted marginal)"),
+    ("alpha_max", "stall: alpha_max above alpha_c (fitted marginal)"),
+    ("joint", "either limit (joint, copula)"),
+    ("empirical", "either limit, observed fraction k/n"),
+)
 #: Table captions of the analysis tables, by their name in :func:`icerisk.stats.analysis.tables`.
 ANALYSIS_CAPTIONS = {
     "table1_describe": "Table 1 analogue: statistics of the extreme samples",
     "table2_parameters": "Table 2 analogue: fitted parameters of the six marginal families",
     "table3_gof_v_min": "Table 3 analogue: goodness of fit, V_min",
     "table4_gof_alpha_max": "Table 4 analogue: goodness of fit, alpha_max",
-    "table5_copulas": "Table 5 analogue: copulas (families x rotations), ranked by AIC",
+    "table5_copulas": "Table 5 analogue: copulas (families x rotations), ranked by AIC; a "
+                      "rotation whose fit equals a better-ranked one (same log-likelihood) is "
+                      "left out",
     "table_risk": "Flight risk probabilities with 95 % intervals and MIL-STD-882 levels",
 }
 #: Figures of the analysis folder with their captions.
 ANALYSIS_FIGURES = (
-    ("fig7_credibility.png", "Fig. 7 analogue: scatter and QQ plots of the extremes"),
-    ("fig8_marginals.png", "Fig. 8 analogue: densities and distribution functions of the fits"),
-    ("fig9_joint_histogram.png", "Fig. 9 analogue: joint histogram of the extremes"),
-    ("fig10_copula_densities.png", "Fig. 10 analogue: densities of the fitted copulas"),
+    ("fig7_credibility.png", "Fig. 7 analogue: V_min against alpha_max for every run, and "
+     "quantile-quantile plots of each oriented extreme against its selected marginal family "
+     "(points on the line y = x: the family fits)"),
+    ("fig8_marginals.png", "Fig. 8 analogue: histograms (top) and distribution functions "
+     "(bottom) of the oriented extremes with the six fitted families; the red line is the "
+     "limit (ratio 1) past which a run is a loss of control"),
+    ("fig9_joint_histogram.png", "Fig. 9 analogue: runs per cell of V_min against alpha_max, "
+     "with the stall limits V_c and alpha_c"),
+    ("fig10_copula_densities.png", "Fig. 10 analogue: log10 density of the best rotation of "
+     "each copula family over the pseudo-observations (red points: the data)"),
 )
+#: Captions of the comparison figures, by file name.
+COMPARE_CAPTIONS = {
+    "qq.png": "Quantile-quantile plots of V_min and alpha_max: the native model against "
+              "JSBSim on the same draws (points on y = x: the two models agree)",
+    "overlay.png": "Time histories of the first draws flown on both models (JSBSim solid, "
+                   "native dashed)",
+}
 
 
-def _scenario_section(outcome: StudyOutcome, scenario: Scenario,
-                      options: StudyOptions) -> Section:
+def _interval(record: Mapping) -> str:
+    return f"{format_cell(record['ci_low'])} .. {format_cell(record['ci_high'])}"
+
+
+def scenario_line(scenario: Scenario, options: StudyOptions) -> str:
+    """The scenario in one line: name, description, overrides, runs, backend."""
+    description = scenario.values.get("scenario.description", "")
+    overrides = ", ".join(options.overrides) or "no overrides"
+    return (f"{scenario.name}: {description} ({overrides}; {options.runs} runs on "
+            f"{options.backend})").replace(":  (", ": (")
+
+
+def _headline_rows(risk: Mapping) -> list[list]:
+    rows = []
+    for key, label in HEADLINE:
+        r = risk.get(key)
+        if r is None:
+            continue
+        source = r.get("model", "exceedance fraction")
+        if key == "empirical":
+            source = f"{r.get('k', '?')}/{r.get('n', '?')} runs, Clopper-Pearson"
+        rows.append([label, r["p"], _interval(r), f"{r['level']} ({level_name(r['level'])})",
+                     f"{_level_upper(r)} ({level_name(_level_upper(r))})", source])
+    return rows
+
+
+def risk_matrix_rows(marks: Mapping[str, list[str]]) -> list[list[str]]:
+    """Rows of the risk matrix: probability level, then the risk level per severity category.
+
+    ``marks`` maps a probability level to the labels shown in its category-I cell (e.g.
+    ``{"D": ["joint estimate"], "B": ["joint upper bound"]}``).
+    """
+    rows = []
+    bounds = {lv: lower for lv, _, lower in LEVELS}
+    upper = {lv: prev for (lv, _, _), (_, _, prev) in zip(LEVELS[1:], LEVELS[:-1], strict=True)}
+    for level, name, _ in LEVELS:
+        span = (f"p > {bounds[level]:g}" if level == "A" else
+                f"p <= {upper[level]:g}" if level == "E" else
+                f"{bounds[level]:g} < p <= {upper[level]:g}")
+        cells = list(RISK_MATRIX[level])
+        if marks.get(level):
+            cells[0] += " <- " + ", ".join(marks[level])
+        rows.append([f"{level} {name} ({span})", *cells])
+    return rows
+
+
+def _answer_section(outcome: StudyOutcome, scenario: Scenario, options: StudyOptions,
+                    written: datetime.datetime) -> Section:
+    warnings = claim_warnings(outcome.analysis, outcome.counts)
+    warnings += [f"Statistics: {w}" for w in statistics_warnings(outcome.analysis)]
+    facts = (f"Scenario {scenario_line(scenario, options)}. Root seed {options.seed}; report "
+             f"written {written:%Y-%m-%d %H:%M} UTC.")
+    conditional = (
+        "Every probability here is conditional on the scenario: the chance of a loss of control "
+        "given that this icing encounter, these faults and this pilot happen (one flight of the "
+        "scenario), not a rate per flight hour; a per-hour figure needs the exposure rate of the "
+        "scenario, which this study does not estimate.")
+    severity = (f"Severity: {SEVERITY[2]}, MIL-STD-882 category {SEVERITY[0]} ({SEVERITY[1]}).")
+    tables, paragraphs = [], [facts]
+    if outcome.analysis is None or not outcome.analysis.get("risk"):
+        paragraphs.append("No risk computed: "
+                          + (outcome.analysis_error or "the statistics gave no risk") + ".")
+        return Section("Answer", "answer", warnings=warnings, paragraphs=paragraphs)
+    risk = outcome.analysis["risk"]
+    tables.append(Table("Flight risk of the scenario with its 95 % interval and MIL-STD-882 "
+                        "probability level of the estimate and of the interval's upper bound",
+                        ["risk", "estimate p", "95 % interval", "level of the estimate",
+                         "level of the upper bound", "from"], _headline_rows(risk)))
+    marks: dict[str, list[str]] = {}
+    for key, label in (("joint", "joint"), ("empirical", "empirical")):
+        if key in risk:
+            marks.setdefault(risk[key]["level"], []).append(f"{label} estimate")
+            marks.setdefault(_level_upper(risk[key]), []).append(f"{label} upper bound")
+    tables.append(Table("MIL-STD-882E risk assessment matrix (Table III): risk level by "
+                        "probability level and severity category; the arrows mark where the "
+                        "joint and the empirical risk fall for a catastrophic hazard",
+                        ["probability level", *SEVERITY_COLUMNS], risk_matrix_rows(marks)))
+    joint = risk.get("joint", risk["empirical"])
+    cell = RISK_MATRIX[joint["level"]][0]
+    cell_upper = RISK_MATRIX[_level_upper(joint)][0]
+    paragraphs += [
+        severity,
+        f"With the joint estimate the hazard is level {joint['level']}-{SEVERITY[0]}, risk "
+        f"{cell}; at the upper end of its interval it is {_level_upper(joint)}-{SEVERITY[0]}, "
+        f"risk {cell_upper}.",
+        conditional,
+    ]
+    return Section("Answer", "answer", warnings=warnings, paragraphs=paragraphs, tables=tables)
+
+
+def _provenance_section(outcome: StudyOutcome, scenario: Scenario,
+                        options: StudyOptions) -> Section:
     campaign_manifest = json.loads((outcome.out_dir / "campaign" / "manifest.json").read_text())
     rows = [
         ["scenario", scenario.name],
@@ -56,9 +375,9 @@ def _scenario_section(outcome: StudyOutcome, scenario: Scenario,
                     + ")"] for key, dist in scenario.distributions.items()]
     xml_rows = [[path, digest[:16]] for path, digest in campaign_manifest["xml_sha256"].items()]
     return Section(
-        "Scenario and manifest", "scenario",
-        paragraphs=["Everything below was produced by one command from this scenario; the "
-                    "campaign folder's manifest.json holds the full record."],
+        "Provenance: scenario, versions and model files", "scenario",
+        paragraphs=["Everything in this report was produced by one command from this scenario; "
+                    "the campaign folder's manifest.json holds the full record."],
         tables=[Table("Study", ["item", "value"], rows),
                 Table("Random quantities", ["field", "distribution"], random_rows),
                 Table("Model files (SHA-256, first 16 hex digits)", ["file", "sha256"],
@@ -91,10 +410,31 @@ def _nominal_section(outcome: StudyOutcome) -> Section:
         paragraphs=["The scenario's nominal draw, flown once: icing ramp, then the AOA-sensor "
                     "fault and the left-elevator jam, with the pilot in the loop."],
         tables=[Table("Extremes of the nominal flight", ["quantity", "value"],
-                      [[k, record[k]] for k in keys])],
-        figures=[Figure(outcome.out_dir / "fig6" / "flight.png", "Fig. 6 analogue: the "
-                        "nominal flight under icing, AOA bias and left-elevator jam")],
+                      [[k, record.get(k)] for k in keys])],
+        figures=[Figure(outcome.out_dir / "fig6" / "flight.png", "Fig. 6 analogue: airspeed, "
+                        "angle of attack, altitude, pitch surfaces, pitch attitude, pilot column, "
+                        "icing severity, bank angle, wheel and load factor of the nominal flight")],
     )
+
+
+def copula_table(header: list[str], rows: list[list],
+                 records: list[Mapping]) -> tuple[list[str], list[list]]:
+    """Table 5 without the duplicate rotations, with an "at bound" column.
+
+    A rotation whose log-likelihood equals (to 1e-9 relative) that of a better-ranked rotation of
+    the same family is the same fit (Frank and the Gaussian are radially symmetric) and is left
+    out.
+    """
+    kept, seen = [], {}
+    for row, record in zip(rows, records, strict=True):
+        family, loglik = record["family"], record.get("loglik")
+        previous = seen.get(family, [])
+        if loglik is not None and any(abs(loglik - other) <= 1e-9 * max(abs(loglik), 1.0)
+                                      for other in previous):
+            continue
+        seen.setdefault(family, []).append(loglik)
+        kept.append([*row, copula_at_bound(record)])
+    return [*header, "theta at a bound"], kept
 
 
 def _statistics_sections(outcome: StudyOutcome) -> list[Section]:
@@ -117,21 +457,19 @@ def _statistics_sections(outcome: StudyOutcome) -> list[Section]:
     )
     copulas = Section(
         "Dependence: copulas", "copulas",
-        tables=[Table(ANALYSIS_CAPTIONS["table5_copulas"], *built["table5_copulas"])],
+        tables=[Table(ANALYSIS_CAPTIONS["table5_copulas"],
+                      *copula_table(*built["table5_copulas"], outcome.analysis["copulas"]))],
         figures=[Figure(folder / f, c) for f, c in ANALYSIS_FIGURES[2:]],
     )
     sections = [describe, copulas]
     if "table_risk" in built:
-        risk = outcome.analysis["risk"]
-        joint = risk["joint"]
         sections.append(Section(
-            "Flight risk", "risk",
+            "Flight risk in detail", "risk",
             paragraphs=[
-                f"Joint flight risk P = 1 - P(V_min >= V_c, alpha_max <= alpha_c) from the "
-                f"best copula: {joint['p']:.4g} (95 % interval {joint['ci_low']:.4g} .. "
-                f"{joint['ci_high']:.4g}), MIL-STD-882 level {joint['level']} "
-                f"({joint['level_name']}). The seed paper reports 0.0974 (V_min), 0.0793 "
-                "(alpha_max) and 0.1082 (joint), level B, for its own aircraft and data."],
+                "Joint flight risk P = 1 - P(V_min >= V_c, alpha_max <= alpha_c) from the best "
+                "copula and the selected marginals; the empirical risk is the fraction of runs "
+                "past either limit. The seed paper reports 0.0974 (V_min), 0.0793 (alpha_max) "
+                "and 0.1082 (joint), level B, for its own aircraft and data."],
             tables=[Table(ANALYSIS_CAPTIONS["table_risk"], *built["table_risk"])],
         ))
     return sections
@@ -160,27 +498,86 @@ def _factors_section(outcome: StudyOutcome) -> Section | None:
         "Combinations of unfavourable factors (Table 6 analogue)", "factors",
         paragraphs=[f"{outcome.factors['runs_per_combination']} runs per combination, the same "
                     "root seed in each (common random numbers).", *lines],
-        tables=[Table("Table 6 analogue: risk per combination of factors", header, rows)],
+        tables=[Table("Table 6 analogue: risk per combination of factors, with the MIL-STD-882 "
+                      "level of the estimate and of the interval's upper bound", header, rows)],
         figures=[Figure(outcome.out_dir / "factors" / "factors.png",
-                        "Risk per combination of unfavourable factors")],
+                        "Risk of each combination of unfavourable factors on a log axis: "
+                        "model-based risks as bars with their 95 % intervals, the observed "
+                        "fraction k/n as points with Clopper-Pearson intervals, the MIL-STD-882 "
+                        "level borders as dashed lines")],
     )
+
+
+def window_regions(csv_path: Path) -> list[dict]:
+    """Share of the cells of each window panel in each colour region (from ``window.csv``).
+
+    Returns
+    -------
+    list of dict
+        Per panel, in panel order: ``panel`` (int), ``fields`` (panel-axis values), ``cells``
+        and the fraction of cells (0..1) in each region ``green``, ``yellow``, ``red``,
+        ``black``, ``none`` (no result).
+    """
+    with open(csv_path, newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    fixed = {"cell", "panel", "panel_row", "panel_column", "status", "risk", "region"}
+    panels: dict[int, dict] = {}
+    for row in rows:
+        entry = panels.setdefault(int(row["panel"]), {"panel": int(row["panel"]), "cells": 0,
+                                                      "counts": {}, "fields": {}})
+        entry["cells"] += 1
+        entry["counts"][row["region"]] = entry["counts"].get(row["region"], 0) + 1
+        entry["row"] = row
+    out = []
+    for index in sorted(panels):
+        entry = panels[index]
+        shares = {k: entry["counts"].get(k, 0) / entry["cells"]
+                  for k in ("green", "yellow", "red", "black", "none")}
+        fields = {k: float(v) for k, v in entry["row"].items()
+                  if k not in fixed and not k.startswith("p_")}
+        out.append({"panel": index, "cells": entry["cells"], "fields": fields, **shares})
+    return out
+
+
+def _window_panel_label(spec, fields: Mapping[str, float]) -> str:
+    axes = [a for a in (spec.rows, spec.columns) if a is not None]
+    return spec.panel_title({a.field: fields[a.field] for a in axes if a.field in fields})
 
 
 def _windows_section(outcome: StudyOutcome) -> Section | None:
     if not outcome.windows:
         return None
-    figures, rows = [], []
+    from icerisk.window.run import load_spec
+
+    figures, tables, paragraphs = [], [], [
+        "Each cell is one flight from the same trimmed start with the commands of its "
+        "coordinates; its colour is the risk value R of its integrated safety spectrum. The "
+        "green region is the safe manipulation area; the table gives its share of each panel "
+        "(the paper's finding: icing shrinks it)."]
     for name, info in outcome.windows.items():
-        rows.append([name, info["title"], info["cells"], info["wall_time_s"]])
-        figures += [Figure(Path(p), f"{name}: {Path(p).stem}") for p in info["files"]
+        spec = load_spec(name)
+        csv_path = Path(info["folder"]) / "window.csv"
+        if csv_path.is_file():
+            rows = []
+            for panel in window_regions(csv_path):
+                rows.append([_window_panel_label(spec, panel["fields"]), panel["cells"],
+                             panel["green"], panel["yellow"], panel["red"], panel["black"]])
+            tables.append(Table(f"{spec.title}: share of each panel's cells per colour region "
+                                f"({info['cells']} cells, {info['wall_time_s']:.0f} s)",
+                                ["panel", "cells", "green (safe)", "yellow (attention)",
+                                 "red (danger)", "black (catastrophe)"], rows, digits=3))
+            shares = [r[2] for r in rows]
+            paragraphs.append(f"{name}: the green area covers {min(shares):.0%} to "
+                              f"{max(shares):.0%} of a panel.")
+        figures += [Figure(Path(p), f"{spec.title}: risk value R of each cell over "
+                           f"{spec.x.label} and {spec.y.label}, one panel per "
+                           + " and ".join(a.label for a in (spec.rows, spec.columns)
+                                          if a is not None)
+                           + "; outlined lines are the borders between colour regions")
+                    for p in info["files"]
                     if p.endswith(".png") and Path(p).name.startswith("window")]
-    return Section(
-        "Flight safety windows (Figs 13-14 analogues)", "windows",
-        paragraphs=["Each cell is one flight from the same trimmed start; its colour is the "
-                    "risk value R of its integrated safety spectrum."],
-        tables=[Table("Safety windows", ["window", "title", "cells", "wall time (s)"], rows)],
-        figures=figures,
-    )
+    return Section("Flight safety windows (Figs 13-14 analogues)", "windows",
+                   paragraphs=paragraphs, tables=tables, figures=figures)
 
 
 def _hud_section(outcome: StudyOutcome) -> Section | None:
@@ -189,8 +586,11 @@ def _hud_section(outcome: StudyOutcome) -> Section | None:
     return Section(
         "Icing indication and warning display (Fig. 15 analogue)", "hud",
         paragraphs=["Still frame of the nominal flight at its maximum angle of attack; "
-                    "hud/hud.html replays the whole flight with a time slider."],
-        figures=[Figure(Path(outcome.hud["png"]), "Icing warning display, still frame")],
+                    "hud/hud.html replays the whole flight (play, pause, speed, time slider)."],
+        figures=[Figure(Path(outcome.hud["png"]), "Icing warning display at the nominal "
+                        "flight's maximum angle of attack: attitude with airspeed, AOA, "
+                        "altitude, vertical speed and heading; iced control surfaces; status "
+                        "messages; safety spectra up to this instant")],
     )
 
 
@@ -201,7 +601,8 @@ def _compare_section(outcome: StudyOutcome) -> Section | None:
     for key in ("v_min_mps", "alpha_max_deg"):
         c = outcome.compare[key]
         rows.append([key, c["ks_statistic"], c["ks_pvalue"]])
-    figures = [Figure(Path(p), Path(p).stem) for p in outcome.compare.get("figures", [])]
+    figures = [Figure(Path(p), COMPARE_CAPTIONS.get(Path(p).name, Path(p).name))
+               for p in outcome.compare.get("figures", [])]
     return Section(
         "JSBSim against the native model", "compare",
         tables=[Table("Two-sample Kolmogorov-Smirnov tests on the same draws",
@@ -210,9 +611,23 @@ def _compare_section(outcome: StudyOutcome) -> Section | None:
     )
 
 
-def build_report(outcome: StudyOutcome, scenario: Scenario, options: StudyOptions) -> dict:
-    """Write ``report.html`` and ``report.md`` into the study folder; return their paths."""
-    sections = [_scenario_section(outcome, scenario, options), _runs_section(outcome),
+def build_report(outcome: StudyOutcome, scenario: Scenario, options: StudyOptions,
+                 written: datetime.datetime | None = None) -> dict:
+    """Write ``report.html`` and ``report.md`` into the study folder; return their paths.
+
+    Parameters
+    ----------
+    outcome : StudyOutcome
+        What the study produced.
+    scenario : Scenario
+        The study's scenario.
+    options : StudyOptions
+        Its options.
+    written : datetime.datetime, optional
+        Date shown on the first screen (default: now, UTC).
+    """
+    written = written or datetime.datetime.now(datetime.UTC)
+    sections = [_answer_section(outcome, scenario, options, written), _runs_section(outcome),
                 _nominal_section(outcome), *_statistics_sections(outcome)]
     sections += [s for s in (_factors_section(outcome), _windows_section(outcome),
                              _hud_section(outcome), _compare_section(outcome)) if s is not None]
@@ -220,5 +635,6 @@ def build_report(outcome: StudyOutcome, scenario: Scenario, options: StudyOption
     sections.append(Section("Run times", "timing",
                             tables=[Table("Wall time per stage", ["stage", "wall time (s)"],
                                           stage_rows)]))
+    sections.append(_provenance_section(outcome, scenario, options))
     return write_report(outcome.out_dir, f"Flight risk under icing: {scenario.name}", sections,
-                        subtitle="icerisk study report")
+                        subtitle="icerisk study report", lead=1)

@@ -1,0 +1,210 @@
+"""The study report: the answer first, warnings when the data cannot carry it, clean tables."""
+
+from __future__ import annotations
+
+import datetime
+import json
+import re
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from icerisk import scenario as scenario_mod  # noqa: E402
+from icerisk.stats.analysis import analyze, write_outputs  # noqa: E402
+from icerisk.stats.describe import describe  # noqa: E402
+from icerisk.study.document import format_cell  # noqa: E402
+from icerisk.study.options import StudyOptions, StudyOutcome  # noqa: E402
+from icerisk.study.report import (  # noqa: E402
+    ANALYSIS_FIGURES,
+    RISK_MATRIX,
+    bimodality_coefficient,
+    build_report,
+    claim_warnings,
+    copula_at_bound,
+    statistics_warnings,
+    window_regions,
+)
+
+WRITTEN = datetime.datetime(2026, 1, 2, 3, 4, tzinfo=datetime.UTC)
+
+
+def test_bimodality_coefficient_of_known_laws():
+    # Population values (n -> infinity, correction -> 3): normal g = 0, kurtosis 3 gives 1/3;
+    # uniform g = 0, kurtosis 9/5 gives 5/9, the threshold. Relative error of the finite
+    # correction at n = 1e9 is ~1e-9.
+    assert bimodality_coefficient(10**9, 0.0, 3.0) == pytest.approx(1 / 3, rel=1e-8)
+    assert bimodality_coefficient(10**9, 0.0, 1.8) == pytest.approx(5 / 9, rel=1e-8)
+    with pytest.raises(ValueError, match="n >= 4"):
+        bimodality_coefficient(3, 0.0, 3.0)
+
+
+def _analysis(k=0, n=60, p_model=0.02, ks_p=0.4, copula=None, describe_v=None):
+    """A minimal analysis.json: empirical k/n (Clopper-Pearson) and one model risk."""
+    from icerisk.stats.risk import empirical_risk
+
+    emp = empirical_risk(np.arange(n) < k)
+    model = {"p": p_model, "ci_low": p_model / 3, "ci_high": p_model * 3, "level": "B",
+             "model": "gev"}
+    good = {"family": "gev", "rank": 1, "params": {"xi": 0.1, "mu": 0.8, "sigma": 0.05},
+            "ks_p": ks_p, "ad_p": 0.5, "chi2_p": 0.5, "n_boot_failed": 0, "n_boot": 99}
+    rng = np.random.default_rng(1)
+    return {
+        "variables": {"v_min_mps": {"fitted_variable": "v_c_mps / v_min_mps", "limit": 1.0},
+                      "alpha_max_deg": {"fitted_variable": "alpha_max_deg / alpha_c_deg",
+                                        "limit": 1.0}},
+        "describe": {"v_min_mps": describe_v or describe(rng.normal(110, 3, n)),
+                     "alpha_max_deg": describe(rng.normal(8, 0.5, n))},
+        "describe_oriented": {"v_min_mps": {"max": 0.87}, "alpha_max_deg": {"max": 0.85}},
+        "marginals": {"v_min_mps": {"gev": good}, "alpha_max_deg": {"gev": {**good}}},
+        "copulas": [copula or {"family": "gumbel", "rotation": 0, "theta": 1.5, "p": 0.3,
+                               "rank": 1, "loglik": 10.0}],
+        "risk": {"v_min": model, "alpha_max": model, "joint": model, "empirical": emp},
+    }
+
+
+def test_no_exceedance_and_a_model_risk_above_the_empirical_bound_is_tail_extrapolation():
+    # 0/60: Clopper-Pearson upper bound 1 - 0.025^(1/60) = 0.05963; a model risk of 0.1 is above
+    warnings = claim_warnings(_analysis(k=0, p_model=0.1), {"ok": 60})
+    text = " ".join(warnings)
+    assert "Tail extrapolation" in text and "0/60" in text and "0.0596" in text
+    assert "above the empirical upper bound" in text
+    assert "largest alpha_max_deg / alpha_c_deg = 0.85" in text
+    # the empirical level (E) differs from the level of its upper bound (B): not settled
+    assert any("empirical risk is not settled" in w and "level B" in w for w in warnings)
+
+
+def test_agreeing_model_and_data_give_no_tail_warning():
+    # 6/60 = 0.1, Clopper-Pearson [0.0376, 0.205]; a model risk 0.1 inside it
+    warnings = claim_warnings(_analysis(k=6, p_model=0.1), {"ok": 60})
+    assert not any("Tail" in w or "disagree" in w for w in warnings)
+    warnings = claim_warnings(_analysis(k=6, p_model=0.001), {"ok": 60})
+    assert any("disagree" in w for w in warnings)
+
+
+def test_failed_tests_bounds_bimodal_samples_and_excluded_runs_are_warned():
+    rng = np.random.default_rng(2)
+    two_modes = describe(np.concatenate([rng.normal(100, 1, 100), rng.normal(115, 1, 100)]))
+    analysis = _analysis(k=6, p_model=0.1, ks_p=0.01, describe_v=two_modes,
+                         copula={"family": "clayton", "rotation": 0, "theta": 1e-6, "p": 3e-20,
+                                 "rank": 1, "loglik": 0.0})
+    warnings = claim_warnings(analysis, {"ok": 57, "ground_impact": 2, "error": 1})
+    text = " ".join(warnings)
+    assert "gev marginal of V_min fails its test" in text and "Kolmogorov-Smirnov p = 0.01" in text
+    assert "clayton copula (rotation 0 deg) fails its chi-square test: p = 3e-20" in text
+    assert "clayton copula sits at a parameter bound" in text
+    assert "V_min sample looks bimodal" in text
+    assert "alpha_max sample looks bimodal" not in text  # one normal sample
+    assert warnings[0].startswith("Excluded runs: 3 of 60 runs (1 error, 2 ground impact)")
+
+
+def test_copula_bounds_follow_the_family_ranges():
+    assert copula_at_bound({"family": "gumbel", "theta": 1.0})
+    assert copula_at_bound({"family": "gumbel", "theta": -1.0})  # rotated 90: -theta
+    assert not copula_at_bound({"family": "gumbel", "theta": 1.3})
+    assert copula_at_bound({"family": "frank", "theta": 100.0})
+    assert not copula_at_bound({"family": "frank", "theta": 0.0})
+    assert copula_at_bound({"family": "frank", "theta": 3.0, "at_bound": True})
+
+
+def test_structured_statistics_warnings_are_shown_as_sentences():
+    assert statistics_warnings({}) == []
+    entries = [{"code": "tail", "message": "xi at its bound"}, "plain text",
+               {"n_boot_failed": 3}]
+    assert statistics_warnings({"warnings": entries}) == [
+        "tail: xi at its bound", "plain text", "n_boot_failed: 3"]
+
+
+def test_window_regions_count_each_panels_cells(tmp_path):
+    path = tmp_path / "window.csv"
+    path.write_text("cell,panel,panel_row,panel_column,icing.eta_final,x,y,status,risk,"
+                    "p_green,p_yellow,p_red,p_black,region\n"
+                    "0,0,0,0,0,1,1,ok,0.1,1,0,0,0,green\n"
+                    "1,0,0,0,0,2,1,ok,0.1,1,0,0,0,green\n"
+                    "2,0,0,0,0,1,2,ok,0.4,0,1,0,0,yellow\n"
+                    "3,0,0,0,0,2,2,ok,0.9,0,0,0,1,black\n"
+                    "4,1,0,1,0.3,1,1,ok,0.1,1,0,0,0,green\n"
+                    "5,1,0,1,0.3,2,1,ok,0.7,0,0,1,0,red\n")
+    panels = window_regions(path)
+    assert [p["cells"] for p in panels] == [4, 2]
+    assert (panels[0]["green"], panels[0]["yellow"], panels[0]["black"]) == (0.5, 0.25, 0.25)
+    assert (panels[1]["green"], panels[1]["red"]) == (0.5, 0.5)
+    assert panels[1]["fields"]["icing.eta_final"] == 0.3
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    """A study folder with a real analysis of 40 synthetic runs, none past a limit."""
+    out = tmp_path_factory.mktemp("report")
+    rng = np.random.default_rng(3)
+    v_min, alpha_max = rng.normal(110.0, 3.0, 40), rng.normal(8.0, 0.6, 40)
+    result = analyze(v_min, alpha_max, 95.0, 14.0, n_boot_gof=19, n_boot_risk=19, seed=0)
+    write_outputs(result, out / "analysis")
+    analysis = json.loads((out / "analysis" / "analysis.json").read_text())
+    (out / "campaign").mkdir()
+    (out / "campaign" / "manifest.json").write_text(json.dumps({
+        "sampling_method": "independent", "code_version": "test",
+        "packages": {"numpy": np.__version__}, "xml_sha256": {"systems/icing.xml": "ab" * 32}}))
+    (out / "fig6").mkdir()
+    (out / "fig6" / "summary.json").write_text(json.dumps({"record": {"status": "ok"}}))
+    fig, ax = plt.subplots()
+    ax.plot([0, 1])
+    fig.savefig(out / "fig6" / "flight.png")
+    plt.close(fig)
+    outcome = StudyOutcome(out_dir=out, counts={"ok": 40, "ground_impact": 1},
+                           analysis=analysis, stage_wall_s={"campaign": 1.0})
+    options = StudyOptions(scenario="paper-case", runs=41, seed=7, windows=())
+    build_report(outcome, scenario_mod.load("paper-case"), options, written=WRITTEN)
+    return out, analysis
+
+
+def _sections(md: str) -> list[str]:
+    return re.findall(r"^## (.+)$", md, flags=re.MULTILINE)
+
+
+def test_the_answer_comes_first_with_its_warnings(study):
+    out, analysis = study
+    md = (out / "report.md").read_text()
+    sections = _sections(md)
+    assert sections[0] == "Answer" and sections[-1].startswith("Provenance")
+    answer = md.split("## ")[1]
+    warnings = answer.index("> **Warning:** Excluded runs: 1 of 41 runs (1 ground impact)")
+    assert warnings < answer.index("> **Warning:** Tail extrapolation: no run crossed a limit "
+                                   "(0/40")
+    assert answer.index("> **Warning:**") < answer.index("| risk | estimate p")
+    assert "Root seed 7" in answer and "2026-01-02 03:04 UTC" in answer
+    assert "paper-case" in answer
+    assert "conditional on the scenario" in answer and "not a rate per flight hour" in answer
+    assert "category I (Catastrophic)" in answer
+    risk = analysis["risk"]
+    for label, key in (("either limit (joint, copula)", "joint"),
+                       ("either limit, observed fraction k/n", "empirical")):
+        row = next(line for line in answer.splitlines() if line.startswith(f"| {label} |"))
+        cells = [c.strip() for c in row.strip("|").split("|")]
+        r = risk[key]
+        assert cells[1] == format_cell(r["p"])
+        assert cells[2] == f"{format_cell(r['ci_low'])} .. {format_cell(r['ci_high'])}"
+        assert cells[3].startswith(r["level"]) and cells[4].startswith(r["level_upper"])
+    # 0/40 runs: Clopper-Pearson upper bound 1 - 0.025^(1/40) = 0.0880, level B
+    assert risk["empirical"]["ci_high"] == pytest.approx(1 - 0.025 ** (1 / 40), rel=1e-9)
+    matrix = next(line for line in answer.splitlines() if line.startswith("| B Probable"))
+    assert "empirical upper bound" in matrix and RISK_MATRIX["B"][0] in matrix
+
+
+def test_tables_hold_no_raw_missing_values_and_captions_say_what_is_shown(study):
+    out, _ = study
+    md = (out / "report.md").read_text()
+    for line in md.splitlines():
+        if line.startswith("|"):
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            assert not {"None", "nan", "NaN"} & set(cells), line
+    captions = re.findall(r"!\[([^\]]*)\]\(([^)]*)\)", md)
+    assert len(captions) == 1 + len(ANALYSIS_FIGURES)
+    for caption, path in captions:
+        assert len(caption) > 40 and caption != path.rsplit("/", 1)[-1].removesuffix(".png")
+    html = (out / "report.html").read_text()
+    assert html.index('id="answer"') < html.index("<nav>") < html.index('id="runs"')
+    assert 'class="warnings"' in html
