@@ -39,7 +39,7 @@ def _params(rec: dict) -> np.ndarray:
 def fig7_credibility(result, path: Path) -> Path:
     """Scatter of the paired extremes and QQ plots (against a second sample or the best fit)."""
     s = result.summary
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5.2), layout="constrained")
     ax = axes[0]
     ax.scatter(result.raw["v_min_mps"], result.raw["alpha_max_deg"], s=6, alpha=0.5,
                color="tab:blue", label=f"sample (n = {s['n']})")
@@ -55,7 +55,7 @@ def fig7_credibility(result, path: Path) -> Path:
             rec = s["twosample"][name]
             ax.plot(rec["qq_a"], rec["qq_b"], "o", ms=3, color="tab:blue",
                     label=f"K-S p = {rec['ks_p']:.3g}, A-D p = {rec['ad_p']:.3g}")
-            ax.set_xlabel(f"sample quantile of {LABELS[name]}")
+            ax.set_xlabel(f"sample quantile\nof {LABELS[name]}")
             ax.set_ylabel("comparison-sample quantile (same units)")
             ax.set_title(f"QQ plot, {name}: sample vs comparison")
             lo, hi = min(rec["qq_a"][0], rec["qq_b"][0]), max(rec["qq_a"][-1], rec["qq_b"][-1])
@@ -67,7 +67,7 @@ def fig7_credibility(result, path: Path) -> Path:
             ax.plot(model, y, "o", ms=3, color="tab:blue",
                     label=f"best fit: {best['family']} (K-S p = {best['ks_p']:.3g})")
             label = _oriented_label(s["variables"][name])
-            ax.set_xlabel(f"{best['family']} model quantile of {label}")
+            ax.set_xlabel(f"{best['family']} model quantile\nof {label}")
             ax.set_ylabel("sample quantile (same variable)")
             ax.set_title(f"QQ plot, {name}: sample vs best marginal")
             lo, hi = min(model[0], y[0]), max(model[-1], y[-1])
@@ -75,24 +75,93 @@ def fig7_credibility(result, path: Path) -> Path:
         ax.legend(loc="upper left")
         ax.grid(alpha=0.3)
     fig.suptitle("Credibility of the extreme sample (analogue of paper Fig. 7)")
-    fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
 
 
+def histogram_bins(y) -> np.ndarray:
+    """Bin edges by the Freedman-Diaconis rule (width 2 IQR n^(-1/3)), 5 to 50 bins.
+
+    Falls back to Sturges' rule (log2 n + 1 bins) when the interquartile range is zero.
+    """
+    y = np.asarray(y, dtype=float)
+    lo, hi = float(np.min(y)), float(np.max(y))
+    if hi <= lo:
+        return np.array([lo - 0.5, lo + 0.5])
+    q1, q3 = np.percentile(y, [25, 75])
+    width = 2.0 * (q3 - q1) * y.size ** (-1.0 / 3.0)
+    count = int(np.ceil((hi - lo) / width)) if width > 0 else int(np.log2(y.size) + 1)
+    return np.linspace(lo, hi, min(max(count, 5), 50) + 1)
+
+
+def limit_in_view(limit: float, lo: float, hi: float) -> bool:
+    """True when a limit lies inside ``[lo, hi]`` widened by one data range on each side.
+
+    Such a limit is drawn with the axis extended to it; a farther one would squeeze the data into
+    a corner and is annotated at the axis edge instead (:func:`mark_limit`).
+    """
+    span = hi - lo
+    return lo - span <= limit <= hi + span
+
+
+def mark_limit(ax, limit: float, label: str, colour: str, axis: str = "x", ls="-") -> None:
+    """Draw a limit line, or, when it lies outside the axis range, an arrow at the edge.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes (their limits must be set).
+    limit : float
+        The limit, in data units of ``axis``.
+    label : str
+        Legend text of the line, also the text of the edge annotation.
+    colour : str
+        Colour of line and annotation.
+    axis : {"x", "y"}
+        Which axis the limit belongs to.
+    """
+    lo, hi = ax.get_xlim() if axis == "x" else ax.get_ylim()
+    if lo <= limit <= hi:
+        (ax.axvline if axis == "x" else ax.axhline)(limit, color=colour, lw=1.6, ls=ls,
+                                                    label=label)
+        return
+    side = 1.0 if limit > hi else 0.0
+    arrow = ("->" if side else "<-") if axis == "x" else ("<-" if not side else "->")
+    if axis == "x":
+        xy, text_xy, ha, va = (side, 0.55), (side + (-0.03 if side else 0.03), 0.55), \
+            ("right" if side else "left"), "center"
+    else:
+        xy, text_xy, ha, va = (0.5, side), (0.5, side + (-0.06 if side else 0.06)), "center", \
+            ("top" if side else "bottom")
+    transform = ax.transAxes
+    ax.annotate(f"{label}\n(off the axis, {'above' if side else 'below'})", xy=xy,
+                xytext=text_xy, xycoords=transform, textcoords=transform, ha=ha, va=va,
+                fontsize=8, color=colour,
+                arrowprops={"arrowstyle": arrow, "color": colour, "lw": 1.4},
+                bbox={"facecolor": "white", "edgecolor": colour, "pad": 2, "alpha": 0.9})
+
+
 def fig8_marginals(result, path: Path) -> Path:
-    """Histogram and empirical cdf of each oriented variable with the six fitted families."""
+    """Histogram and empirical cdf of each oriented variable with the six fitted families.
+
+    Bins follow the Freedman-Diaconis rule; the limit (ratio 1) is drawn when it is within one
+    data range of the sample, else annotated at the edge of the axis.
+    """
     s = result.summary
-    fig, axes = plt.subplots(2, 2, figsize=(13, 9))
+    fig, axes = plt.subplots(2, 2, figsize=(13, 9.5), layout="constrained")
     for col, name in enumerate(VARIABLES):
         y = result.oriented[name]
         info = s["variables"][name]
-        lo, hi = np.quantile(y, [0.0005, 0.9995])
-        pad = 0.1 * (hi - lo)
+        lo, hi = float(np.min(y)), float(np.max(y))
+        limit = info["limit"]
+        if limit is not None and limit_in_view(limit, lo, hi):
+            lo, hi = min(lo, limit), max(hi, limit)
+        pad = 0.08 * (hi - lo)
         grid = np.linspace(lo - pad, hi + pad, 400)
         ax_pdf, ax_cdf = axes[0, col], axes[1, col]
-        ax_pdf.hist(y, bins=50, density=True, color="0.8", edgecolor="0.5", label="sample")
+        ax_pdf.hist(y, bins=histogram_bins(y), density=True, color="0.8", edgecolor="0.5",
+                    label=f"sample, n = {y.size} (Freedman-Diaconis bins)")
         ys = np.sort(y)
         ax_cdf.step(ys, np.arange(1, ys.size + 1) / ys.size, where="post", color="0.4",
                     lw=3, alpha=0.6, label="empirical")
@@ -105,46 +174,75 @@ def fig8_marginals(result, path: Path) -> Path:
             ax_pdf.plot(grid, np.exp(marginals.logpdf(fam, p, grid)), ls=ls, lw=lw, label=label)
             ax_cdf.plot(grid, marginals.cdf(fam, p, grid), ls=ls, lw=lw, label=fam)
         for ax in (ax_pdf, ax_cdf):
-            if info["limit"] is not None:
-                ax.axvline(info["limit"], color="red", lw=1.2, label="critical value")
+            ax.set_xlim(grid[0], grid[-1])
+            if limit is not None:
+                mark_limit(ax, limit, f"limit {limit:g} (loss of control beyond)", "red")
             ax.set_xlabel(_oriented_label(info))
             ax.grid(alpha=0.3)
-            ax.set_xlim(grid[0], grid[-1])
+        ax_pdf.set_ylim(bottom=0.0)
+        ax_cdf.set_ylim(-0.02, 1.02)
         ax_pdf.set_ylabel("probability density (1 / unit of the variable)")
         ax_cdf.set_ylabel("cumulative probability")
         ax_pdf.set_title(f"{name}: density, oriented as maxima")
         ax_cdf.set_title(f"{name}: distribution function")
-        ax_pdf.legend(fontsize=8, loc="upper right")
+        ax_pdf.legend(fontsize=7.5, loc="best", framealpha=0.7)
         ax_cdf.legend(fontsize=8, loc="lower right")
     fig.suptitle("Marginal fits of the extremes (analogue of paper Fig. 8)")
-    fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
 
 
 def fig9_joint_histogram(result, path: Path) -> Path:
-    """Two-dimensional histogram of the paired raw extremes."""
-    v, a = result.raw["v_min_mps"], result.raw["alpha_max_deg"]
-    fig, ax = plt.subplots(figsize=(7.5, 6))
-    counts, xe, ye, img = ax.hist2d(v, a, bins=25, cmap=CMAP, cmin=1)
-    fig.colorbar(img, ax=ax, label="runs per cell")
-    limits = (("v_c_mps", ax.axvline, "V_c (m/s)", "red", "--"),
-              ("alpha_c_deg", ax.axhline, "alpha_c (deg)", "darkorange", "-."))
-    for key, axis, label, colour, ls in limits:
-        if key in result.raw:
-            val = result.raw[key]
-            if np.ptp(val) == 0:
-                axis(val[0], color=colour, lw=1.8, ls=ls, label=f"{label} = {val[0]:.4g}")
+    """Two-dimensional histogram of the paired raw extremes.
+
+    Bins per axis by the Freedman-Diaconis rule (5 to 50), a discrete colour bar of run counts,
+    the stall limits drawn or annotated at the edge when far from the data.
+    """
+    from matplotlib.colors import BoundaryNorm
+    from matplotlib.ticker import MaxNLocator
+
+    v, a = np.asarray(result.raw["v_min_mps"]), np.asarray(result.raw["alpha_max_deg"])
+    fig, ax = plt.subplots(figsize=(8, 6.2), layout="constrained")
+    counts, xe, ye = np.histogram2d(v, a, bins=(histogram_bins(v), histogram_bins(a)))
+    top = max(int(counts.max()), 1)
+    ticks = MaxNLocator(nbins=min(top, 8), integer=True).tick_values(1, top)
+    ticks = ticks[(ticks >= 1) & (ticks <= top)]
+    boundaries = np.arange(0.5, top + 1.0, 1.0)
+    cmap = plt.get_cmap(CMAP, len(boundaries) - 1)
+    mesh = ax.pcolormesh(xe, ye, np.ma.masked_less(counts.T, 1), cmap=cmap,
+                         norm=BoundaryNorm(boundaries, cmap.N), edgecolors="0.85", linewidth=0.3)
+    bar = fig.colorbar(mesh, ax=ax, label="runs per cell (empty cells white)")
+    bar.set_ticks(ticks)
+    bar.set_ticklabels([f"{int(t)}" for t in ticks])
+    pad_x, pad_y = 0.05 * (xe[-1] - xe[0]), 0.05 * (ye[-1] - ye[0])
+    x_lo, x_hi, y_lo, y_hi = xe[0] - pad_x, xe[-1] + pad_x, ye[0] - pad_y, ye[-1] + pad_y
+    limits = (("v_c_mps", "x", "V_c", "m/s", "red", "--"),
+              ("alpha_c_deg", "y", "alpha_c", "deg", "darkorange", "-."))
+    marks = []
+    for key, axis, name, unit, colour, ls in limits:
+        if key not in result.raw:
+            continue
+        val = np.asarray(result.raw[key])
+        value = float(val[0]) if np.ptp(val) == 0 else float(np.median(val))
+        label = (f"{name} = {value:.4g} {unit}" if np.ptp(val) == 0 else
+                 f"median {name} = {value:.4g} {unit} (varies by run)")
+        lo, hi = (xe[0], xe[-1]) if axis == "x" else (ye[0], ye[-1])
+        if limit_in_view(value, lo, hi):
+            if axis == "x":
+                x_lo, x_hi = min(x_lo, value - pad_x), max(x_hi, value + pad_x)
             else:
-                axis(np.median(val), color=colour, lw=1.8, ls=ls,
-                     label=f"median {label} = {np.median(val):.4g} (varies by run)")
+                y_lo, y_hi = min(y_lo, value - pad_y), max(y_hi, value + pad_y)
+        marks.append((value, label, colour, axis, ls))
+    ax.set_xlim(x_lo, x_hi)
+    ax.set_ylim(y_lo, y_hi)
+    for value, label, colour, axis, ls in marks:
+        mark_limit(ax, value, label, colour, axis=axis, ls=ls)
     ax.set_xlabel(LABELS["v_min_mps"])
     ax.set_ylabel(LABELS["alpha_max_deg"])
-    ax.set_title("Joint histogram of the extremes (analogue of paper Fig. 9)")
+    ax.set_title(f"Joint histogram of the extremes, n = {v.size} runs (analogue of paper Fig. 9)")
     if ax.get_legend_handles_labels()[0]:
         ax.legend(loc="best", framealpha=0.9)
-    fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
@@ -168,18 +266,24 @@ def fig10_copula_densities(result, path: Path) -> Path:
         dens.append(d)
         vmax = max(vmax, float(np.max(d)))
     step = max(1, u.size // 300)
+    top = np.ceil(2 * max(vmax, 0.5)) / 2
+    levels = np.arange(-1.0, top + 1e-9, 0.25)
+    shown = f"all {u.size} pairs" if step == 1 else f"{u[::step].size} of {u.size} pairs"
     for ax, f, d in zip(axes[0], fits, dens, strict=True):
-        img = ax.contourf(gu, gv, d, levels=np.linspace(-1.0, np.ceil(2 * max(vmax, 0.5)) / 2,
-                                                         16), cmap=CMAP, extend="both")
+        img = ax.contourf(gu, gv, d, levels=levels, cmap=CMAP, extend="both")
         ax.scatter(u[::step], w[::step], s=3, color="red", alpha=0.6,
-                   label=f"data (every {step}th pair)")
+                   label=f"data ({shown})")
         ax.set_title(f"{f.family} {f.rotation} deg, theta = {f.theta:.3g}\n"
                      f"rank {f.rank}, AIC {f.aic:.4g}", fontsize=10)
         ax.set_xlabel("u: pseudo-obs. of oriented v_min (1)")
         ax.set_aspect("equal")
     axes[0, 0].set_ylabel("v: pseudo-obs. of oriented alpha_max (1)")
     axes[0, 0].legend(loc="lower right", fontsize=8)
-    fig.colorbar(img, ax=axes[0].tolist(), label="log10 copula density", shrink=0.85)
+    bar = fig.colorbar(img, ax=axes[0].tolist(), label="copula density c(u, v) (log scale)",
+                       shrink=0.85)
+    decades = np.arange(-1, int(np.floor(top)) + 1)
+    bar.set_ticks(decades)
+    bar.set_ticklabels([f"{10.0 ** k:g}" for k in decades])
     fig.suptitle("Copula densities, best rotation of each family (analogue of paper Fig. 10)")
     fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)

@@ -97,6 +97,10 @@ def plot_spectrum(
     return path
 
 
+#: Number format of the region borders, shared by the contour labels and the colour bar.
+BORDER_FORMAT = "%.2f"
+
+
 def risk_colormap(gains: dict[str, float]) -> LinearSegmentedColormap:
     """Continuous colour map of R in [V_g, V_b] passing through the class colours at each gain."""
     lo, hi = gains["green"], gains["black"]
@@ -145,11 +149,11 @@ def plot_risk_maps(
     )
     cmap = risk_colormap(gains).with_extremes(bad="white")
     levels = class_thresholds(gains)
-    mesh = None
+    mesh = contours = None
     for ax, panel in zip(axes.flat, panels, strict=False):
         mesh = ax.pcolormesh(
-            _edges(panel.x),
-            _edges(panel.y),
+            cell_edges(panel.x),
+            cell_edges(panel.y),
             np.ma.masked_invalid(panel.risk),
             cmap=cmap,
             vmin=gains["green"],
@@ -161,7 +165,7 @@ def plot_risk_maps(
                 panel.x, panel.y, panel.risk, levels=levels, colors="white", linewidths=1.2
             )
             contours.set(path_effects=[withStroke(linewidth=2.6, foreground="black")])
-            labels = ax.clabel(contours, fmt="%.2f", fontsize=7)
+            labels = ax.clabel(contours, fmt=BORDER_FORMAT, fontsize=8)
             for label in labels:
                 label.set_path_effects([withStroke(linewidth=2.0, foreground="black")])
         ax.set_title(panel.title, fontsize=10)
@@ -170,11 +174,16 @@ def plot_risk_maps(
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
     bar = fig.colorbar(mesh, ax=axes, shrink=min(0.9, 0.45 + 0.15 * n_rows), pad=0.02)
-    bar.set_label("risk value R (outlined lines: borders between colour regions)")
-    bar.set_ticks([gains[k] for k in GAIN_KEYS])
-    bar.set_ticklabels(
-        [f"{gains[k]:.2f} {m}" for k, m in zip(CLASS_NAMES, CLASS_MEANINGS, strict=True)]
-    )
+    bar.set_label("risk value R (outlined lines on the maps: borders between colour regions)")
+    ticks = [(gains[k], f"{gains[k]:.2f} {name} ({meaning})")
+             for k, name, meaning in zip(GAIN_KEYS, CLASS_NAMES, CLASS_MEANINGS, strict=True)]
+    ticks += [(level, f"{BORDER_FORMAT % level} border") for level in levels]
+    ticks.sort()
+    bar.set_ticks([value for value, _ in ticks])
+    bar.set_ticklabels([text for _, text in ticks])
+    for level in levels:
+        bar.ax.axhline(level, color="white", lw=2.6)
+        bar.ax.axhline(level, color="black", lw=1.0)
     fig.suptitle(title, fontsize=11)
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -188,3 +197,17 @@ def _edges(centres: np.ndarray) -> np.ndarray:
         return np.array([centres[0] - 0.5, centres[0] + 0.5])
     mid = 0.5 * (centres[1:] + centres[:-1])
     return np.concatenate([[2 * centres[0] - mid[0]], mid, [2 * centres[-1] - mid[-1]]])
+
+
+def cell_edges(centres: np.ndarray) -> np.ndarray:
+    """Cell edges of an R map, kept inside the commanded range ``[centres[0], centres[-1]]``.
+
+    The grid's first and last cells are centred on the ends of the axis range (e.g. throttle 0
+    and 1), so they are drawn as half cells: a map never shows commands outside the range that
+    was flown. A single centre keeps a cell of width 1.
+    """
+    edges = _edges(centres)
+    centres = np.asarray(centres, dtype=float)
+    if centres.size > 1:
+        edges[0], edges[-1] = centres[0], centres[-1]
+    return edges
