@@ -158,7 +158,7 @@ def study(tmp_path_factory):
                            analysis=analysis, stage_wall_s={"campaign": 1.0})
     options = StudyOptions(scenario="paper-case", runs=41, seed=7, windows=())
     build_report(outcome, scenario_mod.load("paper-case"), options, written=WRITTEN)
-    return out, analysis
+    return out, analysis, result
 
 
 def _sections(md: str) -> list[str]:
@@ -166,7 +166,7 @@ def _sections(md: str) -> list[str]:
 
 
 def test_the_answer_comes_first_with_its_warnings(study):
-    out, analysis = study
+    out, analysis, _ = study
     md = (out / "report.md").read_text()
     sections = _sections(md)
     assert sections[0] == "Answer" and sections[-1].startswith("Provenance")
@@ -195,7 +195,7 @@ def test_the_answer_comes_first_with_its_warnings(study):
 
 
 def test_tables_hold_no_raw_missing_values_and_captions_say_what_is_shown(study):
-    out, _ = study
+    out, _, _ = study
     md = (out / "report.md").read_text()
     for line in md.splitlines():
         if line.startswith("|"):
@@ -208,3 +208,60 @@ def test_tables_hold_no_raw_missing_values_and_captions_say_what_is_shown(study)
     html = (out / "report.html").read_text()
     assert html.index('id="answer"') < html.index("<nav>") < html.index('id="runs"')
     assert 'class="warnings"' in html
+
+
+def _figure_of(monkeypatch, draw, result, tmp_path):
+    """Run one figure function and return its figure, drawn (plt.close intercepted)."""
+    from icerisk.stats import plots
+
+    seen = {}
+    monkeypatch.setattr(plots.plt, "close", lambda fig: seen.setdefault("fig", fig))
+    draw(result, tmp_path / "f.png")
+    fig = seen["fig"]
+    fig.canvas.draw()
+    plt.close(fig)
+    return fig
+
+
+def test_histogram_bins_follow_freedman_diaconis():
+    from icerisk.stats.plots import histogram_bins
+
+    y = np.random.default_rng(4).normal(0.0, 1.0, 400)
+    # numpy's "fd" rule is a second implementation of the same width 2 IQR n^(-1/3)
+    assert histogram_bins(y).size == np.histogram_bin_edges(y, bins="fd").size
+    assert histogram_bins(y[:40]).size - 1 >= 5  # never fewer than 5 bins
+
+
+def test_statistics_figures_are_readable(study, tmp_path, monkeypatch):
+    from icerisk.stats import plots
+
+    _, _, result = study
+    fig7 = _figure_of(monkeypatch, plots.fig7_credibility, result, tmp_path)
+    renderer = fig7.canvas.get_renderer()
+    box = fig7.bbox
+    for ax in fig7.axes:  # no axis label clipped by the figure edge
+        label = ax.xaxis.label.get_window_extent(renderer)
+        assert box.x0 <= label.x0 and label.x1 <= box.x1 and label.y0 >= box.y0, label
+    fig8 = _figure_of(monkeypatch, plots.fig8_marginals, result, tmp_path)
+    texts = [t.get_text() for ax in fig8.axes for t in ax.texts]
+    # synthetic V_min 110 +- 3 m/s against V_c 95: the ratio's limit 1 lies 5 ranges away,
+    # so it is annotated at the edge, never a legend entry for an invisible line
+    assert any("off the axis" in t for t in texts)
+    for ax in fig8.axes:
+        legend = ax.get_legend()
+        lines = {line.get_label(): line for line in ax.get_lines()}
+        for entry in legend.get_texts():
+            name = entry.get_text()
+            if name.startswith("limit"):
+                x = lines[name].get_xdata()[0]
+                assert ax.get_xlim()[0] <= x <= ax.get_xlim()[1]
+    fig9 = _figure_of(monkeypatch, plots.fig9_joint_histogram, result, tmp_path)
+    mesh = fig9.axes[0].collections[0]
+    assert mesh.get_array().sum() == 40  # every run in one cell
+    ticks = [t.get_text() for t in fig9.axes[1].get_yticklabels()]
+    assert ticks and all(t.isdigit() for t in ticks)
+    fig10 = _figure_of(monkeypatch, plots.fig10_copula_densities, result, tmp_path)
+    bar_ticks = [t.get_text() for t in fig10.axes[-1].get_yticklabels()]
+    assert bar_ticks[:3] == ["0.1", "1", "10"]
+    legend = [t.get_text() for t in fig10.axes[0].get_legend().get_texts()]
+    assert legend == ["data (all 40 pairs)"]
