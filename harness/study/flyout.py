@@ -57,7 +57,12 @@ def _json_safe(value):
 
 def plot_flight(path: Path, series: dict[str, np.ndarray], record: dict, title: str) -> None:
     """Draw the flight like the seed paper's Fig. 6 (speed, AOA, altitude, surfaces, attitude),
-    plus the pilot's inputs, the bank angle and the load factor."""
+    plus the pilot's inputs, the bank angle and the load factor.
+
+    Each quantity has an axis in its own units: the icing severity eta on a right-hand axis of
+    the column panel, the pilot wheel on a right-hand axis of the bank-angle panel (it commands
+    the roll), the load factor alone.
+    """
     import matplotlib.pyplot as plt
 
     t = series["time_s"]
@@ -83,19 +88,30 @@ def plot_flight(path: Path, series: dict[str, np.ndarray], record: dict, title: 
     e.plot(t, series["theta_sensed_deg"], color="C1", ls="--", label="displayed pitch attitude")
     e.set(ylabel="pitch attitude (deg)", title="(e) pitch attitude")
     f.plot(t, series["column"], color="C4", label="pilot column (+1 aft)")
-    f.plot(t, series["eta"] / 0.4, color="C5", ls="--", label="icing eta / 0.4")
-    f.set(ylabel="column (norm), eta / 0.4 (-)", title="(f) pilot column and icing severity")
+    f.set(ylabel="pilot column (normalised, +1 aft)", title="(f) pilot column and icing severity")
+    f_eta = f.twinx()
+    f_eta.plot(t, series["eta"], color="C5", ls="--", label="icing severity eta")
+    f_eta.set_ylim(0.0, max(0.4, 1.1 * float(np.nanmax(series["eta"]))))
+    f_eta.set_ylabel("icing severity eta (-)", color="C5")
     g.plot(t, series["phi_deg"], color="C0", label="true bank angle")
     if "phi_sensed_deg" in series:  # optional channels: not every backend records them
         g.plot(t, series["phi_sensed_deg"], color="C1", ls="--", label="displayed bank angle")
-    g.set(ylabel="bank angle (deg, + right)", xlabel="time (s)", title="(g) bank angle")
-    h.plot(t, series["nz_g"], color="C0", label="load factor n_z")
+    g.set(ylabel="bank angle (deg, + right)", xlabel="time (s)", title="(g) bank angle and wheel")
+    twins = [(f, f_eta)]
     if "wheel" in series:
-        h.plot(t, series["wheel"], color="C4", ls="--", label="pilot wheel (+1 right)")
-    h.set(ylabel="n_z (g), wheel (norm)", xlabel="time (s)", title="(h) load factor and wheel")
+        g_wheel = g.twinx()
+        g_wheel.plot(t, series["wheel"], color="C4", ls=":", label="pilot wheel (+1 right)")
+        g_wheel.set_ylim(-1.05, 1.05)
+        g_wheel.set_ylabel("pilot wheel (normalised, +1 right)", color="C4")
+        twins.append((g, g_wheel))
+    h.plot(t, series["nz_g"], color="C0", label="load factor n_z")
+    h.set(ylabel="load factor n_z (g)", xlabel="time (s)", title="(h) load factor")
     for ax in axes.flat:
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize=8)
+    for ax, twin in twins:  # one legend for both y axes of a panel
+        lines = ax.get_lines() + twin.get_lines()
+        ax.legend(lines, [line.get_label() for line in lines], loc="best", fontsize=8)
     fig.suptitle(title, fontsize=10)
     fig.savefig(path, dpi=110)
     plt.close(fig)
