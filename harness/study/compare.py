@@ -10,19 +10,27 @@ Output folder (created; refused if it holds files and is not an icerisk compare 
 * ``overlay.png``: time histories of the first draws on both backends;
 * ``qq.png``: QQ plots of V_min and alpha_max, native quantiles against JSBSim's (the seed
   paper's Fig. 7 analogue).
+
+The draws fly on the campaign executors of :mod:`icerisk.campaign.runner` (a process pool of
+``workers`` processes, or a Dask scheduler), one backend after the other, with the campaign's
+progress display; the few draws of the overlay fly in this process with their time series.
+The records are put back in draw order, so the result does not depend on the worker count.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import sys
 import time
 from pathlib import Path
+from typing import TextIO
 
 import numpy as np
 
 from icerisk import scenario as scenario_mod
-from icerisk.campaign import sampling
+from icerisk.campaign import runner, sampling
+from icerisk.campaign.progress import Progress
 from icerisk.flight.backend import make_backend
 
 MARKER = ".icerisk-compare"
@@ -68,13 +76,13 @@ def risks(records) -> dict:
 
 
 def statistics(jsbsim, native, seed: int) -> dict:
-    """Two-sample tests of the extremes of both backends (``ok`` runs)."""
+    """Two-sample tests of the extremes of both backends (``ok`` run records)."""
     from icerisk.stats.twosample import compare
 
     result = {}
     for name, _ in VARIABLES:
-        a = [r.record.extremes[name] for r in jsbsim if r.record.status == "ok"]
-        b = [r.record.extremes[name] for r in native if r.record.status == "ok"]
+        a = [r.extremes[name] for r in jsbsim if r.status == "ok"]
+        b = [r.extremes[name] for r in native if r.status == "ok"]
         test = compare(a, b, name, seed=np.random.SeedSequence(seed))
         result[name] = {
             "ks_statistic": test["ks"],
@@ -91,27 +99,28 @@ def statistics(jsbsim, native, seed: int) -> dict:
     return result
 
 
-def fly_all(backend, runs, overlay: int) -> list:
-    """Fly ``runs``; the first ``overlay`` keep their time series.
+def fly_all(name: str, runs, overlay: int, executor, stream: TextIO) -> tuple[list, list]:
+    """Fly ``runs`` on backend ``name``: the first ``overlay`` here with their time series, the
+    others on ``executor``.
 
-    A batched backend flies everything in one call with time series when the batch fits its
-    recording budget (a separate small batch would forgo the batching), then drops the series
-    it does not show; a run-by-run backend flies the shown draws apart.
+    Returns
+    -------
+    (list of RunRecord, list of FlightResult)
+        The records of every run in draw order, and the results of the overlay draws.
     """
-    from icerisk.native import batch_size
-
-    first = runs[0]
-    batched = getattr(backend, "preferred_batch_size", 1) > 1
-    if overlay and batched and len(runs) <= batch_size(first.duration_s, first.dt_s, True):
-        results = backend.fly(runs, timeseries=True)
-        for result in results[overlay:]:
-            result.timeseries = None
-        return results
-    shown = backend.fly(runs[:overlay], timeseries=True) if overlay else []
-    return shown + backend.fly(runs[overlay:])
+    shown = make_backend(name).fly(runs[:overlay], timeseries=True) if overlay else []
+    progress = Progress(total=len(runs), done=len(shown), stream=stream)
+    records = [result.record for result in shown]
+    for record in executor.run(runs[overlay:]):
+        records.append(record)
+        progress.update(record.status)
+    progress.close()
+    records.sort(key=lambda record: record.run_index)
+    return records, shown
 
 
 def plot_overlay(path: Path, jsbsim, native, n: int) -> None:
+    """Time histories of the first ``n`` draws (flight results with time series) on both."""
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(len(OVERLAY), 1, figsize=(9, 10), sharex=True)
@@ -142,6 +151,7 @@ def plot_overlay(path: Path, jsbsim, native, n: int) -> None:
 
 
 def plot_qq(path: Path, tests: dict) -> None:
+    """QQ plots of V_min and alpha_max: native quantiles against JSBSim's."""
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
@@ -203,7 +213,8 @@ def markdown(summary: dict) -> str:
 
 
 def run_compare(scenario_name: str, overrides, runs: int, seed: int, out_dir: Path,
-                overlay: int = 3) -> dict:
+                overlay: int = 3, *, workers: int | None = None, scheduler: str | None = None,
+                stream: TextIO | None = None) -> dict:
     """Fly the same draws on both backends and write the comparison into ``out_dir``.
 
     Parameters
@@ -220,6 +231,12 @@ def run_compare(scenario_name: str, overrides, runs: int, seed: int, out_dir: Pa
         Output folder (see the module docstring).
     overlay : int
         Draws shown in the time-history overlay, 0..10.
+    workers : int, optional
+        Worker processes of each backend's pool, >= 1 (default: the CPU count).
+    scheduler : str, optional
+        Dask scheduler address (``tcp://host:port``) instead of a local pool.
+    stream : file, optional
+        Progress output (default ``sys.stderr``).
 
     Returns
     -------
@@ -236,29 +253,36 @@ def run_compare(scenario_name: str, overrides, runs: int, seed: int, out_dir: Pa
                          "need at least 30 runs per backend)")
     if not 0 <= overlay <= 10:
         raise ValueError(f"--overlay {overlay}: allowed range is 0..10")
+    if workers is not None and workers < 1:
+        raise ValueError(f"--workers {workers}: must be >= 1")
+    stream = sys.stderr if stream is None else stream
     scenario = scenario_mod.load(scenario_name, list(overrides))
     draws = sampling.resolved_runs(scenario, seed, runs)
     folder = Path(out_dir)
     prepare_folder(folder)
-    backends = {"jsbsim": make_backend("jsbsim"), "native": make_backend("native")}
-    flown, wall = {}, {}
-    for name, backend in backends.items():
+    flown, shown, wall, where = {}, {}, {}, {}
+    for name in ("jsbsim", "native"):
+        executor = runner.make_executor(name, workers, scheduler)
+        where[name] = scheduler or f"{getattr(executor, 'workers', 1)} workers"
+        print(f"[compare] {name}: {runs} draws on {where[name]}", file=stream, flush=True)
         start = time.perf_counter()
-        flown[name] = fly_all(backend, draws, overlay)
+        flown[name], shown[name] = fly_all(name, draws, overlay, executor, stream)
         wall[name] = time.perf_counter() - start
+        print(f"[compare] {name} done in {wall[name]:.1f} s", file=stream, flush=True)
     tests = statistics(flown["jsbsim"], flown["native"], seed)
     summary = {
         "scenario": scenario.name,
         "runs": runs,
         "seed": seed,
         **tests,
-        "risk": {name: risks([r.record for r in results]) for name, results in flown.items()},
-        "status": {name: [r.record.status for r in results] for name, results in flown.items()},
+        "risk": {name: risks(records) for name, records in flown.items()},
+        "status": {name: [r.status for r in records] for name, records in flown.items()},
         "wall_time_s": wall,
+        "executor": where,
     }
     (folder / "compare.json").write_text(json.dumps(summary, indent=2, default=float) + "\n")
     (folder / "compare.md").write_text(markdown(summary))
     if overlay:
-        plot_overlay(folder / "overlay.png", flown["jsbsim"], flown["native"], overlay)
+        plot_overlay(folder / "overlay.png", shown["jsbsim"], shown["native"], overlay)
     plot_qq(folder / "qq.png", tests)
     return summary
