@@ -474,8 +474,8 @@ def _draw_attitude(ax, state: HudState) -> None:
                "#ffffff" if vs > SINK_WARNING_MPS else _class_hex("red"), "vs-box")
     # Bottom: heading.
     label = "heading" if state.derived["heading_measured"] else "heading (est.)"
-    _value_box(ax, (-0.24, -1.17), f"{state.derived['heading_deg']:03.0f} deg", label,
-               "#ffffff", "heading-box")
+    heading = round(state.derived["heading_deg"]) % 360
+    _value_box(ax, (-0.24, -1.17), f"{heading:03d} deg", label, "#ffffff", "heading-box")
     warnings = [label for key, label in (("airspeed", "SPEED"), ("alpha", "AOA"),
                                          ("phi", "BANK"), ("theta", "PITCH"), ("nz", "G"))
                 if state.classes.get(key, "green") in ("red", "black")]
