@@ -234,6 +234,9 @@ def plot_factors(records: Sequence[dict], path: Path) -> None:
                edgecolor="k", linewidth=0.5, label=f"{key.replace('_', ' ')} risk (model)")
         ax.errorbar(xs, shown, yerr=np.clip(np.nan_to_num(err), 0, None), fmt="none",
                     ecolor="k", capsize=3, lw=1)
+        for xz in xs[p == 0.0]:  # a risk of exactly 0 has no bar on a log axis: say so
+            ax.text(xz, floor * 1.6, "p = 0", rotation=90, ha="center", va="bottom",
+                    fontsize=8, color=f"C{j}")
     emp = [e["risk"].get("empirical", {}) for e in records]
     xe = x + 1.5 * width
     p = np.array([r.get("p", math.nan) for r in emp])
