@@ -178,7 +178,9 @@ def test_the_answer_comes_first_with_its_warnings(study):
     assert "Root seed 7" in answer and "2026-01-02 03:04 UTC" in answer
     assert "paper-case" in answer
     assert "conditional on the scenario" in answer and "not a rate per flight hour" in answer
-    assert "category I (Catastrophic)" in answer
+    matrix_section = md.split("## ")[2]
+    assert matrix_section.startswith("Severity and risk matrix")
+    assert "category I (Catastrophic)" in matrix_section
     risk = analysis["risk"]
     for label, key in (("either limit (joint, copula)", "joint"),
                        ("either limit, observed fraction k/n", "empirical")):
@@ -190,7 +192,8 @@ def test_the_answer_comes_first_with_its_warnings(study):
         assert cells[3].startswith(r["level"]) and cells[4].startswith(r["level_upper"])
     # 0/40 runs: Clopper-Pearson upper bound 1 - 0.025^(1/40) = 0.0880, level B
     assert risk["empirical"]["ci_high"] == pytest.approx(1 - 0.025 ** (1 / 40), rel=1e-9)
-    matrix = next(line for line in answer.splitlines() if line.startswith("| B Probable"))
+    matrix = next(line for line in matrix_section.splitlines()
+                  if line.startswith("| B Probable"))
     assert "empirical upper bound" in matrix and RISK_MATRIX["B"][0] in matrix
 
 
@@ -206,7 +209,8 @@ def test_tables_hold_no_raw_missing_values_and_captions_say_what_is_shown(study)
     for caption, path in captions:
         assert len(caption) > 40 and caption != path.rsplit("/", 1)[-1].removesuffix(".png")
     html = (out / "report.html").read_text()
-    assert html.index('id="answer"') < html.index("<nav>") < html.index('id="runs"')
+    assert html.index('id="answer"') < html.index('id="matrix"') < html.index("<nav>")
+    assert html.index("<nav>") < html.index('id="runs"')
     assert 'class="warnings"' in html
 
 

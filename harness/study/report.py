@@ -313,8 +313,9 @@ def risk_matrix_rows(marks: Mapping[str, list[str]]) -> list[list[str]]:
     return rows
 
 
-def _answer_section(outcome: StudyOutcome, scenario: Scenario, options: StudyOptions,
-                    written: datetime.datetime) -> Section:
+def _answer_sections(outcome: StudyOutcome, scenario: Scenario, options: StudyOptions,
+                     written: datetime.datetime) -> list[Section]:
+    """The first screen: warnings, the risks with their levels; then the risk matrix."""
     warnings = claim_warnings(outcome.analysis, outcome.counts)
     warnings += [f"Statistics: {w}" for w in statistics_warnings(outcome.analysis)]
     facts = (f"Scenario {scenario_line(scenario, options)}. Root seed {options.seed}; report "
@@ -324,37 +325,37 @@ def _answer_section(outcome: StudyOutcome, scenario: Scenario, options: StudyOpt
         "given that this icing encounter, these faults and this pilot happen (one flight of the "
         "scenario), not a rate per flight hour; a per-hour figure needs the exposure rate of the "
         "scenario, which this study does not estimate.")
-    severity = (f"Severity: {SEVERITY[2]}, MIL-STD-882 category {SEVERITY[0]} ({SEVERITY[1]}).")
-    tables, paragraphs = [], [facts]
     if outcome.analysis is None or not outcome.analysis.get("risk"):
-        paragraphs.append("No risk computed: "
-                          + (outcome.analysis_error or "the statistics gave no risk") + ".")
-        return Section("Answer", "answer", warnings=warnings, paragraphs=paragraphs)
+        reason = outcome.analysis_error or "the statistics gave no risk"
+        return [Section("Answer", "answer", warnings=warnings,
+                        paragraphs=[facts, f"No risk computed: {reason}."])]
     risk = outcome.analysis["risk"]
-    tables.append(Table("Flight risk of the scenario with its 95 % interval and MIL-STD-882 "
-                        "probability level of the estimate and of the interval's upper bound",
-                        ["risk", "estimate p", "95 % interval", "level of the estimate",
-                         "level of the upper bound", "from"], _headline_rows(risk)))
+    answer = Section(
+        "Answer", "answer", warnings=warnings, paragraphs=[facts, conditional],
+        tables=[Table("Flight risk of the scenario with its 95 % interval and the MIL-STD-882 "
+                      "probability level of the estimate and of the interval's upper bound",
+                      ["risk", "estimate p", "95 % interval", "level of the estimate",
+                       "level of the upper bound", "from"], _headline_rows(risk))])
     marks: dict[str, list[str]] = {}
-    for key, label in (("joint", "joint"), ("empirical", "empirical")):
+    for key in ("joint", "empirical"):
         if key in risk:
-            marks.setdefault(risk[key]["level"], []).append(f"{label} estimate")
-            marks.setdefault(_level_upper(risk[key]), []).append(f"{label} upper bound")
-    tables.append(Table("MIL-STD-882E risk assessment matrix (Table III): risk level by "
-                        "probability level and severity category; the arrows mark where the "
-                        "joint and the empirical risk fall for a catastrophic hazard",
-                        ["probability level", *SEVERITY_COLUMNS], risk_matrix_rows(marks)))
+            marks.setdefault(risk[key]["level"], []).append(f"{key} estimate")
+            marks.setdefault(_level_upper(risk[key]), []).append(f"{key} upper bound")
     joint = risk.get("joint", risk["empirical"])
     cell = RISK_MATRIX[joint["level"]][0]
     cell_upper = RISK_MATRIX[_level_upper(joint)][0]
-    paragraphs += [
-        severity,
-        f"With the joint estimate the hazard is level {joint['level']}-{SEVERITY[0]}, risk "
-        f"{cell}; at the upper end of its interval it is {_level_upper(joint)}-{SEVERITY[0]}, "
-        f"risk {cell_upper}.",
-        conditional,
-    ]
-    return Section("Answer", "answer", warnings=warnings, paragraphs=paragraphs, tables=tables)
+    matrix = Section(
+        "Severity and risk matrix", "matrix",
+        paragraphs=[
+            f"Severity: {SEVERITY[2]}, MIL-STD-882 category {SEVERITY[0]} ({SEVERITY[1]}).",
+            f"With the joint estimate the hazard is level {joint['level']}-{SEVERITY[0]}, risk "
+            f"{cell}; at the upper end of its interval it is {_level_upper(joint)}-"
+            f"{SEVERITY[0]}, risk {cell_upper}."],
+        tables=[Table("MIL-STD-882E risk assessment matrix (Table III): risk level by "
+                      "probability level and severity category; the arrows mark where the "
+                      "joint and the empirical risk fall for a catastrophic hazard",
+                      ["probability level", *SEVERITY_COLUMNS], risk_matrix_rows(marks))])
+    return [answer, matrix]
 
 
 def _provenance_section(outcome: StudyOutcome, scenario: Scenario,
@@ -627,8 +628,9 @@ def build_report(outcome: StudyOutcome, scenario: Scenario, options: StudyOption
         Date shown on the first screen (default: now, UTC).
     """
     written = written or datetime.datetime.now(datetime.UTC)
-    sections = [_answer_section(outcome, scenario, options, written), _runs_section(outcome),
-                _nominal_section(outcome), *_statistics_sections(outcome)]
+    lead = _answer_sections(outcome, scenario, options, written)
+    sections = [*lead, _runs_section(outcome), _nominal_section(outcome),
+                *_statistics_sections(outcome)]
     sections += [s for s in (_factors_section(outcome), _windows_section(outcome),
                              _hud_section(outcome), _compare_section(outcome)) if s is not None]
     stage_rows = [[stage, wall] for stage, wall in outcome.stage_wall_s.items()]
@@ -637,4 +639,4 @@ def build_report(outcome: StudyOutcome, scenario: Scenario, options: StudyOption
                                           stage_rows)]))
     sections.append(_provenance_section(outcome, scenario, options))
     return write_report(outcome.out_dir, f"Flight risk under icing: {scenario.name}", sections,
-                        subtitle="icerisk study report", lead=1)
+                        subtitle="icerisk study report", lead=len(lead))
