@@ -271,3 +271,35 @@ def test_replay_page_has_playback_controls(tmp_path):
 
     with Image.open(paths["png"]) as image:
         assert image.info["dpi"][0] == pytest.approx(FRAME_DPI, abs=0.5)
+
+
+@pytest.mark.browser
+def test_replay_page_plays_and_pauses_in_a_browser(tmp_path):
+    from browser_support import CHROMIUM_ARGS, chromium_path
+
+    sync_api = pytest.importorskip("playwright.sync_api")
+    (tmp_path / "run").mkdir()
+    page_path = write_hud(_write_run(tmp_path / "run"), tmp_path / "out", every_s=2.0)["html"]
+    errors = []
+    with sync_api.sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=chromium_path(), args=CHROMIUM_ARGS)
+        try:
+            page = browser.new_page()
+            page.on("pageerror", lambda error: errors.append(str(error)))
+            page.goto(page_path.as_uri(), wait_until="load")
+            assert page.input_value("#t") == "0"
+            page.select_option("#speed", "50")  # 2 s of flight per frame: 40 ms per frame
+            page.click("#play")
+            page.wait_for_function("document.getElementById('t').value === '10'", timeout=5000)
+            assert page.text_content("#play") == "play"  # stopped by itself at the last frame
+            assert page.text_content("#label") == "20.0"
+            page.select_option("#speed", "1")  # 2 s per frame: a pause is seen at once
+            page.click("#play")  # from the end: restarts at the first frame
+            page.wait_for_function("document.getElementById('t').value === '1'", timeout=5000)
+            page.click("#play")  # pause
+            held = page.input_value("#t")
+            page.wait_for_timeout(2500)
+            assert page.input_value("#t") == held and page.text_content("#play") == "play"
+        finally:
+            browser.close()
+    assert errors == []
