@@ -168,7 +168,7 @@ def plot_risk_maps(
             labels = ax.clabel(contours, fmt=BORDER_FORMAT, fontsize=8)
             for label in labels:
                 label.set_path_effects([withStroke(linewidth=2.0, foreground="black")])
-        ax.set_title(panel.title, fontsize=10)
+        ax.set_title(panel.title, fontsize=9)
         ax.set_xlabel(x_label)
         ax.set_ylabel(y_label)
     for ax in list(axes.flat)[len(panels):]:
