@@ -153,9 +153,21 @@ def study(tmp_path_factory):
     fig, ax = plt.subplots()
     ax.plot([0, 1])
     fig.savefig(out / "fig6" / "flight.png")
+    window = out / "window-case1"
+    window.mkdir()
+    # two panels of 2 cells: clean at 100 m/s (1 green, 1 red), iced (0 green)
+    (window / "window.csv").write_text(
+        "cell,panel,panel_row,panel_column,autopilot.airspeed_cmd_mps,icing.eta_final,"
+        "autopilot.theta_cmd_deg,autopilot.phi_cmd_deg,status,risk,p_green,p_yellow,p_red,"
+        "p_black,region\n"
+        "0,0,0,0,100,0,0,0,ok,0.1,1,0,0,0,green\n1,0,0,0,100,0,5,0,ok,0.7,0,0,1,0,red\n"
+        "2,1,0,1,100,0.3,0,0,ok,0.4,0,1,0,0,yellow\n3,1,0,1,100,0.3,5,0,ok,0.9,0,0,0,1,black\n")
+    fig.savefig(window / "window.png")
     plt.close(fig)
+    windows = {"window-case1": {"title": "t", "files": [str(window / "window.png")], "cells": 4,
+                                "flown": 4, "wall_time_s": 2.0, "folder": str(window)}}
     outcome = StudyOutcome(out_dir=out, counts={"ok": 40, "ground_impact": 1},
-                           analysis=analysis, stage_wall_s={"campaign": 1.0})
+                           analysis=analysis, stage_wall_s={"campaign": 1.0}, windows=windows)
     options = StudyOptions(scenario="paper-case", runs=41, seed=7, windows=())
     build_report(outcome, scenario_mod.load("paper-case"), options, written=WRITTEN)
     return out, analysis, result
@@ -205,7 +217,7 @@ def test_tables_hold_no_raw_missing_values_and_captions_say_what_is_shown(study)
             cells = [c.strip() for c in line.strip("|").split("|")]
             assert not {"None", "nan", "NaN"} & set(cells), line
     captions = re.findall(r"!\[([^\]]*)\]\(([^)]*)\)", md)
-    assert len(captions) == 1 + len(ANALYSIS_FIGURES)
+    assert len(captions) == 2 + len(ANALYSIS_FIGURES)
     for caption, path in captions:
         assert len(caption) > 40 and caption != path.rsplit("/", 1)[-1].removesuffix(".png")
     html = (out / "report.html").read_text()
@@ -269,3 +281,12 @@ def test_statistics_figures_are_readable(study, tmp_path, monkeypatch):
     assert bar_ticks[:3] == ["0.1", "1", "10"]
     legend = [t.get_text() for t in fig10.axes[0].get_legend().get_texts()]
     assert legend == ["data (all 40 pairs)"]
+
+
+def test_window_section_says_what_the_maps_show(study):
+    out, _, _ = study
+    md = (out / "report.md").read_text()
+    section = md.split("## Flight safety windows")[1].split("## ")[0]
+    assert ("window-case1: the green area covers 0 % to 50 % of a panel; mean green share by "
+            "eta: eta = 0: 50 %; eta = 0.3: 0 %.") in section
+    assert "| speed command V_cmd (m/s) = 100, eta = 0.3 | 2 | 0 | 50 | 0 | 50 |" in section

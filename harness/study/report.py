@@ -545,6 +545,21 @@ def _window_panel_label(spec, fields: Mapping[str, float]) -> str:
     return spec.panel_title({a.field: fields[a.field] for a in axes if a.field in fields})
 
 
+def _green_by_column(spec, regions: list[dict]) -> str:
+    """Sentence: mean green share of the panels for each value of the spec's column axis."""
+    shares = [100.0 * r["green"] for r in regions]
+    text = f"the green area covers {min(shares):.0f} % to {max(shares):.0f} % of a panel"
+    axis = spec.columns
+    if axis is None or not all(axis.field in r["fields"] for r in regions):
+        return text + "."
+    by_value: dict[float, list[float]] = {}
+    for region in regions:
+        by_value.setdefault(region["fields"][axis.field], []).append(100.0 * region["green"])
+    means = "; ".join(f"{axis.label} = {value:g}: {sum(v) / len(v):.0f} %"
+                      for value, v in sorted(by_value.items()))
+    return f"{text}; mean green share by {axis.label}: {means}."
+
+
 def _windows_section(outcome: StudyOutcome) -> Section | None:
     if not outcome.windows:
         return None
@@ -559,17 +574,15 @@ def _windows_section(outcome: StudyOutcome) -> Section | None:
         spec = load_spec(name)
         csv_path = Path(info["folder"]) / "window.csv"
         if csv_path.is_file():
-            rows = []
-            for panel in window_regions(csv_path):
-                rows.append([_window_panel_label(spec, panel["fields"]), panel["cells"],
-                             panel["green"], panel["yellow"], panel["red"], panel["black"]])
-            tables.append(Table(f"{spec.title}: share of each panel's cells per colour region "
-                                f"({info['cells']} cells, {info['wall_time_s']:.0f} s)",
-                                ["panel", "cells", "green (safe)", "yellow (attention)",
-                                 "red (danger)", "black (catastrophe)"], rows, digits=3))
-            shares = [r[2] for r in rows]
-            paragraphs.append(f"{name}: the green area covers {min(shares):.0%} to "
-                              f"{max(shares):.0%} of a panel.")
+            regions = window_regions(csv_path)
+            rows = [[_window_panel_label(spec, panel["fields"]), panel["cells"],
+                     *(round(100.0 * panel[k], 1) for k in ("green", "yellow", "red", "black"))]
+                    for panel in regions]
+            tables.append(Table(f"{spec.title}: share of each panel's cells per colour region, "
+                                f"% ({info['cells']} cells, {info['wall_time_s']:.0f} s)",
+                                ["panel", "cells", "green, safe (%)", "yellow, attention (%)",
+                                 "red, danger (%)", "black, catastrophe (%)"], rows, digits=3))
+            paragraphs.append(f"{name}: " + _green_by_column(spec, regions))
         figures += [Figure(Path(p), f"{spec.title}: risk value R of each cell over "
                            f"{spec.x.label} and {spec.y.label}, one panel per "
                            + " and ".join(a.label for a in (spec.rows, spec.columns)
