@@ -77,6 +77,14 @@ def test_no_exceedance_and_a_model_risk_above_the_empirical_bound_is_tail_extrap
     assert any("empirical risk is not settled" in w and "level B" in w for w in warnings)
 
 
+def test_failed_bootstrap_resamples_are_warned_when_the_statistics_count_them():
+    analysis = _analysis(k=6, p_model=0.1)
+    assert not any("bootstrap resamples" in w for w in claim_warnings(analysis, {"ok": 60}))
+    analysis["risk"]["joint"] = {**analysis["risk"]["joint"], "n_boot_failed": 7, "n_boot": 200}
+    assert ("7 of 200 bootstrap resamples of the joint risk failed to fit; its interval rests "
+            "on the others.") in claim_warnings(analysis, {"ok": 60})
+
+
 def test_agreeing_model_and_data_give_no_tail_warning():
     # 6/60 = 0.1, Clopper-Pearson [0.0376, 0.205]; a model risk 0.1 inside it
     warnings = claim_warnings(_analysis(k=6, p_model=0.1), {"ok": 60})

@@ -157,6 +157,11 @@ def claim_warnings(analysis: Mapping | None, counts: Mapping[str, int]) -> list[
         out.append("Model and data disagree: the model risk of "
                    + ", ".join(above + below) + " lies outside the empirical 95 % interval "
                    f"[{emp['ci_low']:.3g}, {emp['ci_high']:.3g}] of {emp['k']}/{emp['n']}.")
+    for key in model_keys:
+        failed = risk[key].get("n_boot_failed")
+        if failed:
+            out.append(f"{failed} of {risk[key].get('n_boot', '?')} bootstrap resamples of the "
+                       f"{key} risk failed to fit; its interval rests on the others.")
     for key in (*model_keys, "empirical"):
         r = risk[key]
         if r["level"] != _level_upper(r):
