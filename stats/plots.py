@@ -135,7 +135,9 @@ def mark_limit(ax, limit: float, label: str, colour: str, axis: str = "x", ls="-
         xy, text_xy, ha, va = (0.5, side), (0.5, side + (-0.06 if side else 0.06)), "center", \
             ("top" if side else "bottom")
     transform = ax.transAxes
-    ax.annotate(f"{label}\n(off the axis, {'above' if side else 'below'})", xy=xy,
+    where = ("to the right" if side else "to the left") if axis == "x" else \
+        ("above" if side else "below")
+    ax.annotate(f"{label}\n(off the axis, {where})", xy=xy,
                 xytext=text_xy, xycoords=transform, textcoords=transform, ha=ha, va=va,
                 fontsize=8, color=colour,
                 arrowprops={"arrowstyle": arrow, "color": colour, "lw": 1.4},
