@@ -232,7 +232,11 @@ def test_status_messages_follow_the_channels(tmp_path):
     # AOA falls below it, which the display must call a degraded protection
     clean = envelope.stall_alpha_deg(FLAPS_DEG, MACH, 0.0)
     iced = envelope.stall_alpha_deg(FLAPS_DEG, MACH, 0.3)
-    assert (late["ENV PROT"].level == "warning") == (iced <= clean - 4.0)
+    alpha = iced + 1.0  # the synthetic flight flies 1 deg past the iced stall AOA here
+    expected = ("warning" if iced <= clean - 4.0 else
+                "caution" if alpha >= clean - 4.0 else "normal")
+    assert late["ENV PROT"].level == expected
+    assert early["ENV PROT"].level == "normal"  # 8 deg below the stall AOA, clean
     state = hud_state(replay, frame_index(run, 18.0))
     # altitude falls 2 m/s in the synthetic flight: 36 m lost at 18 s
     assert state.derived["altitude_change_m"] == pytest.approx(-36.0, abs=1e-9)
