@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 
 import matplotlib.pyplot as plt
@@ -228,14 +229,21 @@ def test_status_messages_follow_the_channels(tmp_path):
     assert caution["FLAPS"].level == "normal"
     late = {m.system: m for m in status_messages(replay, frame_index(run, 18.0))}
     assert late["ICING"].level == "warning" and "wing + tail" in late["ICING"].text
-    # alpha_prot = clean stall AOA - 4 deg (systems/fbw-pitch.xml); at eta 0.3 the iced stall
-    # AOA falls below it, which the display must call a degraded protection
+    # alpha_prot = clean - knows (clean - iced) - 4 deg (systems/fbw-pitch.xml). With the icing
+    # protection on (knows 1, the default) it follows the ice and the 1-deg-past-stall flight is
+    # in protection (caution); with a law that ignores the ice (knows 0) the iced stall AOA falls
+    # below alpha_prot at eta 0.3, which the display must call a degraded protection (warning)
     clean = envelope.stall_alpha_deg(FLAPS_DEG, MACH, 0.0)
     iced = envelope.stall_alpha_deg(FLAPS_DEG, MACH, 0.3)
     alpha = iced + 1.0  # the synthetic flight flies 1 deg past the iced stall AOA here
-    expected = ("warning" if iced <= clean - 4.0 else
-                "caution" if alpha >= clean - 4.0 else "normal")
-    assert late["ENV PROT"].level == expected
+    for knows, level in ((1.0, "caution"), (0.0, "warning")):
+        alpha_prot = clean - knows * (clean - iced) - 4.0
+        expected = ("warning" if iced <= alpha_prot else
+                    "caution" if alpha >= alpha_prot else "normal")
+        assert expected == level  # the geometry of this synthetic flight
+        judged = prepare(dataclasses.replace(run, ice_protection_norm=knows))
+        messages = {m.system: m for m in status_messages(judged, frame_index(run, 18.0))}
+        assert messages["ENV PROT"].level == expected, knows
     assert early["ENV PROT"].level == "normal"  # 8 deg below the stall AOA, clean
     state = hud_state(replay, frame_index(run, 18.0))
     # altitude falls 2 m/s in the synthetic flight: 36 m lost at 18 s

@@ -107,6 +107,13 @@ class Run:
         Surfaces with a stuck fault and their onset time (s): ``(("elevator-left", 300.0),)``.
     title : str
         Scenario name.
+    heading0_deg : float
+        Initial heading (deg).
+    ice_protection_norm : float
+        Fraction of the iced stall-AOA loss the alpha protection knows
+        (``law.ice_protection_norm``).
+    k_alpha_stall_deg : float or None
+        Stall-AOA loss per unit eta of the run (deg; None: the aircraft's default).
     """
 
     history: dict[str, np.ndarray]
@@ -116,6 +123,8 @@ class Run:
     jammed: tuple[tuple[str, float], ...]
     title: str
     heading0_deg: float = 0.0
+    ice_protection_norm: float = 1.0
+    k_alpha_stall_deg: float | None = None
 
 
 def load_run(run_dir: Path) -> Run:
@@ -156,6 +165,8 @@ def load_run(run_dir: Path) -> Run:
         jammed=jammed,
         title=str(scenario.get("name", run_dir.name)),
         heading0_deg=float(scenario["initial"].get("heading_deg", 0.0)),
+        ice_protection_norm=float(scenario.get("law", {}).get("ice_protection_norm", 1.0)),
+        k_alpha_stall_deg=scenario["icing"].get("k_alpha_stall_deg"),
     )
 
 
@@ -270,9 +281,16 @@ def prepare(run: Run, palette_name: str = "default") -> Replay:
     references = dict(envelope_references(run.history, run.weight_lbf, run.flaps_deg,
                                           run.icing_shape))
     mach = np.clip(np.nan_to_num(run.history["mach"], nan=0.0), 0.0, 0.95)
-    references["alpha_prot_deg"] = (
-        np.broadcast_to(envelope.stall_alpha_deg(run.flaps_deg, mach, 0.0), mach.shape)
-        - alpha_protection_margin_deg())
+    # the law's alpha_prot (systems/fbw-pitch.xml): the clean stall AOA lowered by the known
+    # fraction of the iced stall-AOA loss, less the margin
+    eta = np.nan_to_num(run.history["eta"], nan=0.0)
+    ice = {"shape": run.icing_shape, "k_alpha_stall_deg": run.k_alpha_stall_deg}
+    clean = np.broadcast_to(envelope.stall_alpha_deg(run.flaps_deg, mach, 0.0, **ice),
+                            mach.shape)
+    iced = np.broadcast_to(envelope.stall_alpha_deg(run.flaps_deg, mach, eta, **ice),
+                           mach.shape)
+    references["alpha_prot_deg"] = (clean - run.ice_protection_norm * (clean - iced)
+                                    - alpha_protection_margin_deg())
     spectrum = assess(run.history, palette, references)
     labels = {p.name: PARAMETERS[p.name][1] for p in palette.parameters}
     heading, measured = heading_deg(run)
@@ -287,8 +305,9 @@ def status_messages(replay: Replay, index: int) -> tuple[StatusMessage, ...]:
       :data:`ICING_CAUTION_ETA`, warning from :data:`ICING_WARNING_ETA`;
     - DE-ICING: active while eta decreases; off (caution) while ice is present and not shed;
     - ENV PROT: the pitch law's alpha protection limits the sensed AOA to alpha_prot, set from
-      the clean stall AOA; a warning when the iced stall AOA lies at or below alpha_prot (the
-      protection no longer keeps the aircraft from the stall), a caution while the sensed AOA is
+      the stall AOA the law knows (clean, lowered by the icing envelope protection); a warning
+      when the iced stall AOA lies at or below alpha_prot (the protection no longer keeps the
+      aircraft from the stall), a caution while the sensed AOA is
       at or above alpha_prot (protection active);
     - FLAPS: with flaps extended, a warning when the airspeed is above the flap placard speed.
     """

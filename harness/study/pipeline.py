@@ -162,7 +162,7 @@ def run_study(options: StudyOptions, out_dir: Path, stream: TextIO | None = None
             outcome.windows[name] = _window(name, out_dir, options, stream)
     if options.compare_runs:
         with _timed(outcome, "JSBSim vs native", stream):
-            outcome.compare = _compare(options, out_dir / "compare")
+            outcome.compare = _compare(options, out_dir / "compare", stream)
     outcome.report = {k: str(v) for k, v in build_report(outcome, scenario, options).items()}
     return outcome
 
@@ -179,10 +179,11 @@ def _window(name: str, out_dir: Path, options: StudyOptions, stream: TextIO) -> 
             "wall_time_s": result.wall_time_s, "folder": str(out_dir / name)}
 
 
-def _compare(options: StudyOptions, out_dir: Path) -> dict:
+def _compare(options: StudyOptions, out_dir: Path, stream: TextIO) -> dict:
     """JSBSim against the native model on the same draws (``icerisk compare``)."""
     summary = run_compare(options.scenario, options.overrides, options.compare_runs,
-                          options.seed, out_dir)
+                          options.seed, out_dir, workers=options.workers,
+                          scheduler=options.scheduler, stream=stream)
     figures = [str(p) for p in (out_dir / "qq.png", out_dir / "overlay.png") if p.is_file()]
     return {**summary, "figures": figures}
 
