@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from stats import copulas, gof, plots, risk, twosample
+from stats import caveats, copulas, gof, plots, risk, selection, twosample
 from stats.describe import SampleError, describe, validate_sample
 
 VARIABLES = ("v_min_mps", "alpha_max_deg")
@@ -123,26 +123,29 @@ def orient(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, source: str
     return raw, {"v_min_mps": y_v, "alpha_max_deg": y_a}, info
 
 
-def _copula_refitter(selected):
-    """Return ``refit(y_v, y_a) -> cdf`` refitting the selected copula family and rotation.
-
-    Only ``theta`` is needed on a resample: the refit starts from the full-sample ``theta`` and
-    skips the chi-square test (``gof=False``).
-    """
-
-    def refit(y_v, y_a):
-        u = copulas.pseudo_observations(y_v)
-        w = copulas.pseudo_observations(y_a)
-        return copulas.fit(u, w, selected.family, selected.rotation, start=selected.theta,
-                           gof=False).cdf
-
-    return refit
+def _check_excluded(excluded, source: str) -> dict[str, int]:
+    """Validate the counts of runs excluded from the fits: ``{reason: count}``, counts >= 0."""
+    if excluded is None:
+        return {}
+    if not isinstance(excluded, dict):
+        raise SampleError(f"{source}: 'excluded' must be a mapping of reason to run count, e.g. "
+                          f"{{'ground_impact': 2, 'failed': 1}}; got {type(excluded).__name__}")
+    out = {}
+    for reason, count in excluded.items():
+        if not isinstance(reason, str) or not reason:
+            raise SampleError(f"{source}: 'excluded' reasons must be non-empty strings, "
+                              f"got {reason!r}")
+        if isinstance(count, bool) or not isinstance(count, int | np.integer) or count < 0:
+            raise SampleError(f"{source}: 'excluded[{reason!r}]' must be an integer >= 0, "
+                              f"got {count!r}")
+        out[reason] = int(count)
+    return out
 
 
 def analyze(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *,
             n_boot_gof: int = gof.DEFAULT_N_BOOT, n_boot_risk: int = DEFAULT_N_BOOT_RISK,
             seed: int = 0, compare: dict | None = None, source: str = "input",
-            confidence: float = 0.95) -> AnalysisResult:
+            confidence: float = 0.95, excluded: dict | None = None) -> AnalysisResult:
     """Run the whole analysis of paired run extremes.
 
     Parameters
@@ -165,6 +168,10 @@ def analyze(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *,
         Name of the data's origin, for error messages and the record.
     confidence : float, optional
         Two-sided level of every interval.
+    excluded : dict, optional
+        Runs left out of the fits because they have no extremes to fit, by reason, e.g.
+        ``{"ground_impact": 3, "failed": 1}``. They are risk events: the empirical risk and the
+        joint (union) risk count them as such (see ``excluded_runs`` in the result).
 
     Returns
     -------
@@ -176,6 +183,7 @@ def analyze(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *,
             raise ValueError(f"{name} must be >= 1, got {value}")
     if not 0.5 <= confidence < 1.0:
         raise ValueError(f"confidence must be in [0.5, 1), got {confidence}")
+    excluded = _check_excluded(excluded, source)
     raw, oriented, info = orient(v_min_mps, alpha_max_deg, v_c_mps, alpha_c_deg, source)
     compare_raw = None
     if compare is not None:
@@ -183,6 +191,7 @@ def analyze(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *,
                        for k in VARIABLES}
     ss_gof_v, ss_gof_a, ss_risk, ss_cmp = np.random.SeedSequence(seed).spawn(4)
     n = raw["v_min_mps"].size
+    n_fail = sum(excluded.values())
     summary = {
         "schema": "icerisk.analysis/1", "source": source, "n": int(n), "seed": int(seed),
         "n_boot_gof": int(n_boot_gof), "n_boot_risk": int(n_boot_risk),
@@ -190,6 +199,11 @@ def analyze(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *,
         "describe": {k: describe(raw[k], k) for k in VARIABLES},
         "describe_oriented": {k: describe(oriented[k], k) for k in VARIABLES},
         "marginal_ranking": "AIC, lowest first, among the families applicable to the sample",
+        "excluded_runs": {
+            "by_reason": excluded, "n_excluded": int(n_fail), "n_fitted": int(n),
+            "n_total": int(n + n_fail),
+            "why": "runs with no extremes to fit (ground impact, failed run); they are left out "
+                   "of every fit and counted as risk events in the empirical and joint risks"},
     }
     summary["marginals"] = {}
     for name, ss in (("v_min_mps", ss_gof_v), ("alpha_max_deg", ss_gof_a)):
@@ -198,15 +212,20 @@ def analyze(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *,
 
     u = copulas.pseudo_observations(oriented["v_min_mps"])
     w = copulas.pseudo_observations(oriented["alpha_max_deg"])
-    fits = copulas.fit_all(u, w)
+    fits = copulas.fit_distinct(u, w)
     summary["copulas"] = [f.to_dict() for f in sorted(fits, key=lambda f: f.rank)]
     summary["copula_variables"] = ["v_min_mps (oriented)", "alpha_max_deg (oriented)"]
+    summary["copula_models"] = ("each distinct model once: Gaussian and Frank at rotation 0 "
+                                "(radially symmetric, theta of either sign), Clayton, Gumbel "
+                                "and Joe at 0/90/180/270 deg")
 
     summary["risk"] = None
     summary["risk_note"] = "no risk computed: v_c_mps and alpha_c_deg are both needed"
     if "v_c_mps" in raw and "alpha_c_deg" in raw:
-        summary["risk"] = _risks(oriented, summary, fits, n_boot_risk, ss_risk, confidence)
+        summary["risk"] = _risks(oriented, summary, fits, n_boot_risk, ss_risk, confidence,
+                                 n_fail)
         summary["risk_note"] = ""
+    summary["warnings"] = caveats.collect(summary, oriented, fits)
     summary["twosample"] = None
     if compare_raw is not None:
         summary["twosample"] = {
@@ -215,48 +234,91 @@ def analyze(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *,
     return AnalysisResult(summary, raw, oriented, fits, compare_raw)
 
 
-def _risks(oriented, summary, fits, n_boot, ss, confidence) -> dict:
+def _marginal_refitter(records: dict):
+    """``refit(yb) -> F(1)`` re-selecting the lowest-AIC applicable family on each resample."""
+    families = [f for f, r in records.items() if r["applicable"]]
+    gev_start = (np.array(list(records["gev"]["params"].values()))
+                 if "gev" in families else None)
+
+    def refit(yb):
+        return selection.select_marginals(yb, families, 1.0, gev_start)[0]
+
+    return refit
+
+
+def _copula_refitter(y_v, y_a):
+    """Re-select and refit the copula on one resample; return its cdf."""
+    return selection.select_copula(copulas.pseudo_observations(y_v),
+                                   copulas.pseudo_observations(y_a)).cdf
+
+
+def _risks(oriented, summary, fits, n_boot, ss, confidence, n_fail) -> dict:
     y_v, y_a = oriented["v_min_mps"], oriented["alpha_max_deg"]
-    best_v = gof.best(summary["marginals"]["v_min_mps"].values())
-    best_a = gof.best(summary["marginals"]["alpha_max_deg"].values())
+    n_ok = y_v.size
+    recs_v, recs_a = summary["marginals"]["v_min_mps"], summary["marginals"]["alpha_max_deg"]
+    best_v, best_a = gof.best(recs_v.values()), gof.best(recs_a.values())
     model_v = (best_v["family"], np.array(list(best_v["params"].values())))
     model_a = (best_a["family"], np.array(list(best_a["params"].values())))
     selected = min(fits, key=lambda f: f.rank)
     p_v = float(risk.exceedance_probability(*model_v, [1.0]))
     p_a = float(risk.exceedance_probability(*model_a, [1.0]))
-    f_v, f_a = 1.0 - p_v, 1.0 - p_a
-    p_joint = float(risk.joint_risk(selected.cdf, f_v, f_a))
-    boot_v, boot_a, boot_j = risk.bootstrap_risks(
-        y_v, y_a, model_v, model_a, _copula_refitter(selected), n_boot,
-        np.random.default_rng(ss))
+    p_fitted = float(risk.joint_risk(selected.cdf, 1.0 - p_v, 1.0 - p_a))
+    rng_boot, rng_fail = (np.random.default_rng(c) for c in ss.spawn(2))
+    boot_v, boot_a, boot_fitted = risk.bootstrap_risks(
+        y_v, y_a, _marginal_refitter(recs_v), _marginal_refitter(recs_a), _copula_refitter,
+        n_boot, rng_boot)
+    n_all = n_ok + n_fail
+    # failed runs of each replicate: the binomial count of a resample of all n_all runs
+    fail_b = rng_fail.binomial(n_all, n_fail / n_all, size=n_boot)
+    p_joint = float(risk.with_excluded_failures(p_fitted, n_ok, n_fail))
+    boot_j = risk.with_excluded_failures(boot_fitted, n_all - fail_b, fail_b)
     copula_name = f"{selected.family} rotated {int(selected.rotation)} deg"
     ev_v, ev_a = y_v > 1.0, y_a > 1.0
-    empirical = risk.empirical_risk(ev_v | ev_a, confidence)
-    empirical["event"] = "v_min_mps < v_c_mps or alpha_max_deg > alpha_c_deg"
+    failed = np.ones(n_fail, dtype=bool)
+    empirical = risk.empirical_risk(np.concatenate([ev_v | ev_a, failed]), confidence)
+    empirical["event"] = ("v_min_mps < v_c_mps or alpha_max_deg > alpha_c_deg, or a run "
+                          "excluded from the fits (ground impact, failed)")
+    empirical["n_excluded"] = int(n_fail)
     empirical["v_min"] = risk.empirical_risk(ev_v, confidence)
     empirical["alpha_max"] = risk.empirical_risk(ev_a, confidence)
+    joint = risk.model_risk_record(
+        p_joint, boot_j, confidence, model=f"{model_v[0]} x {model_a[0]}, {copula_name}",
+        copula_family=selected.family, copula_rotation=int(selected.rotation),
+        event="v_min_mps < v_c_mps or alpha_max_deg > alpha_c_deg, or an excluded run",
+        formula="(n_excluded + n_fitted (1 - C(F_v(1), F_a(1)))) / (n_excluded + n_fitted) "
+                "on the oriented variables",
+        p_fitted_runs=p_fitted, n_excluded=int(n_fail), n_fitted=int(n_ok))
     return {
         "v_min": risk.model_risk_record(p_v, boot_v, confidence, model=model_v[0],
-                                        event="v_min_mps < v_c_mps"),
+                                        event="v_min_mps < v_c_mps (fitted runs)"),
         "alpha_max": risk.model_risk_record(p_a, boot_a, confidence, model=model_a[0],
-                                            event="alpha_max_deg > alpha_c_deg"),
-        "joint": risk.model_risk_record(
-            p_joint, boot_j, confidence, model=f"{model_v[0]} x {model_a[0]}, {copula_name}",
-            copula_family=selected.family, copula_rotation=int(selected.rotation),
-            event="v_min_mps < v_c_mps or alpha_max_deg > alpha_c_deg",
-            formula="1 - C(F_v(1), F_a(1)) on the oriented variables"),
+                                            event="alpha_max_deg > alpha_c_deg (fitted runs)"),
+        "joint": joint,
         "empirical": empirical,
-        "bootstrap": "runs resampled with replacement; selected families refitted on each",
+        "bootstrap": "runs resampled with replacement; on each resample the marginal families "
+                     "and the copula are selected again by AIC and refitted; the excluded "
+                     "runs of a resample are a binomial count",
     }
 
 
 # --------------------------------------------------------------------------- outputs
+#: What a table cell says for a number that could not be computed, unless it says why.
+NOT_COMPUTED = "n/a (not computed)"
+
+
 def _fmt(value) -> str:
-    if value is None:
-        return ""
-    if isinstance(value, float):
+    if value is None or (isinstance(value, float | np.floating) and not np.isfinite(value)):
+        return NOT_COMPUTED
+    if isinstance(value, float | np.floating):
         return f"{value:.6g}"
     return str(value)
+
+
+def _or_why(value, why: str):
+    """``value``, or ``"n/a (why)"`` when it is None or not finite."""
+    if value is None or (isinstance(value, float | np.floating) and not np.isfinite(value)):
+        return f"n/a ({why})"
+    return value
 
 
 def tables(summary: dict) -> dict[str, tuple[list[str], list[list]]]:
@@ -281,25 +343,33 @@ def tables(summary: dict) -> dict[str, tuple[list[str], list[list]]]:
         rows = []
         for fam, r in summary["marginals"][k].items():
             if not r["applicable"]:
-                rows.append([fam] + ["n/a"] * 11 + [""])
+                rows.append([fam] + [f"n/a ({r['reason']})"] + ["n/a"] * 10
+                            + ["not ranked"])
                 continue
-            rows.append([fam, r["loglik"], r["aic"], r["bic"], r["ks"], r["ks_p"], r["ad"],
-                         r["ad_p"], r["chi2"], r["chi2_bins"], r["chi2_dof"], r["chi2_p"],
-                         r["rank"]])
+            boot_why = "every bootstrap refit failed"
+            rows.append([fam, r["loglik"], r["aic"], r["bic"], r["ks"],
+                         _or_why(r["ks_p"], boot_why), r["ad"], _or_why(r["ad_p"], boot_why),
+                         r["chi2"], r["chi2_bins"], r["chi2_dof"], r["chi2_p"], r["rank"]])
         out[name] = (gof_header, rows)
-    rows = [[c["family"], c["rotation"], c["theta"], c["loglik"], c["aic"], c["bic"], c["chi2"],
-             c["p"], c["rank"]] for c in summary["copulas"]]
+    no_dof = "no degree of freedom left after merging sparse cells"
+    rows = [[c["family"], c["rotation"], c["theta"], c["loglik"], c["aic"], c["bic"],
+             _or_why(c["chi2"], no_dof), _or_why(c["p"], no_dof), c["rank"],
+             "theta on a bound of its range" if c["at_bound"] else ""]
+            for c in summary["copulas"]]
     out["table5_copulas"] = (["family", "rotation (deg)", "theta", "loglik", "AIC", "BIC",
-                              "chi2", "p", "rank"], rows)
+                              "chi2", "p", "rank", "note"], rows)
     if summary["risk"] is not None:
         rows = []
         for key in ("v_min", "alpha_max", "joint", "empirical"):
             r = summary["risk"][key]
-            rows.append([key, r.get("model", "exceedance fraction"), r["p"], r["ci_low"],
-                         r["ci_high"], r["interval"], r["level"], r["level_name"],
-                         r["level_upper"]])
+            why = "no bootstrap resample could be refitted"
+            rows.append([key, r.get("model", "exceedance fraction"), r["p"],
+                         _or_why(r["ci_low"], why), _or_why(r["ci_high"], why), r["interval"],
+                         r["level"], r["level_name"], _or_why(r["level_upper"], why),
+                         _or_why(r["level_upper_name"], why)])
         out["table_risk"] = (["risk", "model", "p", "ci low", "ci high", "interval",
-                              "MIL-STD-882 level", "level name", "level of ci high"], rows)
+                              "MIL-STD-882 level", "level name", "level of ci high",
+                              "level name of ci high"], rows)
     return out
 
 

@@ -29,8 +29,10 @@ rotation-0 copula ``C``, the rotated copula is the law of
 so the densities are ``c(1-u, v)``, ``c(1-u, 1-v)`` and ``c(u, 1-v)``, Kendall's tau changes
 sign at 90 and 270, and a lower tail at (0, 0) moves to (1, 0) at 90, to (1, 1) at 180 and to
 (0, 1) at 270.  Rotations of the radially symmetric Gaussian and Frank copulas add no new model
-(180 equals 0, 270 equals 90, and 90 equals 0 with ``-theta``); they are fitted and reported all
-the same, and tie with their equivalents in the ranking (see ``fit_all``).
+(180 equals 0, 270 equals 90, and 90 equals 0 with ``-theta``).  ``fit_all`` fits and ranks
+every rotation all the same (equivalents tie); ``fit_distinct`` fits each distinct model once
+(``DISTINCT_MODELS``: the symmetric families at rotation 0 only, which covers both signs of
+dependence), which is what the analysis reports.
 
 Fits maximise the log-likelihood of pseudo-observations ``ranks / (n + 1)`` (canonical
 maximum likelihood) with a bounded Brent search around the Kendall-tau inversion.
@@ -61,6 +63,14 @@ THETA_BOUNDS: dict[str, tuple[float, float]] = {
     "gumbel": (1.0, 100.0),
     "joe": (1.0, 100.0),
 }
+
+#: Families whose copula is radially symmetric: their rotations are reparametrisations.
+RADIALLY_SYMMETRIC: frozenset[str] = frozenset({"gaussian", "frank"})
+
+#: Each distinct (family, rotation) model once: rotation 0 of the radially symmetric families
+#: (theta of either sign), every rotation of the others.
+DISTINCT_MODELS: tuple[tuple[str, int], ...] = tuple(
+    (f, r) for f in FAMILIES for r in ROTATIONS if f not in RADIALLY_SYMMETRIC or r == 0)
 
 #: Fewest pairs a fit accepts.
 MIN_PAIRS = 30
@@ -597,7 +607,7 @@ class CopulaFit(Copula):
     at_bound: bool
 
     def to_dict(self) -> dict:
-        """The JSON record: family, rotation, theta, loglik, aic, bic, chi2, p, rank."""
+        """The JSON record: family, rotation, theta, loglik, aic, bic, chi2, p, rank, at_bound."""
         return {
             "family": self.family,
             "rotation": self.rotation,
@@ -608,6 +618,7 @@ class CopulaFit(Copula):
             "chi2": None if math.isnan(self.chi2) else float(self.chi2),
             "p": None if math.isnan(self.p) else float(self.p),
             "rank": int(self.rank),
+            "at_bound": bool(self.at_bound),
         }
 
 
@@ -939,19 +950,48 @@ def fit_all(u, v, families: Sequence[str] = FAMILIES,
                 f"stats.copulas: argument '{name}' must be non-empty without repeats, got "
                 f"{items!r}"
             )
+    return _fit_and_rank(u_arr, v_arr, [(f, r) for f in families for r in rotations])
+
+
+def fit_distinct(u, v, models: Sequence[tuple[str, int]] = DISTINCT_MODELS) -> list[CopulaFit]:
+    """Fit each distinct copula model once and rank the fits by AIC.
+
+    Parameters
+    ----------
+    u, v : array_like
+        Pseudo-observations, as for ``fit``.
+    models : sequence of (str, int), optional
+        ``(family, rotation)`` pairs, without repeats; ``DISTINCT_MODELS`` by default (14
+        models: Gaussian and Frank at rotation 0, which take theta of either sign, and
+        Clayton, Gumbel and Joe at every rotation).
+
+    Returns
+    -------
+    list of CopulaFit
+        Sorted best first, ranked as in ``fit_all`` (ties broken by the order of ``models``).
+    """
+    u_arr, v_arr = _check_pairs(u, v)
+    models = [(_check_family(f), _check_rotation(r)) for f, r in models]
+    if not models or len(set(models)) != len(models):
+        raise CopulaInputError(
+            f"stats.copulas: argument 'models' must be non-empty without repeats, got {models!r}"
+        )
+    return _fit_and_rank(u_arr, v_arr, models)
+
+
+def _fit_and_rank(u_arr, v_arr, models) -> list[CopulaFit]:
     tau = sps.kendalltau(u_arr, v_arr).statistic
     fits = []
-    for family in families:
-        for rotation in rotations:
-            start = theta_from_tau(family, -tau if rotation in (90, 270) else tau)
-            fits.append(_fit_checked(u_arr, v_arr, family, rotation, start))
+    for family, rotation in models:
+        start = theta_from_tau(family, -tau if rotation in (90, 270) else tau)
+        fits.append(_fit_checked(u_arr, v_arr, family, rotation, start))
     order = sorted(range(len(fits)), key=lambda i: fits[i].aic)
     ranked, i = [], 0
     while i < len(order):
         j = i
         while j < len(order) and fits[order[j]].aic - fits[order[i]].aic <= AIC_TIE:
             j += 1
-        ranked.extend(sorted(order[i:j]))  # fits were built in family, rotation order
+        ranked.extend(sorted(order[i:j]))  # fits were built in the order of ``models``
         i = j
     return [dataclasses.replace(fits[idx], rank=r) for r, idx in enumerate(ranked, start=1)]
 

@@ -44,6 +44,9 @@ POSITIVE_SUPPORT: frozenset[str] = frozenset({"lognormal", "weibull", "exponenti
 _XI_SMALL = 1e-6  # below this |xi| the GEV uses its series expansion about the Gumbel limit
 _XI_MIN = -1.0  # the GEV likelihood is unbounded for xi <= -1
 _BHHH_STEPS = 8  # GEV fit steps with the BHHH curvature before switching to the Hessian
+#: A GEV start must have ``1 + xi z >= _T_MARGIN`` at every observation: a start on the support
+#: boundary has unbounded scores and a rank-one BHHH matrix.
+_T_MARGIN = 0.05
 
 
 def check_family(family: str) -> str:
@@ -133,14 +136,41 @@ def gev_lmoment_start(x) -> np.ndarray:
 
 
 def _make_feasible(theta, x):
-    """Shrink xi toward 0 (always feasible) until every observation is inside the support."""
+    """Shrink xi toward 0 until every observation is strictly inside the support.
+
+    ``1 + xi z`` must be at least ``_T_MARGIN`` at every observation (at xi = 0 it is 1, so the
+    shrinking always ends); a non-finite start is replaced by xi = 0 at the sample's moments.
+    """
     theta = theta.copy()
+    bad = ~np.all(np.isfinite(theta), axis=-1)
+    if bad.any():
+        sd = np.maximum(x[bad].std(-1), 1e-300)
+        theta[bad] = np.stack([x[bad].mean(-1), np.log(sd), np.zeros(bad.sum())], -1)
     for _ in range(60):
-        _, _, ok = _gev_score(theta, x)
+        z = (x - theta[:, 0:1]) / np.exp(theta[:, 1:2])
+        ok = np.all(1.0 + theta[:, 2:3] * z >= _T_MARGIN, axis=-1) & (theta[:, 2] > _XI_MIN)
         if ok.all():
             break
         theta[~ok, 2] *= 0.5
     return theta
+
+
+def _solve(a, b):
+    """Batched ``solve(a, b)``; a row whose matrix is singular or not finite gets NaN."""
+    out = np.full(b.shape, np.nan)
+    finite = np.all(np.isfinite(a), axis=(1, 2)) & np.all(np.isfinite(b), axis=(1, 2))
+    if not finite.any():
+        return out
+    idx = np.flatnonzero(finite)
+    try:
+        out[idx] = np.linalg.solve(a[idx], b[idx])
+    except np.linalg.LinAlgError:  # one singular row aborts a batched solve: go row by row
+        for i in idx:
+            try:
+                out[i] = np.linalg.solve(a[i], b[i])
+            except np.linalg.LinAlgError:
+                pass
+    return out
 
 
 def _curvature(theta, x, g, opg):
@@ -171,7 +201,8 @@ def _gev_fit_theta(x, theta0, max_iter=200, tol=1e-9):
     ``_BHHH_STEPS`` steps switch to the negative Hessian (forward differences of the analytic
     score) where it is positive definite, which converges quadratically on small samples.
     A step is kept only if it stays in the support and raises the likelihood; the damping
-    ``lam`` falls after a success and rises after a failure.
+    ``lam`` falls after a success and rises after a failure (a singular system counts as a
+    failure of that row alone, never of the batch).
     """
     theta = _make_feasible(theta0, x)
     lam = np.full(theta.shape[0], 1e-3)
@@ -189,10 +220,11 @@ def _gev_fit_theta(x, theta0, max_iter=200, tol=1e-9):
             curv = _curvature(theta[idx], x[idx], g, curv)
         diag = np.einsum("bii->bi", curv)
         a = curv + (lam[idx, None] * diag + 1e-12)[:, :, None] * np.eye(3)
-        step = np.linalg.solve(a, g[..., None])[..., 0]
-        cand = theta[idx] + step
+        step = _solve(a, g[..., None])[..., 0]
+        solved = np.all(np.isfinite(step), axis=-1)  # a singular system is a failed step
+        cand = theta[idx] + np.where(solved[:, None], step, 0.0)
         lp_c, sc_c, ok = _gev_score(cand, x[idx])
-        ll_c = np.where(ok, lp_c.sum(-1), -np.inf)
+        ll_c = np.where(ok & solved, lp_c.sum(-1), -np.inf)
         better = np.isfinite(ll_c) & (ll_c >= ll[idx])
         gain = np.where(better, ll_c - ll[idx], 0.0)
         acc = idx[better]
@@ -202,7 +234,7 @@ def _gev_fit_theta(x, theta0, max_iter=200, tol=1e-9):
         lam[acc] = np.maximum(lam[acc] / 10.0, 1e-9)
         lam[idx[~better]] *= 10.0
         # Newton decrement: converged when the predicted gain is negligible.
-        newton = np.linalg.solve(curv + 1e-12 * np.eye(3), g[..., None])[..., 0]
+        newton = _solve(curv + 1e-12 * np.eye(3), g[..., None])[..., 0]
         decrement = np.einsum("bi,bi->b", g, newton)
         done = (better & (gain < tol * np.maximum(1.0, np.abs(ll[idx])))) | (decrement < 1e-10)
         done |= lam[idx] > 1e12

@@ -117,8 +117,8 @@ def empirical_risk(events, confidence: float = 0.95) -> dict:
     dict
         ``p``, ``ci_low``, ``ci_high`` (Clopper-Pearson, exact), ``wilson_low``, ``wilson_high``,
         ``clopper_pearson_low``, ``clopper_pearson_high``, ``k``, ``n``, ``level``,
-        ``level_name``, ``level_upper`` (level of ``ci_high``, the conservative reading),
-        ``interval`` (``"clopper-pearson"``).
+        ``level_name``, ``level_upper`` and ``level_upper_name`` (level of ``ci_high``, the
+        conservative reading), ``interval`` (``"clopper-pearson"``).
     """
     ev = np.asarray(events, dtype=bool)
     n, k = int(ev.size), int(ev.sum())
@@ -133,6 +133,7 @@ def empirical_risk(events, confidence: float = 0.95) -> dict:
         "clopper_pearson_low": float(cp_lo), "clopper_pearson_high": float(cp_hi),
         "k": k, "n": n, "confidence": confidence, "level": lv, "level_name": level_name(lv),
         "level_upper": risk_level(float(cp_hi)),
+        "level_upper_name": level_name(risk_level(float(cp_hi))),
     }
 
 
@@ -144,7 +145,8 @@ def model_risk_record(p: float, boot, confidence: float = 0.95, **extra) -> dict
     p : float
         Probability from the fit to the full sample.
     boot : array_like
-        The same probability recomputed on each bootstrap resample.
+        The same probability recomputed on each bootstrap resample (NaN for a resample whose
+        refit failed: it is left out and counted in ``n_boot_failed``).
     confidence : float, optional
         Two-sided level of the percentile interval.
     **extra
@@ -153,66 +155,81 @@ def model_risk_record(p: float, boot, confidence: float = 0.95, **extra) -> dict
     Returns
     -------
     dict
-        ``p``, ``ci_low``, ``ci_high``, ``interval``, ``confidence``, ``n_boot``, ``level``,
-        ``level_name``, ``level_upper`` (level of ``ci_high``) and ``extra``.
+        ``p``, ``ci_low``, ``ci_high``, ``interval``, ``confidence``, ``n_boot`` (resamples
+        used), ``n_boot_failed``, ``level``, ``level_name``, ``level_upper`` and
+        ``level_upper_name`` (level of ``ci_high``, the conservative reading) and ``extra``.
     """
     b = np.asarray(boot, dtype=float)
-    b = b[np.isfinite(b)]
+    finite = b[np.isfinite(b)]
     q = (1.0 - confidence) / 2.0
-    lo, hi = (np.quantile(b, [q, 1.0 - q]) if b.size else (np.nan, np.nan))
+    lo, hi = (np.quantile(finite, [q, 1.0 - q]) if finite.size else (np.nan, np.nan))
     lv = risk_level(float(p))
+    upper = risk_level(float(hi)) if np.isfinite(hi) else None
     rec = {"p": float(p), "ci_low": float(lo), "ci_high": float(hi),
            "interval": "bootstrap-percentile", "confidence": confidence,
-           "n_boot": int(b.size), "level": lv, "level_name": level_name(lv),
-           "level_upper": risk_level(float(hi)) if np.isfinite(hi) else None}
+           "n_boot": int(finite.size), "n_boot_failed": int(b.size - finite.size),
+           "level": lv, "level_name": level_name(lv), "level_upper": upper,
+           "level_upper_name": level_name(upper) if upper else None}
     rec.update(extra)
     return rec
 
 
-def bootstrap_risks(y_v, y_a, model_v: tuple, model_a: tuple, refit_copula: Callable,
-                    n_boot: int, rng: np.random.Generator, limit_v: float = 1.0,
-                    limit_a: float = 1.0):
+def bootstrap_risks(y_v, y_a, refit_v: Callable, refit_a: Callable, refit_copula: Callable,
+                    n_boot: int, rng: np.random.Generator):
     """Recompute the three model risks on ``n_boot`` resamples of the runs (whole fit pipeline).
 
-    Each resample draws runs (pairs) with replacement, refits both marginals (the selected
-    families, all resamples at once) and the selected copula on the resample's own
-    pseudo-observations, and evaluates the risks. The choice of families is held fixed.
+    Each resample draws runs (pairs) with replacement; ``refit_v`` and ``refit_a`` refit the
+    marginals of all resamples at once (re-selecting the family, see ``stats.selection``) and
+    ``refit_copula`` the copula of each resample. A resample whose refit fails (non-finite cdf
+    or an exception of the copula fit) gives NaN, never an exception: the caller counts it.
 
     Parameters
     ----------
     y_v, y_a : array_like, shape (n,)
         Oriented variables (maxima) of each run.
-    model_v, model_a : tuple
-        ``(family, params)`` of the selected marginal of each variable (params warm-start the
-        GEV refits).
+    refit_v, refit_a : callable
+        ``refit(yb) -> F`` with ``yb`` of shape ``(n_boot, n)``: the fitted cdf of each row at
+        the variable's critical value, shape ``(n_boot,)``, NaN where the refit failed.
     refit_copula : callable
-        ``refit_copula(y_v, y_a) -> C`` fits the selected copula to one resample and returns
-        its vectorised cdf ``C(u, v)``.
+        ``refit_copula(y_v, y_a) -> C`` fits a copula to one resample and returns its
+        vectorised cdf ``C(u, v)``.
     n_boot : int
         Number of resamples.
     rng : numpy.random.Generator
         Source of the resampling indices.
-    limit_v, limit_a : float, optional
-        Critical values of the oriented variables (1 for ratios to the critical value).
 
     Returns
     -------
     tuple of numpy.ndarray
-        ``(p_v, p_a, p_joint)``, each of shape ``(n_boot,)``.
+        ``(p_v, p_a, p_joint)``, each of shape ``(n_boot,)``, NaN for failed resamples.
     """
     y_v, y_a = np.asarray(y_v, float), np.asarray(y_a, float)
     idx = rng.integers(0, y_v.size, size=(n_boot, y_v.size))
-
-    def cdf_at_limit(model, y, limit):
-        family, params = model
-        yb = y[idx]
-        pb = marginals.fit_params(family, yb, start=params if family == "gev" else None)
-        return marginals.cdf(family, pb, np.full((n_boot, 1), limit))[:, 0]
-
-    fv = cdf_at_limit(model_v, y_v, limit_v)
-    fa = cdf_at_limit(model_a, y_a, limit_a)
-    p_joint = np.empty(n_boot)
+    fv = np.asarray(refit_v(y_v[idx]), dtype=float)
+    fa = np.asarray(refit_a(y_a[idx]), dtype=float)
+    p_joint = np.full(n_boot, np.nan)
     for b in range(n_boot):
-        cop = refit_copula(y_v[idx[b]], y_a[idx[b]])
-        p_joint[b] = float(joint_risk(cop, fv[b], fa[b]))
+        if not (np.isfinite(fv[b]) and np.isfinite(fa[b])):
+            continue
+        try:
+            cop = refit_copula(y_v[idx[b]], y_a[idx[b]])
+            p_joint[b] = float(joint_risk(cop, fv[b], fa[b]))
+        except (ValueError, FloatingPointError, ArithmeticError):
+            continue  # one bad resample is a counted failure, not the end of the analysis
     return 1.0 - fv, 1.0 - fa, p_joint
+
+
+def with_excluded_failures(p, n_ok: int, n_fail: int):
+    """Union risk counting runs excluded from the fits as risk events.
+
+    ``P = (n_fail + n_ok P_model) / (n_fail + n_ok)``: a run that hit the ground or failed is
+    a risk event with certainty, the others have the model probability.
+
+    Parameters
+    ----------
+    p : float or array_like
+        Model probability of the union event among the fitted runs.
+    n_ok, n_fail : int or array_like
+        Fitted runs and excluded (failed) runs (arrays for bootstrap replicates).
+    """
+    return (n_fail + n_ok * np.asarray(p, dtype=float)) / (n_fail + n_ok)

@@ -36,7 +36,9 @@ def test_record_has_the_documented_names(small_result):
             assert np.isfinite(gev[key]), key
         assert "orientation" in s["variables"][var]
     assert {c["family"] for c in s["copulas"]} == set(copulas.FAMILIES)
-    assert sorted(c["rank"] for c in s["copulas"]) == list(range(1, 21))
+    # each distinct model once (Gaussian and Frank at rotation 0 only): 2 + 3 x 4 = 14 rows
+    assert sorted(c["rank"] for c in s["copulas"]) == list(range(1, 15))
+    assert len({(c["family"], c["rotation"]) for c in s["copulas"]}) == 14
     for key in ("v_min", "alpha_max", "joint", "empirical"):
         r = s["risk"][key]
         assert 0.0 <= r["ci_low"] < r["ci_high"] <= 1.0, key
@@ -70,7 +72,7 @@ def test_write_outputs_tables_figures_json(small_result, tmp_path):
     data = json.loads((tmp_path / "r.json").read_text())
     assert data["risk"]["joint"]["p"] == small_result.summary["risk"]["joint"]["p"]
     md = (tmp_path / "out" / "table5_copulas.md").read_text().splitlines()
-    assert len(md) == 2 + 20  # header, rule, one row per family and rotation
+    assert len(md) == 2 + 14  # header, rule, one row per distinct model
 
 
 def test_fits_are_invariant_to_the_reference_speed():

@@ -390,7 +390,7 @@ def test_fit_all_is_fast_and_to_dict_is_the_json_record():
     assert elapsed < 10.0, f"fit_all on 3000 pairs took {elapsed:.1f} s"  # measured ~0.5 s
     rec = fits[0].to_dict()
     assert list(rec) == ["family", "rotation", "theta", "loglik", "aic", "bic", "chi2", "p",
-                         "rank"]
+                         "rank", "at_bound"]
     assert rec["rank"] == 1 and isinstance(rec["theta"], float)
 
 

@@ -103,9 +103,14 @@ def test_bootstrap_risks_cover_the_truth_and_are_seeded():
     f_v = marginals.cdf("gev", gev_v, [1.0])[0]
     f_a = marginals.cdf("gev", gev_a, [1.0])[0]
     exact = 1.0 - clayton_cdf(f_v, f_a, THETA)
-    models = (("gev", np.array(gev_v)), ("gev", np.array(gev_a)))
 
-    def refit(a, b):  # the true copula: isolates the marginal refits and the resampling
+    def gev_at_one(start):  # the GEV family held fixed: isolates the refits and the resampling
+        return lambda yb: marginals.cdf("gev", marginals.fit_params("gev", yb, start=start),
+                                        np.ones((len(yb), 1)))[:, 0]
+
+    models = (gev_at_one(np.array(gev_v)), gev_at_one(np.array(gev_a)))
+
+    def refit(a, b):  # the true copula
         return lambda uu, vv: clayton_cdf(uu, vv, THETA)
 
     out1 = risk.bootstrap_risks(y_v, y_a, *models, refit, 60, np.random.default_rng(1))
