@@ -246,10 +246,15 @@ def _marginal_refitter(records: dict):
     return refit
 
 
-def _copula_refitter(y_v, y_a):
-    """Re-select and refit the copula on one resample; return its cdf."""
-    return selection.select_copula(copulas.pseudo_observations(y_v),
-                                   copulas.pseudo_observations(y_a)).cdf
+def _copula_refitter(fits):
+    """``refit(y_v, y_a) -> C`` re-selecting the copula on a resample (warm-started at ``fits``)."""
+    starts = {(f.family, f.rotation): f.theta for f in fits}
+
+    def refit(y_v, y_a):
+        return selection.select_copula(copulas.pseudo_observations(y_v),
+                                       copulas.pseudo_observations(y_a), starts).cdf
+
+    return refit
 
 
 def _risks(oriented, summary, fits, n_boot, ss, confidence, n_fail) -> dict:
@@ -265,7 +270,7 @@ def _risks(oriented, summary, fits, n_boot, ss, confidence, n_fail) -> dict:
     p_fitted = float(risk.joint_risk(selected.cdf, 1.0 - p_v, 1.0 - p_a))
     rng_boot, rng_fail = (np.random.default_rng(c) for c in ss.spawn(2))
     boot_v, boot_a, boot_fitted = risk.bootstrap_risks(
-        y_v, y_a, _marginal_refitter(recs_v), _marginal_refitter(recs_a), _copula_refitter,
+        y_v, y_a, _marginal_refitter(recs_v), _marginal_refitter(recs_a), _copula_refitter(fits),
         n_boot, rng_boot)
     n_all = n_ok + n_fail
     # failed runs of each replicate: the binomial count of a resample of all n_all runs

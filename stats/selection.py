@@ -71,13 +71,16 @@ def sign_compatible_models(tau: float) -> list[tuple[str, int]]:
             + [(f, r) for f in _ONE_SIGNED for r in rotations])
 
 
-def select_copula(u, v) -> copulas.CopulaFit:
+def select_copula(u, v, starts: dict | None = None) -> copulas.CopulaFit:
     """Lowest-AIC copula among :func:`sign_compatible_models` of the pseudo-observations.
 
     Parameters
     ----------
     u, v : array_like, shape (n,)
         Pseudo-observations of one resample.
+    starts : dict, optional
+        Warm starts ``{(family, rotation): theta}`` (the full-sample fits); a model without
+        one starts at the inversion of the resample's Kendall tau.
 
     Returns
     -------
@@ -85,9 +88,12 @@ def select_copula(u, v) -> copulas.CopulaFit:
         The selected fit (no chi-square test: only ``theta`` is needed on a resample).
     """
     tau = float(sps.kendalltau(u, v).statistic)
+    starts = starts or {}
     best = None
     for family, rotation in sign_compatible_models(tau):
-        start = copulas.theta_from_tau(family, -tau if rotation in (90, 270) else tau)
+        start = starts.get((family, rotation))
+        if start is None:
+            start = copulas.theta_from_tau(family, -tau if rotation in (90, 270) else tau)
         fit = copulas.fit(u, v, family, rotation, start=start, gof=False)
         if best is None or fit.aic < best.aic - copulas.AIC_TIE:
             best = fit
