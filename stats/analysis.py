@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from stats import caveats, copulas, gof, plots, risk, selection, twosample
-from stats.describe import SampleError, describe, validate_sample
+from stats.describe import SampleError, describe, validate_extremes, validate_sample
 
 VARIABLES = ("v_min_mps", "alpha_max_deg")
 #: Resamples behind each bootstrap risk interval when the caller gives none.
@@ -83,10 +83,10 @@ def orient(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, source: str
     if a.size != v.size:
         raise SampleError(f"{source}: 'v_min_mps' has {v.size} values, "
                           f"'alpha_max_deg' {a.size}; they must pair run by run")
-    if np.any(v <= 0):
-        raise SampleError(f"{source}: 'v_min_mps' must be > 0 m/s for every run")
     vc = _limit(v_c_mps, v.size, "v_c_mps", source)
     ac = _limit(alpha_c_deg, v.size, "alpha_c_deg", source)
+    validate_extremes({"v_min_mps": v, "alpha_max_deg": a, "v_c_mps": vc, "alpha_c_deg": ac},
+                      source)
     info = {}
     if vc is not None:
         y_v = vc / v

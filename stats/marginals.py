@@ -159,12 +159,17 @@ def _solve(a, b):
     """Batched ``solve(a, b)``; a row whose matrix is singular or not finite gets NaN."""
     out = np.full(b.shape, np.nan)
     finite = np.all(np.isfinite(a), axis=(1, 2)) & np.all(np.isfinite(b), axis=(1, 2))
-    if not finite.any():
-        return out
     idx = np.flatnonzero(finite)
     try:
         out[idx] = np.linalg.solve(a[idx], b[idx])
-    except np.linalg.LinAlgError:  # one singular row aborts a batched solve: go row by row
+        return out
+    except np.linalg.LinAlgError:  # one singular row aborts a batched solve
+        pass
+    s = np.linalg.svd(a[idx], compute_uv=False)  # batched, never raises
+    idx = idx[s[:, -1] > 1e-14 * s[:, 0]]
+    try:
+        out[idx] = np.linalg.solve(a[idx], b[idx])
+    except np.linalg.LinAlgError:  # numerically borderline rows: one at a time
         for i in idx:
             try:
                 out[i] = np.linalg.solve(a[i], b[i])

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from harness import store
 from stats import analysis, gof
-from stats.describe import SampleError
+from stats.describe import SampleError, validate_extremes
 
 REQUIRED = store.EXTREME_COLUMNS
 OPTIONAL = store.LIMIT_COLUMNS
@@ -70,13 +70,16 @@ def read_csv(path: Path) -> dict[str, list[float]]:
         for i, row in enumerate(reader, start=2):
             for c in present:
                 data[c].append(_float(row[c], path, c, i))
+    validate_extremes(data, str(path), rows=range(2, 2 + len(data[REQUIRED[0]])))
     return data
 
 
 def load(source: Path) -> dict[str, list[float]]:
     """Columns of a campaign folder or CSV file."""
     if source.is_dir():
-        return store.read_ok_extremes(source)
+        data = store.read_ok_extremes(source)
+        validate_extremes(data, str(source), row_name="ok run")
+        return data
     if source.is_file():
         return read_csv(source)
     raise SampleError(f"{source}: no such file or folder")
