@@ -1,0 +1,146 @@
+"""Warnings, excluded runs, table hygiene and MIL-STD-882 levels of an analysis."""
+
+import numpy as np
+import pytest
+from scipy import stats as sps
+
+from stats import analysis, caveats, copulas, marginals, risk
+from stats.describe import SampleError
+
+V_C, ALPHA_C = 80.0, 14.0
+GEV_V, GEV_A = (-0.1, 0.85, 0.06), (0.05, 0.72, 0.11)
+
+
+def known_sample(n, seed):
+    uv = copulas.Copula("gumbel", 0, 1.5).sample(n, np.random.default_rng(seed))
+    return (V_C / marginals.ppf("gev", GEV_V, uv[:, 0]),
+            ALPHA_C * marginals.ppf("gev", GEV_A, uv[:, 1]))
+
+
+def codes(summary):
+    return [(w["code"], w["subject"]) for w in summary["warnings"]]
+
+
+@pytest.fixture(scope="module")
+def excluded_result():
+    v, a = known_sample(200, 1)
+    return analysis.analyze(v, a, V_C, ALPHA_C, n_boot_gof=19, n_boot_risk=40, seed=2,
+                            excluded={"ground_impact": 3, "failed": 1})
+
+
+def test_excluded_runs_count_as_events_in_the_empirical_and_joint_risks(excluded_result):
+    s = excluded_result.summary
+    assert s["excluded_runs"]["n_excluded"] == 4 and s["excluded_runs"]["n_total"] == 204
+    assert s["excluded_runs"]["by_reason"] == {"ground_impact": 3, "failed": 1}
+    y_v, y_a = excluded_result.oriented["v_min_mps"], excluded_result.oriented["alpha_max_deg"]
+    k = int(np.sum((y_v > 1) | (y_a > 1))) + 4
+    emp = s["risk"]["empirical"]
+    assert (emp["k"], emp["n"], emp["n_excluded"]) == (k, 204, 4)
+    # Clopper-Pearson bounds from the beta quantiles (closed form)
+    assert abs(emp["ci_high"] - sps.beta.ppf(0.975, k + 1, 204 - k)) < 1e-9
+    j = s["risk"]["joint"]
+    assert abs(j["p"] - (4 + 200 * j["p_fitted_runs"]) / 204) < 1e-15
+    assert j["ci_low"] >= 4 / 204 * 0.2  # a lower bound can never ignore the sure failures
+    assert ("excluded_runs", "runs") in codes(s)
+    # the one-parameter risks are of the fitted runs only
+    assert s["risk"]["v_min"]["event"].endswith("(fitted runs)")
+
+
+def test_no_excluded_runs_leave_the_joint_risk_unchanged():
+    v, a = known_sample(100, 3)
+    s = analysis.analyze(v, a, V_C, ALPHA_C, n_boot_gof=9, n_boot_risk=10, seed=1).summary
+    assert s["risk"]["joint"]["p"] == s["risk"]["joint"]["p_fitted_runs"]
+    assert "excluded_runs" not in [c for c, _ in codes(s)]
+
+
+@pytest.mark.parametrize("bad,match", [
+    ({"ground_impact": -1}, "must be an integer >= 0"),
+    ({"failed": 1.5}, "must be an integer >= 0"),
+    ([3], "must be a mapping of reason to run count"),
+])
+def test_bad_excluded_counts_are_refused(bad, match):
+    v, a = known_sample(60, 4)
+    with pytest.raises(SampleError, match=match):
+        analysis.analyze(v, a, V_C, ALPHA_C, excluded=bad)
+
+
+def test_tables_never_print_none_or_nan(excluded_result):
+    summary = dict(excluded_result.summary)
+    cops = [dict(c) for c in summary["copulas"]]
+    cops[-1]["p"] = cops[-1]["chi2"] = None  # a merged grid with no degree of freedom left
+    summary["copulas"] = cops
+    built = analysis.tables(summary)
+    for name, (_, rows) in built.items():
+        for row in rows:
+            for cell in map(analysis._fmt, row):
+                assert "None" not in cell and "nan" not in cell.lower(), (name, row)
+    last = built["table5_copulas"][1][-1]
+    assert analysis._fmt(last[7]) == "n/a (no degree of freedom left after merging sparse cells)"
+
+
+def test_fits_at_a_bound_are_flagged_in_table_5_and_when_selected():
+    uv = copulas.Copula("clayton", 90, 2.0).sample(300, np.random.default_rng(5))  # tau < 0
+    u, v = copulas.pseudo_observations(uv[:, 0]), copulas.pseudo_observations(uv[:, 1])
+    fits = copulas.fit_distinct(u, v)
+    one = {"n": 1, "median": 1.0, "variance": 1.0, "skewness": 0.0, "kurtosis": 3.0}
+    rows = analysis.tables({
+        "copulas": [f.to_dict() for f in fits], "risk": None,
+        "describe": {k: one for k in analysis.VARIABLES},
+        "marginals": {k: {} for k in analysis.VARIABLES},
+        "variables": {k: {"fitted_variable": k} for k in analysis.VARIABLES},
+    })["table5_copulas"][1]
+    gumbel0 = next(r for r in rows if (r[0], r[1]) == ("gumbel", 0))
+    assert gumbel0[2] == 1.0 and gumbel0[-1] == "theta on a bound of its range"
+    assert next(r for r in rows if r[8] == 1)[-1] == ""  # the selected fit is inside
+    at_bound = [f for f in fits if (f.family, f.rotation) == ("gumbel", 0)]
+    summary = {"marginals": {}, "excluded_runs": {"n_excluded": 0}, "risk": None}
+    warned = caveats.collect(summary, {}, at_bound)
+    # independence against a negative dependence also fails its chi-square test
+    assert [w["code"] for w in warned] == ["copula_gof_fail", "fit_at_bound"]
+
+
+def test_selected_family_failing_its_test_and_a_bimodal_sample_are_warned():
+    rng = np.random.default_rng(6)
+    n = 400
+    a = np.where(rng.random(n) < 0.5, rng.normal(6.0, 0.6, n), rng.normal(11.0, 0.6, n))
+    v = rng.normal(100.0, 3.0, n)
+    s = analysis.analyze(v, a, V_C, ALPHA_C, n_boot_gof=49, n_boot_risk=10, seed=1).summary
+    found = codes(s)
+    assert ("marginal_gof_fail", "alpha_max_deg") in found
+    assert ("mixed_sample", "alpha_max_deg") in found
+    assert ("mixed_sample", "v_min_mps") not in found
+
+
+@pytest.mark.parametrize("xi", [-0.2, 0.1, 0.5])
+def test_no_mixture_warning_on_a_gev_sample(xi):
+    x = marginals.sample("gev", (xi, 1.0, 0.1), 3000, np.random.default_rng(7))
+    p = marginals.fit_gev(x)
+    bic = 3 * np.log(x.size) - 2 * marginals.loglik("gev", p, x)
+    check = caveats.mixture_check(x, {"bic": bic})
+    assert not check["mixed"], check
+
+
+def test_tail_extrapolation_is_warned_only_without_exceedance_above_the_bound():
+    emp0 = risk.empirical_risk(np.zeros(40, bool))  # 0/40: upper bound 0.0881
+
+    def summary(p_model):
+        rec = {"p": p_model, "n_boot_failed": 0}
+        return {"excluded_runs": {"n_excluded": 0},
+                "risk": {"v_min": rec, "alpha_max": rec, "joint": rec,
+                         "empirical": emp0 | {"v_min": emp0, "alpha_max": emp0}}}
+
+    warned = caveats._risk_warnings(summary(0.2))
+    assert [(w["code"], w["subject"]) for w in warned] == [
+        ("tail_extrapolation", "v_min"), ("tail_extrapolation", "alpha_max"),
+        ("tail_extrapolation", "joint")]
+    assert caveats._risk_warnings(summary(0.05)) == []  # inside the empirical interval
+
+
+def test_level_of_the_estimate_and_of_its_upper_bound():
+    r = risk.empirical_risk(np.zeros(30, dtype=bool))
+    # Clopper-Pearson upper bound of 0/30 is 1 - 0.025^(1/30) = 0.1157: level A, not E
+    assert abs(r["ci_high"] - (1 - 0.025 ** (1 / 30))) < 1e-12
+    assert (r["level"], r["level_name"]) == ("E", "Improbable")
+    assert (r["level_upper"], r["level_upper_name"]) == ("A", "Frequent")
+    m = risk.model_risk_record(0.004, [0.001, 0.003, 0.02, 0.03])
+    assert (m["level"], m["level_upper"], m["level_upper_name"]) == ("C", "B", "Probable")
