@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 import numpy as np
 from scipy import stats as sps
@@ -50,7 +51,8 @@ def known_sample(n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarr
     return V_C_MPS / y_v, ALPHA_C_DEG * y_a
 
 
-def coverage_study(n: int, n_rep: int, n_boot_risk: int, seed: int = 0) -> dict:
+def coverage_study(n: int, n_rep: int, n_boot_risk: int, seed: int = 0,
+                   progress=None) -> dict:
     """Fraction of replicates whose interval holds the exact risk, for each risk.
 
     Parameters
@@ -63,7 +65,11 @@ def coverage_study(n: int, n_rep: int, n_boot_risk: int, seed: int = 0) -> dict:
         Bootstrap resamples behind each interval.
     seed : int, optional
         Root seed: replicate ``r`` draws from and analyses with the ``r``-th child of
-        ``numpy.random.SeedSequence(seed)``.
+        ``numpy.random.SeedSequence(seed)`` (so the first replicates of a longer study are
+        those of a shorter one with the same seed).
+    progress : callable, optional
+        ``progress(r, outcome)`` after each replicate, ``outcome[risk]`` one of ``"covered"``,
+        ``"below"``, ``"above"``.
 
     Returns
     -------
@@ -74,17 +80,20 @@ def coverage_study(n: int, n_rep: int, n_boot_risk: int, seed: int = 0) -> dict:
     """
     exact = exact_risks()
     counts = {k: {"covered": 0, "below": 0, "above": 0} for k in RISKS}
-    for child in np.random.SeedSequence(seed).spawn(n_rep):
+    for rep, child in enumerate(np.random.SeedSequence(seed).spawn(n_rep)):
         sample_ss, analysis_ss = child.spawn(2)
         v, a = known_sample(n, np.random.default_rng(sample_ss))
         res = analysis.analyze(v, a, V_C_MPS, ALPHA_C_DEG, n_boot_gof=1,
                                n_boot_risk=n_boot_risk,
                                seed=int(analysis_ss.generate_state(1)[0]))
+        outcome = {}
         for k in RISKS:
             r = res.summary["risk"][k]
-            where = ("below" if exact[k] < r["ci_low"] else
-                     "above" if exact[k] > r["ci_high"] else "covered")
-            counts[k][where] += 1
+            outcome[k] = ("below" if exact[k] < r["ci_low"] else
+                          "above" if exact[k] > r["ci_high"] else "covered")
+            counts[k][outcome[k]] += 1
+        if progress is not None:
+            progress(rep, outcome)
     out = {"n": n, "n_rep": n_rep, "n_boot_risk": n_boot_risk, "exact": exact}
     for k in RISKS:
         c = counts[k]["covered"] / n_rep
@@ -104,7 +113,12 @@ def main(argv=None) -> int:
           "truth above |")
     print("|---|---|---|---|---|---|---|---|---|")
     for n in args.n:
-        res = coverage_study(n, args.reps, args.boot, args.seed)
+        def report(rep, outcome, n=n):
+            print(f"n = {n}, replicate {rep}: "
+                  + ", ".join(f"{k} {v}" for k, v in outcome.items()), file=sys.stderr,
+                  flush=True)
+
+        res = coverage_study(n, args.reps, args.boot, args.seed, report)
         for k in RISKS:
             r = res[k]
             print(f"| {n} | {args.reps} | {args.boot} | {k} | {res['exact'][k]:.4f} | "

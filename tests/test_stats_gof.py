@@ -78,3 +78,22 @@ def test_bootstrap_pvalues_are_calibrated_under_the_null(family, params):
     assert 4 <= rej_ks <= 28, f"K-S rejected {rej_ks}/300 (expected ~15)"
     assert 4 <= rej_ad <= 28, f"A-D rejected {rej_ad}/300 (expected ~15)"
     assert rej_naive <= 3, f"naive K-S rejected {rej_naive}/300; expected almost none"
+
+
+@pytest.mark.slow
+def test_anderson_darling_p_value_is_calibrated_for_a_heavy_gev_tail():
+    """A GEV with xi = 0.4 (heavy tail): 1000 samples of n = 100, 99 refitted replicates each.
+
+    Rejections at 5 % are Binomial(1000, 0.05) if the p-values are valid (mean 50, SD 6.9);
+    [30, 70] holds them with probability 0.995, and a liberal test rejecting 7.8 % (78
+    expected) falls outside with probability about 0.87.
+    """
+    rng = np.random.default_rng(11)
+    rej_ad = failed = 0
+    for _ in range(1000):
+        x = marginals.sample("gev", (0.4, 0.0, 1.0), 100, rng)
+        res = gof.bootstrap_pvalues("gev", marginals.fit_params("gev", x), x, 99, rng)
+        rej_ad += res["ad_p"] <= 0.05
+        failed += res["n_boot_failed"]
+    assert 30 <= rej_ad <= 70, f"A-D rejected {rej_ad}/1000 at 5 % (expected ~50)"
+    assert failed == 0
