@@ -145,7 +145,8 @@ def _check_excluded(excluded, source: str) -> dict[str, int]:
 def analyze(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *,
             n_boot_gof: int = gof.DEFAULT_N_BOOT, n_boot_risk: int = DEFAULT_N_BOOT_RISK,
             seed: int = 0, compare: dict | None = None, source: str = "input",
-            confidence: float = 0.95, excluded: dict | None = None) -> AnalysisResult:
+            confidence: float = 0.95, excluded: dict | None = None,
+            risk_families=None) -> AnalysisResult:
     """Run the whole analysis of paired run extremes.
 
     Parameters
@@ -172,6 +173,9 @@ def analyze(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *,
         Runs left out of the fits because they have no extremes to fit, by reason, e.g.
         ``{"ground_impact": 3, "failed": 1}``. They are risk events: the empirical risk and the
         joint (union) risk count them as such (see ``excluded_runs`` in the result).
+    risk_families : sequence of str, optional
+        Marginal families the risk model is selected from (lowest AIC, on the sample and on
+        each bootstrap resample); every applicable family by default.
 
     Returns
     -------
@@ -223,7 +227,7 @@ def analyze(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *,
     summary["risk_note"] = "no risk computed: v_c_mps and alpha_c_deg are both needed"
     if "v_c_mps" in raw and "alpha_c_deg" in raw:
         summary["risk"] = _risks(oriented, summary, fits, n_boot_risk, ss_risk, confidence,
-                                 n_fail)
+                                 n_fail, risk_families)
         summary["risk_note"] = ""
     summary["warnings"] = caveats.collect(summary, oriented, fits)
     summary["twosample"] = None
@@ -234,9 +238,18 @@ def analyze(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *,
     return AnalysisResult(summary, raw, oriented, fits, compare_raw)
 
 
+def _risk_records(records: dict, risk_families) -> dict:
+    """The applicable records of the families the risk model is selected from."""
+    out = {f: r for f, r in records.items()
+           if r["applicable"] and (risk_families is None or f in risk_families)}
+    if not out:
+        raise SampleError(f"none of the risk families {list(risk_families)} is applicable")
+    return out
+
+
 def _marginal_refitter(records: dict):
-    """``refit(yb) -> F(1)`` re-selecting the lowest-AIC applicable family on each resample."""
-    families = [f for f, r in records.items() if r["applicable"]]
+    """``refit(yb) -> F(1)`` re-selecting the lowest-AIC family of ``records`` on each resample."""
+    families = list(records)
     gev_start = (np.array(list(records["gev"]["params"].values()))
                  if "gev" in families else None)
 
@@ -257,11 +270,13 @@ def _copula_refitter(fits):
     return refit
 
 
-def _risks(oriented, summary, fits, n_boot, ss, confidence, n_fail) -> dict:
+def _risks(oriented, summary, fits, n_boot, ss, confidence, n_fail, risk_families) -> dict:
     y_v, y_a = oriented["v_min_mps"], oriented["alpha_max_deg"]
     n_ok = y_v.size
-    recs_v, recs_a = summary["marginals"]["v_min_mps"], summary["marginals"]["alpha_max_deg"]
-    best_v, best_a = gof.best(recs_v.values()), gof.best(recs_a.values())
+    recs_v = _risk_records(summary["marginals"]["v_min_mps"], risk_families)
+    recs_a = _risk_records(summary["marginals"]["alpha_max_deg"], risk_families)
+    best_v = min(recs_v.values(), key=lambda r: r["aic"])
+    best_a = min(recs_a.values(), key=lambda r: r["aic"])
     model_v = (best_v["family"], np.array(list(best_v["params"].values())))
     model_a = (best_a["family"], np.array(list(best_a["params"].values())))
     selected = min(fits, key=lambda f: f.rank)

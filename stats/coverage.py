@@ -52,7 +52,7 @@ def known_sample(n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarr
 
 
 def coverage_study(n: int, n_rep: int, n_boot_risk: int, seed: int = 0,
-                   progress=None) -> dict:
+                   progress=None, risk_families=None) -> dict:
     """Fraction of replicates whose interval holds the exact risk, for each risk.
 
     Parameters
@@ -67,6 +67,8 @@ def coverage_study(n: int, n_rep: int, n_boot_risk: int, seed: int = 0,
         Root seed: replicate ``r`` draws from and analyses with the ``r``-th child of
         ``numpy.random.SeedSequence(seed)`` (so the first replicates of a longer study are
         those of a shorter one with the same seed).
+    risk_families : sequence of str, optional
+        Passed to ``stats.analysis.analyze`` (candidates of the risk model).
     progress : callable, optional
         ``progress(r, outcome)`` after each replicate, ``outcome[risk]`` one of ``"covered"``,
         ``"below"``, ``"above"``.
@@ -85,7 +87,8 @@ def coverage_study(n: int, n_rep: int, n_boot_risk: int, seed: int = 0,
         v, a = known_sample(n, np.random.default_rng(sample_ss))
         res = analysis.analyze(v, a, V_C_MPS, ALPHA_C_DEG, n_boot_gof=1,
                                n_boot_risk=n_boot_risk,
-                               seed=int(analysis_ss.generate_state(1)[0]))
+                               seed=int(analysis_ss.generate_state(1)[0]),
+                               risk_families=risk_families)
         outcome = {}
         for k in RISKS:
             r = res.summary["risk"][k]
@@ -108,6 +111,8 @@ def main(argv=None) -> int:
     p.add_argument("--reps", type=int, default=200, help="replicates per sample size")
     p.add_argument("--boot", type=int, default=200, help="bootstrap resamples per interval")
     p.add_argument("--seed", type=int, default=0, help="root seed")
+    p.add_argument("--risk-families", nargs="+", metavar="FAMILY",
+                   help="candidates of the risk model (default: every applicable family)")
     args = p.parse_args(argv)
     print("| n | replicates | resamples | risk | exact | coverage | MC s.e. | truth below | "
           "truth above |")
@@ -118,7 +123,7 @@ def main(argv=None) -> int:
                   + ", ".join(f"{k} {v}" for k, v in outcome.items()), file=sys.stderr,
                   flush=True)
 
-        res = coverage_study(n, args.reps, args.boot, args.seed, report)
+        res = coverage_study(n, args.reps, args.boot, args.seed, report, args.risk_families)
         for k in RISKS:
             r = res[k]
             print(f"| {n} | {args.reps} | {args.boot} | {k} | {res['exact'][k]:.4f} | "
