@@ -97,3 +97,21 @@ def test_bad_input_names_the_field(kwargs, field):
                                                        "alphas_deg"))
     with pytest.raises(ValueError, match=field):
         polar.polar(flaps, mach, etas, alphas, **args)
+
+
+def test_polar_command_writes_the_stall_of_each_eta(tmp_path, capsys):
+    """``icerisk polar`` as a user types it: the files, and the polar's stall (grid peak) within
+    one grid step (1 deg here) of the envelope's, for each eta asked."""
+    from icerisk.cli.main import main
+
+    out = tmp_path / "polar"
+    assert main(["polar", "--flaps-deg", "1", "--eta", "0,0.3", "--alpha-deg", "0,20,1",
+                 "--out", str(out)]) == 0
+    assert {p.name for p in out.iterdir()} >= {"polar.csv", "stall.csv", "polar.png"}
+    with (out / "stall.csv").open() as handle:
+        rows = list(csv.DictReader(handle))
+    assert [float(r["eta"]) for r in rows] == [0.0, 0.3]
+    for r in rows:
+        assert abs(float(r["alpha_c_deg"]) - float(r["envelope_alpha_c_deg"])) <= 1.0
+    assert "eta 0.300: alpha_c" in capsys.readouterr().out
+    assert main(["polar", "--alpha-deg", "5,1,1", "--out", str(out)]) == 2

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 
 #: Sub-command modules, in the order ``icerisk --help`` lists them.
 COMMAND_MODULES: tuple[str, ...] = (
-    "trim", "modes", "fly", "campaign", "export", "analyze", "window", "hud", "compare",
+    "trim", "modes", "polar", "fly", "campaign", "export", "analyze", "window", "hud", "compare",
     "study", "factors", "reliability", "sensitivity",
 )
 
