@@ -1,0 +1,101 @@
+"""JSBSim spot-check of a campaign flown on a native backend.
+
+JSBSim stays the reference: whenever a campaign runs on ``native`` or ``native-compiled``, a
+seeded random sample of its runs is flown again on JSBSim with the same draws and the per-draw
+differences of V_min and alpha_max (and of the status) are written to ``spotcheck.json`` in the
+campaign folder and printed, so that a user of the fast path sees that it still agrees.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sqlite3
+from pathlib import Path
+
+import numpy as np
+
+from icerisk.campaign import sampling
+from icerisk.campaign.store import DATABASE
+from icerisk.scenario import Scenario
+
+SPOTCHECK = "spotcheck.json"
+#: Agreement the native model reaches on the paper case (docs/native-model.md: at most 0.16 m/s
+#: in V_min and 0.029 deg in alpha_max over 3000 paired runs); above it the check says so.
+TOLERANCE = {"v_min_mps": 0.5, "alpha_max_deg": 0.1}
+
+
+def sample_indices(n_runs: int, k: int, root_seed: int) -> list[int]:
+    """``k`` run indices out of ``n_runs``, drawn from the root seed (sorted)."""
+    rng = np.random.default_rng(np.random.SeedSequence([root_seed, 0x5EC0]))
+    return sorted(int(i) for i in rng.choice(n_runs, size=min(k, n_runs), replace=False))
+
+
+def _stored(folder: Path, indices: list[int]) -> dict[int, dict]:
+    db = sqlite3.connect(f"file:{folder / DATABASE}?mode=ro", uri=True)
+    try:
+        rows = db.execute(
+            f"SELECT run_index, status, v_min_mps, alpha_max_deg FROM runs WHERE run_index IN "
+            f"({', '.join('?' * len(indices))})", indices).fetchall()
+    finally:
+        db.close()
+    return {r[0]: {"status": r[1], "v_min_mps": r[2], "alpha_max_deg": r[3]} for r in rows}
+
+
+def spot_check(folder: Path, scenario: Scenario, n_runs: int, root_seed: int, executor, *,
+               k: int = 10) -> dict:
+    """Fly ``k`` of the campaign's runs on JSBSim and compare them with the stored records.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        The campaign folder (flown on a native backend).
+    scenario : icerisk.scenario.Scenario
+        Its scenario (the same overrides).
+    n_runs, root_seed : int
+        The campaign's size and root seed (the draws of run i depend only on them and i).
+    executor
+        A campaign executor on the ``jsbsim`` backend.
+    k : int, optional
+        Runs to check (at most ``n_runs``).
+
+    Returns
+    -------
+    dict
+        ``runs`` (per draw: index, both statuses, V_min and alpha_max of both, differences),
+        ``max_abs_diff`` per quantity, ``status_agree`` and ``within_tolerance``, as written to
+        ``spotcheck.json``.
+    """
+    folder = Path(folder)
+    indices = sample_indices(n_runs, k, root_seed)
+    runs = sampling.resolved_runs(scenario, root_seed, n_runs)
+    chosen = [runs[i] for i in indices]
+    reference = {r.run_index: r for r in executor.run(chosen)}
+    stored = _stored(folder, indices)
+    rows, worst = [], dict.fromkeys(TOLERANCE, 0.0)
+    for i in indices:
+        ref, fast = reference[i], stored.get(i, {})
+        row = {"run_index": i, "status_jsbsim": ref.status, "status_native": fast.get("status")}
+        for key in TOLERANCE:
+            a = float(ref.extremes.get(key, math.nan))
+            b = math.nan if fast.get(key) is None else float(fast[key])
+            row[f"{key}_jsbsim"], row[f"{key}_native"] = a, b
+            row[f"{key}_diff"] = b - a
+            if math.isfinite(a) and math.isfinite(b):
+                worst[key] = max(worst[key], abs(b - a))
+        rows.append(row)
+    agree = all(r["status_jsbsim"] == r["status_native"] for r in rows)
+    result = {"n_checked": len(rows), "runs": rows, "max_abs_diff": worst,
+              "status_agree": agree, "tolerance": TOLERANCE,
+              "within_tolerance": agree and all(worst[k] <= TOLERANCE[k] for k in TOLERANCE)}
+    (folder / SPOTCHECK).write_text(json.dumps(result, indent=2, allow_nan=True) + "\n")
+    return result
+
+
+def summary_line(result: dict) -> str:
+    """One line for the terminal."""
+    w = result["max_abs_diff"]
+    verdict = "agrees" if result["within_tolerance"] else "DISAGREES (see spotcheck.json)"
+    return (f"JSBSim spot-check of {result['n_checked']} runs: largest |dV_min| "
+            f"{w['v_min_mps']:.3g} m/s, |dalpha_max| {w['alpha_max_deg']:.3g} deg, statuses "
+            f"{'equal' if result['status_agree'] else 'differ'}: the native backend {verdict}")
