@@ -198,11 +198,6 @@ def check_range(name: str, value: float, where: str = "initial conditions") -> f
     return value
 
 
-#: Controls that FGTrim adjusts from their current positions (with the throttles).
-TRIM_CONTROLS = ("fcs/pitch-trim-cmd-norm", "fcs/elevator-cmd-norm", "fcs/aileron-cmd-norm",
-                 "fcs/rudder-cmd-norm")
-
-
 class FDMSession:
     """One JSBSim executive with the aircraft loaded once, reused across runs.
 
@@ -236,47 +231,47 @@ class FDMSession:
         model_file = root / "aircraft" / aircraft / f"{aircraft}.xml"
         if not model_file.is_file():
             raise ModelLoadError(f"aircraft file {model_file} does not exist")
+        self.root = root
+        self.aircraft = aircraft
+        self.dt_s = float(dt_s)
+        self._model_file = model_file
+        self._ic: dict[str, float] = {}
+        self._build()
+        _SESSION, _SESSION_PID = self, os.getpid()
+        self.engine_count = self._fdm.get_propulsion().get_num_engines()
+
+    def _build(self) -> None:
+        """Build a new executive and load the aircraft (at :meth:`__init__` and every reset).
+
+        A run must be a function of its inputs only. JSBSim's own reset keeps state that a
+        previous run leaves behind (the trim starts from the initial-condition object's last
+        orientation and speed, so the trim of a run after another flight condition differs in its
+        last bits), and those bits grow to 1e-13 relative in the extremes. A new executive costs
+        7 ms CPU (20 ms wall) against 500 ms for a paper-case run, so every reset builds one.
+        """
         os.environ["JSBSIM_DEBUG"] = "0"
         jsbsim.set_logger(jsbsim.DefaultLogger(jsbsim.LogLevel.FATAL))
-        self._fdm = jsbsim.FGFDMExec(str(root))
-        self._fdm.set_debug_level(0)
+        fdm = jsbsim.FGFDMExec(str(self.root))
+        fdm.set_debug_level(0)
         # The frame time must be set before loading: JSBSim's FCS components (actuator lags,
         # filters, rate limits) compute their discrete coefficients when they are built.
-        self._fdm.set_dt(float(dt_s))
+        fdm.set_dt(self.dt_s)
+        model_file = self._model_file
         try:
-            loaded = self._fdm.load_model(aircraft)
+            loaded = fdm.load_model(self.aircraft)
         except jsbsim.BaseError as error:
             raise ModelLoadError(f"JSBSim could not load {model_file}: {error}") from error
         if not loaded:
             raise ModelLoadError(f"JSBSim could not load {model_file} (load_model returned "
                                  "False); the session silences JSBSim's log, so load the file "
                                  "with a plain jsbsim.FGFDMExec to see the parser messages")
-        _SESSION, _SESSION_PID = self, os.getpid()
-        self.root = root
-        self.aircraft = aircraft
-        self.dt_s = float(dt_s)
-        if self._fdm.get_delta_t() != self.dt_s:
-            raise ModelLoadError(f"JSBSim changed the frame time to {self._fdm.get_delta_t()} s "
+        if fdm.get_delta_t() != self.dt_s:
+            raise ModelLoadError(f"JSBSim changed the frame time to {fdm.get_delta_t()} s "
                                  f"while loading {model_file}")
-        self._manager = self._fdm.get_property_manager()
+        self._fdm = fdm
+        self._manager = fdm.get_property_manager()
         self._handles: dict[str, PropertyHandle] = {}
         self._set_integrators()
-        self.engine_count = self._fdm.get_propulsion().get_num_engines()
-        self._ic: dict[str, float] = {}
-        controls = [*TRIM_CONTROLS, *(f"fcs/throttle-cmd-norm[{i}]"
-                                      for i in range(self.engine_count))]
-        #: Load-time value of every property a run may leave changed: the trim controls and
-        #: anything written through :meth:`set` / :meth:`set_properties` (recorded at its first
-        #: write). :meth:`reset` restores them all, so no run depends on its predecessor.
-        self._fresh_values = {name: self.get(name) for name in controls
-                              if self.has_property(name)}
-        #: Every property's value right after loading, the source of those fresh values.
-        self._load_values = {
-            name: self._manager.get_node(name).get_double_value()
-            for name in (line.split(" ")[0] for line in
-                         self._fdm.query_property_catalog("/").splitlines())
-            if name and not name.startswith("ic/")
-        }
 
     def _set_integrators(self) -> None:
         for name in INTEGRATOR_PROPERTIES:
@@ -314,28 +309,15 @@ class FDMSession:
         return self.handle(name).get()
 
     def set(self, name: str, value: float) -> None:
-        """Write an existing property (``KeyError`` if it does not exist).
-
-        The property's value before its first write is remembered and restored by
-        :meth:`reset`.
-        """
-        handle = self.handle(name)
-        self._remember_fresh(name, handle)
-        handle.set(value)
+        """Write an existing property (``KeyError`` if it does not exist); :meth:`reset`
+        starts from a new executive, so nothing written here outlives the run."""
+        self.handle(name).set(value)
 
     def set_properties(self, values: Mapping[str, float]) -> None:
         """Write several existing properties; all names are checked before any is written."""
         handles = [(name, self.handle(name), value) for name, value in values.items()]
-        for name, handle, value in handles:
-            self._remember_fresh(name, handle)
+        for _, handle, value in handles:
             handle.set(value)
-
-    def _remember_fresh(self, name: str, handle: PropertyHandle) -> None:
-        """Keep the value a property had after loading, to be restored by :meth:`reset`
-        (initial-condition properties excepted: :meth:`reset` writes the stored initial
-        conditions itself)."""
-        if name not in self._fresh_values and not name.startswith("ic/"):
-            self._fresh_values[name] = self._load_values.get(name, handle.get())
 
     @property
     def sim_time_s(self) -> float:
@@ -397,10 +379,11 @@ class FDMSession:
     def reset(self, properties: Mapping[str, float] | None = None) -> None:
         """Re-initialise the executive for a new run from the stored initial conditions.
 
-        The models are reset (restoring every XML-declared property to its default), the
-        initial conditions and then ``properties`` (the run parameters: configuration,
-        icing, faults, pilot, engage flags) are written, the state is initialised and the
-        engines are set running.
+        A new executive is built and the aircraft loaded again (7 ms CPU; see :meth:`_build`),
+        so a run depends on its inputs only; handles taken before the reset belong to the old
+        executive and must be taken again. The initial conditions and then ``properties`` (the
+        run parameters: configuration, icing, faults, pilot, engage flags) are written, the
+        state is initialised and the engines are set running.
 
         Raises
         ------
@@ -414,13 +397,7 @@ class FDMSession:
         properties = dict(properties or {})
         for name in properties:
             self.handle(name)
-        self._fdm.reset_to_initial_conditions(2)  # bit 2: reset models, skip RunIC
-        # A reset restores XML-declared properties only; FGTrim starts from the current control
-        # positions, and JSBSim's own inputs (fuel freeze, throttles, ...) keep what the last
-        # run wrote: put back every value a fresh session had.
-        for name, value in self._fresh_values.items():
-            self._handles[name].set(value)
-        self._set_integrators()  # a reset restores JSBSim's default integrators
+        self._build()  # a new executive: nothing of the previous run survives (see _build)
         self._write_ic()
         self.set_properties(properties)
         if not self._fdm.run_ic():
