@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 import icerisk
+from icerisk.campaign.lock import LOCK
 from icerisk.paths import xml_hashes
 from icerisk.scenario import Scenario
 
@@ -72,50 +73,132 @@ def _json_roundtrip(value: Any) -> Any:
     return json.loads(json.dumps(value))
 
 
-def prepare(folder: Path, manifest: dict[str, Any]) -> list[str]:
-    """Make ``folder`` ready for the campaign described by ``manifest``; return warnings.
-
-    A new or empty folder gets the marker and the manifest. A folder of the same campaign is
-    reused (resume); with plain Monte-Carlo its run count may grow. Anything else is refused.
+def read(folder: Path) -> dict[str, Any] | None:
+    """Return the manifest of ``folder`` (None if it has none).
 
     Raises
     ------
     CampaignFolderError
-        If the folder is not empty and not an icerisk campaign folder, or holds a campaign with
-        another scenario, seed, sampling method, backend or model XML, or (Latin hypercube,
-        Sobol') another run count.
+        If ``manifest.json`` is not a JSON object (truncated, edited, another file).
+    """
+    path = Path(folder) / MANIFEST
+    if not path.is_file():
+        return None
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise CampaignFolderError(f"{path}: not valid JSON ({error}); the file is damaged "
+                                  "(truncated?): restore it or choose another --out folder") \
+            from None
+    if not isinstance(data, dict) or not isinstance(data.get("n_runs"), int):
+        raise CampaignFolderError(f"{path}: not an icerisk manifest (a JSON object with "
+                                  "n_runs is expected); restore it or choose another --out folder")
+    return data
+
+
+def check(folder: Path, manifest: dict[str, Any]) -> tuple[dict[str, Any], list[str]]:
+    """Check that ``folder`` can hold the campaign of ``manifest``, writing nothing.
+
+    Returns
+    -------
+    dict, list of str
+        The manifest to write (the stored one, updated, when resuming) and the warnings.
+
+    Raises
+    ------
+    CampaignFolderError
+        If the folder is not empty and not an icerisk campaign folder, its manifest is damaged,
+        or it holds a campaign with another scenario, seed, sampling method, backend or model
+        XML, or (Latin hypercube, Sobol') another run count. The message names what differs.
     """
     folder = Path(folder)
-    path = folder / MANIFEST
     if folder.exists() and not folder.is_dir():
         raise CampaignFolderError(f"{folder}: exists and is not a folder")
-    if folder.is_dir() and any(folder.iterdir()) and not (folder / MARKER).is_file():
+    if (folder.is_dir() and any(p.name != LOCK for p in folder.iterdir())
+            and not (folder / MARKER).is_file()):
         raise CampaignFolderError(f"{folder}: not empty and not an icerisk campaign folder (no "
                                   f"{MARKER}); choose a new or empty --out folder")
-    warnings: list[str] = []
-    if path.is_file():
-        old = json.loads(path.read_text())
-        new = _json_roundtrip(manifest)
-        for key in MUST_MATCH:
-            if _comparable(key, old.get(key)) != _comparable(key, new[key]):
-                raise CampaignFolderError(
-                    f"{folder}: holds a campaign with a different {key} "
-                    f"({_summary(key, old.get(key))} there, {_summary(key, new[key])} now); "
-                    "resume it with the same scenario, --set values, --seed and backend, or "
-                    "choose another --out folder")
-        if old["n_runs"] != new["n_runs"] and new["sampling_method"] != "mc":
-            raise CampaignFolderError(
-                f"{folder}: holds a {new['sampling_method']} campaign of {old['n_runs']} runs; "
-                f"its design depends on the run count, so --runs must stay {old['n_runs']}")
-        if old.get("code_version") != new["code_version"]:
-            warnings.append(f"{folder}: resuming a campaign started with code version "
-                            f"{old.get('code_version')}, now {new['code_version']}")
-        manifest = {**old, "n_runs": max(old["n_runs"], new["n_runs"]),
-                    "code_version_resumed": new["code_version"]}
+    old = read(folder)
+    if old is None:
+        return manifest, []
+    new = _json_roundtrip(manifest)
+    difference = differences(identity(old), identity(new))
+    if difference:
+        raise CampaignFolderError(
+            f"{folder}: holds a campaign with {difference}; resume it with the same scenario, "
+            "--set values, --seed and backend, or choose another --out folder")
+    if old["n_runs"] != new["n_runs"] and new["sampling_method"] != "mc":
+        raise CampaignFolderError(
+            f"{folder}: holds a {new['sampling_method']} campaign of {old['n_runs']} runs; "
+            f"its design depends on the run count, so --runs must stay {old['n_runs']}")
+    warnings = []
+    if old.get("code_version") != new["code_version"]:
+        warnings.append(f"{folder}: resuming a campaign started with code version "
+                        f"{old.get('code_version')}, now {new['code_version']}")
+    return ({**old, "n_runs": max(old["n_runs"], new["n_runs"]),
+             "code_version_resumed": new["code_version"]}, warnings)
+
+
+def write(folder: Path, manifest: dict[str, Any]) -> None:
+    """Create ``folder`` if needed and write its marker and ``manifest``."""
+    folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     (folder / MARKER).write_text("icerisk campaign folder\n")
-    path.write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+    (folder / MANIFEST).write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+
+
+def prepare(folder: Path, manifest: dict[str, Any]) -> list[str]:
+    """Make ``folder`` ready for the campaign described by ``manifest``; return warnings.
+
+    A new or empty folder gets the marker and the manifest. A folder of the same campaign is
+    reused (resume); with plain Monte-Carlo its run count may grow. Anything else is refused
+    (see :func:`check`) before anything is written.
+    """
+    to_write, warnings = check(folder, manifest)
+    write(folder, to_write)
     return warnings
+
+
+def identity(manifest: dict[str, Any]) -> dict[str, Any]:
+    """The fields of a manifest that must match for a campaign to resume (JSON-ready)."""
+    manifest = _json_roundtrip(manifest)
+    return {key: _comparable(key, manifest.get(key)) for key in MUST_MATCH}
+
+
+def differences(old: dict[str, Any], new: dict[str, Any]) -> str:
+    """Name what differs between two identities (``""`` when they are equal).
+
+    Scenario fields are named one by one (``scenario field icing.shape: 'all' there, 'tail'
+    now``), so a changed ``--set`` is found at a glance.
+    """
+    parts = []
+    for key in MUST_MATCH:
+        a, b = old.get(key), new.get(key)
+        if a == b:
+            continue
+        if isinstance(a, dict) and isinstance(b, dict) and key in ("scenario", "xml_sha256"):
+            flat_a, flat_b = _flatten(a), _flatten(b)
+            names = sorted(k for k in flat_a.keys() | flat_b.keys()
+                           if flat_a.get(k) != flat_b.get(k))
+            what = "scenario field" if key == "scenario" else "model file"
+            parts += [f"{what} {k}: {flat_a.get(k)!r} there, {flat_b.get(k)!r} now"
+                      for k in names[:5]]
+            if len(names) > 5:
+                parts.append(f"{len(names) - 5} more {what}s")
+        else:
+            parts.append(f"a different {key} ({_summary(key, a)} there, {_summary(key, b)} now)")
+    return "; ".join(parts)
+
+
+def _flatten(table: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in table.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict) and value:
+            out.update(_flatten(value, name + "."))
+        else:
+            out[name] = value
+    return out
 
 
 def _comparable(key: str, value: Any) -> Any:

@@ -30,7 +30,9 @@ or the order.
 
 from __future__ import annotations
 
+import ctypes
 import os
+import signal
 import sys
 import threading
 import time
@@ -44,8 +46,16 @@ from pathlib import Path
 from typing import TextIO
 
 from icerisk.campaign import manifest, sampling
+from icerisk.campaign.lock import FolderLock
 from icerisk.campaign.progress import Progress
-from icerisk.campaign.store import DATABASE, ResultStore
+from icerisk.campaign.store import (
+    DATABASE,
+    ResultStore,
+    StoreError,
+    open_existing,
+    stored_identity,
+    verify_runs,
+)
 from icerisk.flight.backend import Backend, RunRecord, failed_record, make_backend, resolve_factory
 from icerisk.scenario import ResolvedScenario, Scenario
 
@@ -60,8 +70,38 @@ def _worker_backend(spec: str) -> Backend:
     return backend
 
 
-def init_worker(spec: str) -> None:
-    """Pool initializer: build this worker process's backend once."""
+#: Seconds between two checks of a pool worker that its parent is alive.
+PARENT_POLL_S = 1.0
+_PR_SET_PDEATHSIG = 1
+
+
+def _exit_with_parent(parent: int) -> None:
+    """End this worker process when ``parent`` (the campaign) dies, however it dies.
+
+    On Linux the kernel sends SIGKILL when the parent ends (``prctl(PR_SET_PDEATHSIG)``); a
+    daemon thread also checks the parent every :data:`PARENT_POLL_S` s, for other systems.
+    """
+    if sys.platform.startswith("linux"):
+        try:
+            ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
+        except (OSError, AttributeError):
+            pass
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(PARENT_POLL_S)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="icerisk-parent-watch", daemon=True).start()
+    if os.getppid() != parent:  # the parent died before the watch began
+        os._exit(1)
+
+
+def init_worker(spec: str, parent: int | None = None) -> None:
+    """Pool initializer: leave SIGINT to the campaign, die with it, build the backend once."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the whole process group
+    if parent is not None:
+        _exit_with_parent(parent)
     _worker_backend(spec)
 
 
@@ -140,7 +180,18 @@ class PoolExecutor:
 
     def _pool(self) -> ProcessPoolExecutor:
         return ProcessPoolExecutor(max_workers=self.workers, mp_context=self._context,
-                                   initializer=init_worker, initargs=(self.backend,))
+                                   initializer=init_worker, initargs=(self.backend, os.getpid()))
+
+    @staticmethod
+    def _stop(pool: ProcessPoolExecutor) -> None:
+        """Stop a pool now (interrupt): cancel what is queued and kill the running workers."""
+        processes = list(getattr(pool, "_processes", None) or {})  # pid -> process (CPython)
+        pool.shutdown(wait=False, cancel_futures=True)
+        for pid in processes:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
 
     def _submit(self, pool: ProcessPoolExecutor, batch: tuple):
         """Submit ``batch``; return its future, or None when the pool is already broken."""
@@ -201,8 +252,10 @@ class PoolExecutor:
                     in_flight.clear()
                     pool.shutdown(wait=True, cancel_futures=True)
                     pool = self._pool()
-        finally:
-            pool.shutdown(wait=True, cancel_futures=True)
+        except BaseException:  # interrupt (SIGINT, SIGTERM) or the caller stopped early
+            self._stop(pool)
+            raise
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 class DaskExecutor:
@@ -214,11 +267,17 @@ class DaskExecutor:
         Backend spec.
     address : str or distributed.Client
         Scheduler address (``tcp://host:port``) or an existing client.
+    connect_timeout_s, worker_timeout_s : float
+        Longest wait (s) for the scheduler to answer and for its first worker to join; then a
+        ``TimeoutError`` says so instead of waiting for ever.
     """
 
-    def __init__(self, backend: str, address):
+    def __init__(self, backend: str, address, connect_timeout_s: float = 30.0,
+                 worker_timeout_s: float = 60.0):
         self.backend = backend
         self.address = address
+        self.connect_timeout_s = connect_timeout_s
+        self.worker_timeout_s = worker_timeout_s
 
     def run(self, scenarios: Sequence[ResolvedScenario]) -> Iterator[RunRecord]:
         """Yield the record of each scenario as its batch completes."""
@@ -227,8 +286,16 @@ class DaskExecutor:
         except ImportError as error:
             raise RuntimeError("--scheduler needs dask distributed (pip install "
                                "'icerisk[dask]')") from error
-        client = self.address if isinstance(self.address, Client) else Client(self.address)
+        client = (self.address if isinstance(self.address, Client)
+                  else Client(self.address, timeout=self.connect_timeout_s))
         try:
+            try:
+                client.wait_for_workers(1, timeout=self.worker_timeout_s)
+            except (TimeoutError, OSError):
+                raise TimeoutError(
+                    f"no Dask worker joined the scheduler {client.scheduler.address} within "
+                    f"{self.worker_timeout_s:g} s; start one with `dask worker ADDRESS "
+                    "--nthreads 1`") from None
             workers = max(1, len(client.scheduler_info()["workers"]))
             pending = _chunks(scenarios, batch_plan(self.backend, len(scenarios), workers))
             suspects: deque[tuple] = deque()  # single runs of a task that killed its worker
@@ -313,29 +380,79 @@ def run_campaign(scenario: Scenario, n_runs: int, root_seed: int, out_dir: Path,
     stream = sys.stderr if stream is None else stream
     runs = sampling.resolved_runs(scenario, root_seed, n_runs)  # validates every draw first
     out_dir = Path(out_dir)
-    warnings = manifest.prepare(out_dir, manifest.build(scenario, root_seed, n_runs, backend))
-    for text in warnings:
-        print(f"warning: {text}", file=stream)
-    with ResultStore(out_dir / DATABASE, scenario.random_keys()) as store:
-        done = store.done_indices()
-        todo = [run for run in runs if run.run_index not in done]
-        progress = Progress(total=len(runs), done=len(runs) - len(todo), stream=stream)
-        flown = 0
-        for record in executor.run(todo):
-            store.add(record)
-            flown += 1
-            progress.update(record.status)
-            if on_record is not None:
-                on_record(record)
-        progress.close()
-        counts = store.status_counts()
+    new = manifest.build(scenario, root_seed, n_runs, backend)
+    _check_folder(out_dir, new, runs)  # refuse before writing anything, lock file included
+    with FolderLock(out_dir):
+        to_write, warnings = _check_folder(out_dir, new, runs)  # again, as the only writer
+        database = out_dir / DATABASE
+        identity = manifest.identity(new)
+        if not scenario.random_keys() and n_runs > 1:
+            warnings.append(f"the scenario has no random field: the {n_runs} runs are "
+                            "identical flights")
+        for text in warnings:
+            print(f"warning: {text}", file=stream)
+        manifest.write(out_dir, to_write)
+        with ResultStore(database, scenario.random_keys(), identity) as store:
+            done = store.done_indices()
+            todo = [run for run in runs if run.run_index not in done]
+            progress = Progress(total=len(runs), done=len(runs) - len(todo), stream=stream)
+            flown = 0
+            try:
+                for record in executor.run(todo):
+                    store.add(record)
+                    flown += 1
+                    progress.update(record.status)
+                    if on_record is not None:
+                        on_record(record)
+            finally:
+                progress.close()
+            counts = store.status_counts()
     return CampaignSummary(flown=flown, skipped=len(runs) - len(todo), counts=counts,
                            warnings=warnings)
 
 
+def _check_folder(out_dir: Path, new: dict, runs: Sequence[ResolvedScenario]):
+    """Check that ``out_dir`` may hold the campaign: its manifest, and its stored runs (seeds,
+    draws, campaign identity) whatever the manifest says; return the manifest to write and the
+    warnings.
+
+    Raises
+    ------
+    icerisk.campaign.manifest.CampaignFolderError
+        Naming what differs.
+    """
+    result = manifest.check(out_dir, new)
+    database = out_dir / DATABASE
+    if not database.is_file():
+        return result
+    try:
+        verify_runs(database, {r.run_index: (r.seed, dict(r.draws)) for r in runs})
+        db, _ = open_existing(database)
+        try:
+            stored = stored_identity(db)
+        finally:
+            db.close()
+    except StoreError as error:
+        raise manifest.CampaignFolderError(
+            f"{error}; choose another --out folder") from None
+    difference = stored and manifest.differences(stored, manifest.identity(new))
+    if difference:
+        raise manifest.CampaignFolderError(
+            f"{database}: its runs were flown with {difference}; choose another --out folder")
+    return result
+
+
 def make_executor(backend: str, workers: int | None = None, scheduler: str | None = None):
-    """Return the executor for ``--workers W`` (default: CPU count) or ``--scheduler ADDRESS``."""
+    """Return the executor for ``--workers W`` (default: CPU count) or ``--scheduler ADDRESS``.
+
+    Raises
+    ------
+    ValueError
+        If ``workers`` is given and below 1 (0 does not mean the CPU count).
+    """
     if scheduler:
         return DaskExecutor(backend, scheduler)
+    if workers is not None and workers < 1:
+        raise ValueError(f"--workers = {workers}: must be >= 1 (leave it out for the CPU count)")
     return PoolExecutor(backend, workers or os.cpu_count() or 1)
 

@@ -9,6 +9,7 @@ quantity, ``status``, ``reason``, ``wall_time_s``, the extremes and the flags of
 from __future__ import annotations
 
 import csv
+import json
 import math
 import sqlite3
 from collections.abc import Iterable, Sequence
@@ -19,9 +20,21 @@ from icerisk.flight.backend import EXTREME_FIELDS, FLAG_FIELDS, RunRecord
 
 #: File name of a campaign's results database inside its folder.
 DATABASE = "results.sqlite"
+#: Table of campaign metadata (the identity of the campaign that flew the runs).
+META = "campaign_meta"
 #: Extremes the statistics need from every run, and the per-run limits they may use.
 EXTREME_COLUMNS = ("v_min_mps", "alpha_max_deg")
 LIMIT_COLUMNS = ("v_c_mps", "alpha_c_deg")
+
+
+class StoreError(ValueError):
+    """A results database that cannot be used: damaged, or holding other runs."""
+
+
+def _damaged(path: Path, error: sqlite3.Error) -> StoreError:
+    return StoreError(f"{path}: not a readable results database ({type(error).__name__}: "
+                      f"{error}); the file is damaged: move it away (the runs it held are "
+                      "lost) or choose another --out folder")
 
 
 def columns(draw_keys: Iterable[str]) -> list[tuple[str, str]]:
@@ -52,22 +65,34 @@ class ResultStore:
         If an existing database has other columns (it belongs to another campaign).
     """
 
-    def __init__(self, path: Path, draw_keys: Sequence[str]):
+    def __init__(self, path: Path, draw_keys: Sequence[str],
+                 identity: dict[str, Any] | None = None):
         self.path = Path(path)
         self._columns = columns(draw_keys)
         self._names = [name for name, _ in self._columns]
         self._db = sqlite3.connect(self.path)
-        self._db.execute("PRAGMA journal_mode=WAL")
-        self._db.execute("PRAGMA synchronous=NORMAL")
-        existing = [row[1] for row in self._db.execute("PRAGMA table_info(runs)")]
-        if not existing:
-            spec = ", ".join(f"{_quote(n)} {t}" for n, t in self._columns)
-            self._db.execute(f"CREATE TABLE runs ({spec})")
+        try:
+            self._db.execute("PRAGMA journal_mode=WAL")
+            self._db.execute("PRAGMA synchronous=NORMAL")
+            existing = [row[1] for row in self._db.execute("PRAGMA table_info(runs)")]
+            if not existing:
+                spec = ", ".join(f"{_quote(n)} {t}" for n, t in self._columns)
+                self._db.execute(f"CREATE TABLE runs ({spec})")
+            elif existing != self._names:
+                raise StoreError(f"{self.path}: the runs table has columns {existing}, this "
+                                 f"campaign needs {self._names}")
+            if identity is not None:
+                self._db.execute(f"CREATE TABLE IF NOT EXISTS {META} "
+                                 "(key TEXT PRIMARY KEY, value TEXT NOT NULL)")
+                self._db.execute(f"INSERT OR IGNORE INTO {META} VALUES ('identity', ?)",
+                                 (json.dumps(identity, sort_keys=True),))
             self._db.commit()
-        elif existing != self._names:
+        except sqlite3.DatabaseError as error:
             self._db.close()
-            raise ValueError(f"{self.path}: the runs table has columns {existing}, this campaign "
-                             f"needs {self._names}")
+            raise _damaged(self.path, error) from None
+        except StoreError:
+            self._db.close()
+            raise
         placeholders = ", ".join("?" for _ in self._names)
         self._insert = (f"INSERT INTO runs ({', '.join(map(_quote, self._names))}) "
                         f"VALUES ({placeholders})")
@@ -108,6 +133,10 @@ class ResultStore:
         """Return ``{status: number of runs}``."""
         return dict(self._db.execute("SELECT status, COUNT(*) FROM runs GROUP BY status"))
 
+    def identity(self) -> dict[str, Any] | None:
+        """The campaign identity stored with the runs (None if the database has none)."""
+        return stored_identity(self._db)
+
     @property
     def column_names(self) -> list[str]:
         """The table's column names, in order."""
@@ -128,11 +157,67 @@ def open_existing(path: Path) -> tuple[sqlite3.Connection, list[str]]:
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no results database")
     db = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
-    names = [row[1] for row in db.execute("PRAGMA table_info(runs)")]
+    try:
+        names = [row[1] for row in db.execute("PRAGMA table_info(runs)")]
+    except sqlite3.DatabaseError as error:
+        db.close()
+        raise _damaged(path, error) from None
     if not names:
         db.close()
-        raise ValueError(f"{path}: no runs table")
+        raise StoreError(f"{path}: no runs table (not a campaign results database)")
     return db, names
+
+
+def stored_identity(db: sqlite3.Connection) -> dict[str, Any] | None:
+    """Return the campaign identity stored with the runs (None for a database without one)."""
+    if not db.execute("SELECT 1 FROM sqlite_master WHERE name = ?", (META,)).fetchone():
+        return None
+    row = db.execute(f"SELECT value FROM {META} WHERE key = 'identity'").fetchone()
+    return json.loads(row[0]) if row else None
+
+
+def verify_runs(path: Path, expected: dict[int, tuple[int, dict[str, float]]]) -> None:
+    """Check that the stored runs are those of the command (seeds and draws), writing nothing.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        Results database (nothing to check if it does not exist).
+    expected : dict
+        ``{run_index: (seed, {field: drawn value})}`` of the command's runs.
+
+    Raises
+    ------
+    StoreError
+        If the database is damaged, has other random fields, or a stored run has another seed
+        or draw than the command's run of the same index (the message names the run and field).
+    """
+    path = Path(path)
+    if not path.is_file():
+        return
+    db, names = open_existing(path)
+    try:
+        keys = sorted({k for _, draws in expected.values() for k in draws})
+        stored_keys = sorted(n[len("draw."):] for n in names if n.startswith("draw."))
+        if stored_keys != keys:
+            raise StoreError(f"{path}: the stored runs have the random fields "
+                             f"{stored_keys or 'none'}, this command has {keys or 'none'}")
+        query = ", ".join(map(_quote, ["run_index", "seed", *(f"draw.{k}" for k in keys)]))
+        for row in db.execute(f"SELECT {query} FROM runs ORDER BY run_index"):
+            if row[0] not in expected:
+                continue  # a Monte-Carlo campaign that was run longer before
+            seed, draws = expected[row[0]]
+            if row[1] != seed:
+                raise StoreError(f"{path}: stored run {row[0]} has seed {row[1]}, this command's "
+                                 f"run {row[0]} has seed {seed} (another --seed?)")
+            for key, value in zip(keys, row[2:], strict=True):
+                if value != float(draws[key]):
+                    raise StoreError(f"{path}: stored run {row[0]} has {key} = {value!r}, this "
+                                     f"command's run {row[0]} has {draws[key]!r}")
+    except sqlite3.DatabaseError as error:
+        raise _damaged(path, error) from None
+    finally:
+        db.close()
 
 
 def export_csv(database: Path, csv_path: Path) -> int:
