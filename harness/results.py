@@ -3,12 +3,22 @@
 This is the statistics path of ``icerisk analyze``, ``icerisk export``, the study and the factor
 table. It imports neither JSBSim nor the native model (a test runs it with ``jsbsim``
 unimportable), so the statistics run where the simulator is absent.
+
+Runs that ended without extremes to fit (ground impact, a non-finite state, a failed trim, an
+error, a dead worker) are not in the fitted sample; they are counted per status
+(:func:`excluded_runs`) and passed to :func:`icerisk.stats.analysis.analyze` (which counts
+ground-impact and non-finite runs as risk events when it accepts them), and the output says how
+many were left out of the fits and why (``analysis.json`` key ``excluded_from_fits``).
 """
 
 from __future__ import annotations
 
 import csv
+import inspect
+import io
 import json
+import math
+from collections import Counter
 from pathlib import Path
 
 from icerisk.campaign import store
@@ -17,40 +27,195 @@ from icerisk.stats.describe import SampleError
 
 REQUIRED = store.EXTREME_COLUMNS
 OPTIONAL = store.LIMIT_COLUMNS
+#: Run statuses without extremes to fit, in the order the output names them.
+EXCLUDED_STATUSES = ("ground_impact", "non_finite", "trim_failed", "error", "worker_died")
+#: Statuses the risk counts as events (the aircraft was lost or left the flyable state).
+RISK_EVENT_STATUSES = ("ground_impact", "non_finite")
+#: Why each status has no fitted extremes.
+EXCLUSION_REASONS = {
+    "ground_impact": "the flight ended at ground impact (a loss of the aircraft)",
+    "non_finite": "the state became non-finite (the flight left the model's flyable range)",
+    "trim_failed": "no trimmed start at the drawn condition (nothing was flown)",
+    "error": "the run raised an error (see the reason column)",
+    "worker_died": "the worker process died while flying the run",
+}
+#: Physically possible values of each column (closed intervals; units in the names). Speeds up
+#: to 400 m/s (Mach 1.2 at sea level, beyond any subsonic transport), angles of attack within
+#: +-180 deg, stall limits positive. A value outside (1e300, NaN, inf) is a broken file, not data.
+PHYSICAL_RANGES = {
+    "v_min_mps": (0.0, 400.0),
+    "alpha_max_deg": (-180.0, 180.0),
+    "v_c_mps": (1e-9, 400.0),
+    "alpha_c_deg": (1e-9, 90.0),
+}
 
 
-def _float(text, path: Path, column: str, row: int) -> float:
+def _value(text, path: Path, column: str, row: int) -> float:
     try:
-        return float(text)
+        value = float(text)
     except (TypeError, ValueError):
         raise SampleError(f"{path}: column '{column}', row {row}: {text!r} is not a number") \
             from None
+    return check_physical(value, path, column, f"row {row}")
+
+
+def check_physical(value: float, path: Path, column: str, where: str) -> float:
+    """Return ``value`` if it lies in ``PHYSICAL_RANGES[column]``, else raise ``SampleError``.
+
+    The message names the file, the column, the row (or run) and the allowed range.
+    """
+    low, high = PHYSICAL_RANGES[column]
+    if not low <= value <= high:  # also refuses NaN and infinities
+        raise SampleError(f"{path}: column '{column}', {where}: {value!r} is outside the "
+                          f"physical range [{low:g}, {high:g}]")
+    return value
+
+
+def _text(path: Path) -> str:
+    """The text of a CSV file (UTF-8, with or without a byte-order mark); refuse binary data."""
+    raw = path.read_bytes()
+    if b"\x00" in raw[:65536]:
+        raise SampleError(f"{path}: a binary file (NUL bytes), not a CSV text file")
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        raise SampleError(f"{path}: not UTF-8 text (byte {error.start}: "
+                          f"{raw[error.start:error.start + 1]!r}); save the CSV as UTF-8") \
+            from None
+
+
+def read_csv_with_exclusions(path: Path) -> tuple[dict[str, list[float]], dict[str, int]]:
+    """Read the extreme columns of a CSV file and the count of runs left out per status.
+
+    A CSV with a ``status`` column (as ``icerisk export`` writes) contributes its ``ok`` rows;
+    the others are counted per status. Missing optional columns are left out.
+
+    Raises
+    ------
+    icerisk.stats.describe.SampleError
+        For a binary or non-UTF-8 file, a missing or repeated column, a short row, or a value
+        that is not a number or is outside :data:`PHYSICAL_RANGES` (naming row and column).
+    """
+    reader = csv.reader(io.StringIO(_text(path), newline=""))
+    header = next(reader, [])
+    repeated = sorted(name for name, n in Counter(header).items() if n > 1)
+    if repeated:
+        raise SampleError(f"{path}: column {', '.join(map(repr, repeated))} appears more than "
+                          "once in the header")
+    for name in REQUIRED:
+        if name not in header:
+            raise SampleError(f"{path}: column '{name}' is missing (columns: "
+                              f"{', '.join(header) or 'none'})")
+    present = [c for c in REQUIRED + OPTIONAL if c in header]
+    where = {c: header.index(c) for c in [*present, "status"] if c in header}
+    data: dict[str, list[float]] = {c: [] for c in present}
+    excluded = dict.fromkeys(EXCLUDED_STATUSES, 0)
+    for i, row in enumerate(reader, start=2):
+        if not row:
+            continue
+        if len(row) != len(header):
+            raise SampleError(f"{path}: row {i} has {len(row)} fields, the header "
+                              f"{len(header)}")
+        status = row[where["status"]] if "status" in where else "ok"
+        if status != "ok":
+            excluded[status] = excluded.get(status, 0) + 1
+            continue
+        for c in present:
+            data[c].append(_value(row[where[c]], path, c, i))
+    return data, excluded
 
 
 def read_csv(path: Path) -> dict[str, list[float]]:
-    """Read the extreme columns of a CSV file; missing optional columns are left out."""
-    with path.open(newline="") as fh:
-        reader = csv.DictReader(fh)
-        header = reader.fieldnames or []
-        for name in REQUIRED:
-            if name not in header:
-                raise SampleError(f"{path}: column '{name}' is missing (columns: "
-                                  f"{', '.join(header) or 'none'})")
-        present = [c for c in REQUIRED + OPTIONAL if c in header]
-        data: dict[str, list[float]] = {c: [] for c in present}
-        for i, row in enumerate(reader, start=2):
-            for c in present:
-                data[c].append(_float(row[c], path, c, i))
-    return data
+    """Read the extreme columns of a CSV file (see :func:`read_csv_with_exclusions`)."""
+    return read_csv_with_exclusions(path)[0]
+
+
+def read_campaign(folder: Path) -> tuple[dict[str, list[float]], dict[str, int]]:
+    """The ``ok`` runs' extremes of a campaign folder and the count of the others per status.
+
+    Raises
+    ------
+    icerisk.stats.describe.SampleError
+        If a stored value is outside :data:`PHYSICAL_RANGES` (naming the run and column).
+    ValueError
+        If the folder holds no database, or it is damaged or lacks a column.
+    """
+    data = store.read_ok_extremes(folder)
+    indices = store.read_ok_run_indices(folder)
+    for column, values in data.items():
+        for index, value in zip(indices, values, strict=True):
+            if not math.isnan(value):  # a NULL extreme is the statistics' to refuse
+                check_physical(value, Path(folder) / store.DATABASE, column, f"run {index}")
+    counts = store.read_status_counts(folder)
+    excluded = dict.fromkeys(EXCLUDED_STATUSES, 0)
+    excluded.update({s: n for s, n in counts.items() if s != "ok"})
+    return data, excluded
+
+
+def load_with_exclusions(source: Path) -> tuple[dict[str, list[float]], dict[str, int]]:
+    """Columns of a campaign folder or CSV file, and the runs left out per status."""
+    source = Path(source)
+    if source.is_dir():
+        return read_campaign(source)
+    if source.is_file():
+        return read_csv_with_exclusions(source)
+    raise SampleError(f"{source}: no such file or folder")
 
 
 def load(source: Path) -> dict[str, list[float]]:
     """Columns of a campaign folder or CSV file."""
-    if source.is_dir():
-        return store.read_ok_extremes(source)
-    if source.is_file():
-        return read_csv(source)
-    raise SampleError(f"{source}: no such file or folder")
+    return load_with_exclusions(source)[0]
+
+
+def accepts_excluded_runs() -> bool:
+    """True when :func:`icerisk.stats.analysis.analyze` takes ``excluded_runs``."""
+    return "excluded_runs" in inspect.signature(analysis.analyze).parameters
+
+
+def exclusion_record(excluded: dict[str, int]) -> dict:
+    """What ``analysis.json`` says about the runs left out of the fits (key
+    ``excluded_from_fits``): counts per status, total, reasons, and whether the risk counted
+    the ground-impact and non-finite ones as events."""
+    counts = {s: int(n) for s, n in excluded.items() if n}
+    return {
+        "total": sum(counts.values()),
+        "counts": counts,
+        "reasons": {s: EXCLUSION_REASONS.get(s, "unknown status") for s in counts},
+        "counted_as_risk_events": accepts_excluded_runs(),
+        "risk_event_statuses": list(RISK_EVENT_STATUSES),
+    }
+
+
+def exclusion_lines(excluded: dict[str, int]) -> list[str]:
+    """Lines for the terminal: how many runs the fits left out and why (none if none)."""
+    record = exclusion_record(excluded)
+    if not record["total"]:
+        return []
+    parts = ", ".join(f"{n} {s}" for s, n in record["counts"].items())
+    lines = [f"{record['total']} runs excluded from the fits (no extremes to fit): {parts}"]
+    lines += [f"  {s}: {record['reasons'][s]}" for s in record["counts"]]
+    events = sum(record["counts"].get(s, 0) for s in RISK_EVENT_STATUSES)
+    if events:
+        lines.append(f"  the {events} ground_impact/non_finite runs are risk events: " + (
+            "counted in the empirical and joint risk" if record["counted_as_risk_events"] else
+            "NOT counted in the risks below, which are therefore too low"))
+    return lines
+
+
+def analyze_sample(data: dict[str, list[float]], excluded: dict[str, int], v_c_mps=None,
+                   alpha_c_deg=None, **kwargs) -> analysis.AnalysisResult:
+    """Run :func:`icerisk.stats.analysis.analyze` on ``data`` with the excluded runs.
+
+    ``excluded`` (runs per status) is passed as ``excluded_runs`` when ``analyze`` accepts it,
+    and recorded in the summary under ``excluded_from_fits`` either way.
+    """
+    extra = {}
+    if accepts_excluded_runs():
+        extra["excluded_runs"] = {s: int(excluded.get(s, 0)) for s in EXCLUDED_STATUSES}
+    result = analysis.analyze(data["v_min_mps"], data["alpha_max_deg"], v_c_mps, alpha_c_deg,
+                              **kwargs, **extra)
+    result.summary["excluded_from_fits"] = exclusion_record(excluded)
+    return result
 
 
 def analyze_campaign(folder: Path, out_dir: Path, seed: int, n_boot_gof: int,
@@ -73,17 +238,16 @@ def analyze_campaign(folder: Path, out_dir: Path, seed: int, n_boot_gof: int,
     Returns
     -------
     dict
-        The content of ``out_dir / "analysis.json"``.
+        The content of ``out_dir / "analysis.json"`` (with ``excluded_from_fits``).
 
     Raises
     ------
     icerisk.stats.describe.SampleError
         If the sample is too small or degenerate for the statistics (the message says why).
     """
-    data = store.read_ok_extremes(folder)
-    result = analysis.analyze(
-        data["v_min_mps"], data["alpha_max_deg"], data.get("v_c_mps"), data.get("alpha_c_deg"),
-        n_boot_gof=n_boot_gof, n_boot_risk=n_boot_risk, seed=seed, compare=compare,
-        source=str(folder))
+    data, excluded = read_campaign(folder)
+    result = analyze_sample(
+        data, excluded, data.get("v_c_mps"), data.get("alpha_c_deg"), n_boot_gof=n_boot_gof,
+        n_boot_risk=n_boot_risk, seed=seed, compare=compare, source=str(folder))
     analysis.write_outputs(result, out_dir)
     return json.loads((Path(out_dir) / "analysis.json").read_text())

@@ -263,7 +263,7 @@ class FakeTerminal:
         pass
 
 
-def test_progress_bar_on_a_terminal_and_quiet_otherwise(tmp_path):
+def test_progress_bar_on_a_terminal_and_periodic_lines_otherwise(tmp_path):
     from icerisk.campaign.progress import Progress
 
     terminal = FakeTerminal(True)
@@ -273,9 +273,19 @@ def test_progress_bar_on_a_terminal_and_quiet_otherwise(tmp_path):
     bar.close()
     last = terminal.text.strip().split("\r")[-1]
     assert "4/4 runs" in last and "runs/s" in last and "ETA" in last and "not ok 1" in last
-    quiet = FakeTerminal(False)
-    run_campaign(toy_scenario(), 3, 1, tmp_path / "c", SerialExecutor(TOY), TOY, stream=quiet)
-    assert quiet.text == ""
+    # Off a terminal: one line per 10 % of the runs (20 runs: every 2nd run, 10 lines), and
+    # nothing in between while less than 30 s pass (these runs take 5 ms each).
+    piped = FakeTerminal(False)
+    run_campaign(toy_scenario(), 20, 1, tmp_path / "c", SerialExecutor(TOY), TOY, stream=piped)
+    lines = piped.text.splitlines()
+    assert [line.split()[1] for line in lines] == [f"{k}/20" for k in range(2, 21, 2)]
+    assert "\r" not in piped.text and lines[-1].startswith("campaign: 20/20 runs (100 %)")
+    # ... and a line at least every log_interval_s whatever the fraction
+    timed = FakeTerminal(False)
+    log = Progress(total=1000, done=0, stream=timed, log_interval_s=0.0)
+    for _ in range(3):
+        log.update("ok")
+    assert len(timed.text.splitlines()) == 3
 
 
 def test_batch_plan_gives_every_worker_work():

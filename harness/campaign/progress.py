@@ -1,5 +1,6 @@
-"""Campaign progress: a one-line bar (runs done, runs/s, ETA, failures)
-on a terminal; quiet otherwise.
+"""Campaign progress: a one-line bar (runs done, runs/s, ETA, failures) redrawn on a terminal;
+elsewhere (a pipe, a log file) one plain line every ``log_interval_s`` seconds and every
+``log_fraction`` of the runs, so a long campaign is never silent.
 """
 
 from __future__ import annotations
@@ -9,7 +10,7 @@ from typing import TextIO
 
 
 class Progress:
-    """Progress of a campaign; draws only when ``stream`` is a terminal.
+    """Progress of a campaign: a bar on a terminal, periodic lines otherwise.
 
     Parameters
     ----------
@@ -20,10 +21,15 @@ class Progress:
     stream : file
         Where the bar goes (normally ``sys.stderr``).
     min_interval_s : float
-        Least time between two redraws (s).
+        Least time between two redraws of the bar (s).
+    log_interval_s : float
+        Off a terminal: a line at least this often (s) while runs finish.
+    log_fraction : float
+        Off a terminal: a line each time this fraction of the runs more is done.
     """
 
-    def __init__(self, total: int, done: int, stream: TextIO, min_interval_s: float = 0.2):
+    def __init__(self, total: int, done: int, stream: TextIO, min_interval_s: float = 0.2,
+                 log_interval_s: float = 30.0, log_fraction: float = 0.1):
         self.total = total
         self.done = done
         self.failed = 0
@@ -31,8 +37,11 @@ class Progress:
         self._stream = stream
         self._tty = bool(getattr(stream, "isatty", lambda: False)())
         self._start = time.monotonic()
-        self._last = 0.0
+        self._last = time.monotonic() if not self._tty else 0.0
         self._interval = min_interval_s
+        self._log_interval = log_interval_s
+        self._log_step = max(1, int(round(log_fraction * total)))
+        self._next_log = done + self._log_step
 
     def rate_runs_per_s(self) -> float:
         """Runs per second flown in this call."""
@@ -54,10 +63,26 @@ class Progress:
         self.done += 1
         self.failed += status != "ok"
         now = time.monotonic()
-        if self._tty and (now - self._last >= self._interval or self.done == self.total):
+        if self._tty:
+            if now - self._last >= self._interval or self.done == self.total:
+                self._last = now
+                self._stream.write("\r" + self.line())
+                self._stream.flush()
+        elif self.done >= self._next_log or now - self._last >= self._log_interval:
             self._last = now
-            self._stream.write("\r" + self.line())
+            while self._next_log <= self.done:
+                self._next_log += self._log_step
+            self._stream.write(f"campaign: {self.line_plain()}\n")
             self._stream.flush()
+
+    def line_plain(self) -> str:
+        """Return the progress as a plain line (no bar), for logs."""
+        rate = self.rate_runs_per_s()
+        eta = (self.total - self.done) / rate if rate > 0 else float("nan")
+        eta_text = time.strftime("%H:%M:%S", time.gmtime(eta)) if eta == eta else "--:--:--"
+        percent = 100.0 * self.done / self.total if self.total else 100.0
+        return (f"{self.done}/{self.total} runs ({percent:.0f} %), {rate:.2f} runs/s, "
+                f"ETA {eta_text}, not ok {self.failed}")
 
     def close(self) -> None:
         """End the bar's line (terminal only)."""

@@ -226,16 +226,17 @@ def export_csv(database: Path, csv_path: Path) -> int:
     try:
         cursor = db.execute(
             f"SELECT {', '.join(map(_quote, names))} FROM runs ORDER BY run_index")
-        count = 0
-        with open(csv_path, "w", newline="") as handle:
-            writer = csv.writer(handle)
-            writer.writerow(names)
-            for row in cursor:
-                writer.writerow(["" if v is None else v for v in row])
-                count += 1
-        return count
+        rows = cursor.fetchall()  # read everything before the output file is opened
+    except sqlite3.DatabaseError as error:
+        raise _damaged(Path(database), error) from None
     finally:
         db.close()
+    with open(csv_path, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(names)
+        for row in rows:
+            writer.writerow(["" if v is None else v for v in row])
+    return len(rows)
 
 
 def export_parquet(database: Path, parquet_path: Path) -> int:
@@ -250,16 +251,51 @@ def export_parquet(database: Path, parquet_path: Path) -> int:
         import pyarrow as pa
         import pyarrow.parquet as pq
     except ImportError as error:
-        raise RuntimeError("--parquet needs pyarrow (pip install pyarrow)") from error
+        raise RuntimeError("--parquet needs pyarrow (pip install 'icerisk[parquet]')") from error
     db, names = open_existing(database)
     try:
         rows = db.execute(
             f"SELECT {', '.join(map(_quote, names))} FROM runs ORDER BY run_index").fetchall()
+    except sqlite3.DatabaseError as error:
+        raise _damaged(Path(database), error) from None
     finally:
         db.close()
     table = pa.table({name: [row[j] for row in rows] for j, name in enumerate(names)})
     pq.write_table(table, parquet_path)
     return len(rows)
+
+
+def read_status_counts(folder: Path) -> dict[str, int]:
+    """Return ``{status: number of runs}`` of a campaign folder's database (read-only).
+
+    Raises
+    ------
+    StoreError
+        If the folder holds no readable results database.
+    """
+    db_path = Path(folder) / DATABASE
+    if not db_path.is_file():
+        raise StoreError(f"{folder}: no {DATABASE} (not a campaign folder)")
+    db, _ = open_existing(db_path)
+    try:
+        return dict(db.execute("SELECT status, COUNT(*) FROM runs GROUP BY status"))
+    except sqlite3.DatabaseError as error:
+        raise _damaged(db_path, error) from None
+    finally:
+        db.close()
+
+
+def read_ok_run_indices(folder: Path) -> list[int]:
+    """Return the run indices of the ``ok`` runs of a campaign folder, in order."""
+    db_path = Path(folder) / DATABASE
+    db, _ = open_existing(db_path)
+    try:
+        return [row[0] for row in db.execute(
+            "SELECT run_index FROM runs WHERE status = 'ok' ORDER BY run_index")]
+    except sqlite3.DatabaseError as error:
+        raise _damaged(db_path, error) from None
+    finally:
+        db.close()
 
 
 def read_ok_extremes(folder: Path) -> dict[str, list[float]]:
@@ -283,16 +319,18 @@ def read_ok_extremes(folder: Path) -> dict[str, list[float]]:
     """
     db_path = Path(folder) / DATABASE
     if not db_path.is_file():
-        raise ValueError(f"{folder}: no {DATABASE} (not a campaign folder)")
+        raise StoreError(f"{folder}: no {DATABASE} (not a campaign folder)")
     db, names = open_existing(db_path)
     try:
         for name in EXTREME_COLUMNS + ("status",):
             if name not in names:
-                raise ValueError(f"{db_path}: table 'runs' has no column '{name}'")
+                raise StoreError(f"{db_path}: table 'runs' has no column '{name}'")
         present = [c for c in EXTREME_COLUMNS + LIMIT_COLUMNS if c in names]
         query = (f"SELECT {', '.join(present)} FROM runs WHERE status = 'ok' "
                  "ORDER BY run_index")
         rows = db.execute(query).fetchall()
+    except sqlite3.DatabaseError as error:
+        raise _damaged(db_path, error) from None
     finally:
         db.close()
     data = {c: [math.nan if r[j] is None else float(r[j]) for r in rows]

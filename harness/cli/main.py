@@ -11,8 +11,21 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import signal
 import sys
 from collections.abc import Sequence
+
+#: Commands that resume when they are given again on the same output folder.
+RESUMABLE = ("campaign", "window", "study", "factors")
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread like Ctrl-C so that the same clean-up runs."""
+
+
+def _terminate(signum, frame) -> None:
+    raise Terminated()
+
 
 #: Sub-command modules, in the order ``icerisk --help`` lists them.
 COMMAND_MODULES: tuple[str, ...] = (
@@ -40,7 +53,17 @@ def main(argv: list[str] | None = None) -> int:
     given = next((a for a in argv if not a.startswith("-")), None)
     commands = (given,) if given in COMMAND_MODULES else COMMAND_MODULES
     args = build_parser(commands).parse_args(argv)
-    return int(args.handler(args) or 0)
+    previous = signal.signal(signal.SIGTERM, _terminate)
+    try:
+        return int(args.handler(args) or 0)
+    except KeyboardInterrupt as stop:  # Ctrl-C or SIGTERM: one line, no traceback
+        name = "SIGTERM" if isinstance(stop, Terminated) else "SIGINT (Ctrl-C)"
+        hint = ("; what was finished is kept: rerun the same command to resume"
+                if args.command in RESUMABLE else "")
+        print(f"icerisk {args.command}: stopped by {name}{hint}", file=sys.stderr)
+        return 143 if isinstance(stop, Terminated) else 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -9,10 +9,67 @@ the number of runs and the output folder.
 from __future__ import annotations
 
 import argparse
+import json
+import math
+import sys
 from pathlib import Path
 
 #: Flight models a sub-command can fly on.
 BACKENDS = ("jsbsim", "native")
+#: Largest --runs accepted (the draws of a campaign are built in memory before the first flight).
+MAX_RUNS = 10_000_000
+#: Largest --workers accepted.
+MAX_WORKERS = 1024
+
+
+def bounded_int(low: int, high: int | None = None):
+    """Return an argparse ``type`` reading an integer in ``[low, high]`` (no upper bound when
+    ``high`` is None); anything else is refused with the allowed range."""
+    allowed = f"[{low}, {high}]" if high is not None else f">= {low}"
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number "
+                                             f"(allowed: {allowed})") from None
+        if value < low or (high is not None and value > high):
+            raise argparse.ArgumentTypeError(f"{value} is outside the allowed range {allowed}")
+        return value
+
+    return parse
+
+
+def add_json(parser: argparse.ArgumentParser) -> None:
+    """Add ``--json``: one JSON summary on stdout (the text summary then goes to stderr)."""
+    parser.add_argument("--json", action="store_true",
+                        help="print one JSON summary on stdout (the text summary goes to stderr)")
+
+
+def emit(args: argparse.Namespace, lines, summary: dict) -> None:
+    """Print the text ``lines`` (stdout, or stderr with ``--json``) and, with ``--json``, the
+    JSON ``summary`` on stdout."""
+    as_json = getattr(args, "json", False) is True
+    text = "\n".join(lines)
+    if text:
+        print(text, file=sys.stderr if as_json else sys.stdout)
+    if as_json:
+        print(json.dumps(_plain(summary), sort_keys=True, allow_nan=False))
+
+
+def _plain(value):
+    """``value`` with NumPy scalars as Python numbers, paths as text and NaN/inf as None."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    if hasattr(value, "item") and not isinstance(value, str | bytes):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, Path):
+        return str(value)
+    return value
 
 
 def add_scenario(parser: argparse.ArgumentParser) -> None:
@@ -39,24 +96,25 @@ def add_execution(parser: argparse.ArgumentParser) -> None:
     """Add ``--backend`` and where the runs fly: ``--workers W`` or ``--scheduler ADDRESS``."""
     add_backend(parser)
     where = parser.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=int, metavar="W",
-                       help="worker processes, >= 1 (default: the CPU count)")
+    where.add_argument("--workers", type=bounded_int(1, MAX_WORKERS), metavar="W",
+                       help=f"worker processes, 1 to {MAX_WORKERS} (default: the CPU count)")
     where.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                        help="Dask distributed scheduler address instead of a local pool")
 
 
 def add_seed(parser: argparse.ArgumentParser, default: int = 0) -> None:
     """Add ``--seed S``, the root seed of every random stream."""
-    parser.add_argument("--seed", type=int, default=default, metavar="S",
+    parser.add_argument("--seed", type=bounded_int(0), default=default, metavar="S",
                         help=f"root seed of every random stream, >= 0 (default {default})")
 
 
 def add_runs(parser: argparse.ArgumentParser, what: str, *, default: int | None = None,
              minimum: int = 1) -> None:
-    """Add ``--runs N`` (required when ``default`` is None), stating its minimum."""
-    text = f"{what} (>= {minimum}" + (f"; default {default})" if default is not None else ")")
-    parser.add_argument("--runs", type=int, metavar="N", default=default,
-                        required=default is None, help=text)
+    """Add ``--runs N`` (required when ``default`` is None), stating its allowed range."""
+    text = (f"{what} ({minimum} to {MAX_RUNS:,}"
+            + (f"; default {default})" if default is not None else ")"))
+    parser.add_argument("--runs", type=bounded_int(minimum, MAX_RUNS), metavar="N",
+                        default=default, required=default is None, help=text)
 
 
 def add_out(parser: argparse.ArgumentParser, what: str = "output folder") -> None:

@@ -14,7 +14,8 @@ from pathlib import Path
 
 from icerisk.campaign import store
 from icerisk.cli import options
-from icerisk.results import load
+from icerisk.cli.outputs import check_output_file, check_output_folder
+from icerisk.results import analyze_sample, exclusion_lines, load_with_exclusions
 from icerisk.stats import analysis, gof
 from icerisk.stats.describe import SampleError
 
@@ -27,8 +28,10 @@ def register(subparsers) -> None:
     p.add_argument("source", type=Path, metavar="SOURCE",
                    help=f"campaign folder (with {store.DATABASE}) or CSV file of run extremes")
     options.add_out(p, "folder for the tables (CSV, Markdown) and figures (PNG)")
-    p.add_argument("--json", type=Path, metavar="FILE",
-                   help="where to write the JSON of every number (default DIR/analysis.json)")
+    p.add_argument("--json", nargs="?", const=True, type=Path, metavar="FILE",
+                   help="--json alone: print one JSON summary on stdout (text to stderr); "
+                        "--json FILE: where to write the JSON of every number (default "
+                        "DIR/analysis.json)")
     p.add_argument("--v-c-mps", type=float, metavar="V",
                    help="critical speed V_c (m/s) for every run, instead of the v_c_mps column")
     p.add_argument("--alpha-c-deg", type=float, metavar="A",
@@ -36,38 +39,53 @@ def register(subparsers) -> None:
                         "alpha_c_deg column")
     p.add_argument("--compare", type=Path, metavar="SOURCE2",
                    help="second sample (campaign folder or CSV) for the two-sample tests")
-    p.add_argument("--n-boot-gof", type=int, default=gof.DEFAULT_N_BOOT, metavar="B",
-                   help="parametric-bootstrap size of each K-S / A-D p-value "
-                        f"(default {gof.DEFAULT_N_BOOT})")
-    p.add_argument("--n-boot-risk", type=int, default=analysis.DEFAULT_N_BOOT_RISK,
+    p.add_argument("--n-boot-gof", type=options.bounded_int(1), default=gof.DEFAULT_N_BOOT,
+                   metavar="B", help="parametric-bootstrap size of each K-S / A-D p-value "
+                                     f"(>= 1; default {gof.DEFAULT_N_BOOT})")
+    p.add_argument("--n-boot-risk", type=options.bounded_int(1),
+                   default=analysis.DEFAULT_N_BOOT_RISK,
                    metavar="B", help="resamples behind each risk interval "
-                                     f"(default {analysis.DEFAULT_N_BOOT_RISK})")
+                                     f"(>= 1; default {analysis.DEFAULT_N_BOOT_RISK})")
     options.add_seed(p)
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Handler of ``icerisk analyze``."""
+    json_file = args.json if isinstance(args.json, Path) else None
     try:
-        data = load(args.source)
-        compare = load(args.compare) if args.compare is not None else None
+        inputs = tuple(p for p in (args.source, args.compare) if p is not None)
+        check_output_folder(args.out, "--out", inputs)
+        if json_file is not None:
+            check_output_file(json_file, "--json", inputs)
+        data, excluded = load_with_exclusions(args.source)
+        compare = load_with_exclusions(args.compare)[0] if args.compare is not None else None
         v_c = args.v_c_mps if args.v_c_mps is not None else data.get("v_c_mps")
         alpha_c = args.alpha_c_deg if args.alpha_c_deg is not None else data.get("alpha_c_deg")
-        result = analysis.analyze(
-            data["v_min_mps"], data["alpha_max_deg"], v_c, alpha_c,
-            n_boot_gof=args.n_boot_gof, n_boot_risk=args.n_boot_risk, seed=args.seed,
-            compare=compare, source=str(args.source))
-        written = analysis.write_outputs(result, args.out, args.json)
+        result = analyze_sample(
+            data, excluded, v_c, alpha_c, n_boot_gof=args.n_boot_gof,
+            n_boot_risk=args.n_boot_risk, seed=args.seed, compare=compare,
+            source=str(args.source))
+        written = analysis.write_outputs(result, args.out, json_file)
     except (SampleError, ValueError) as error:
         print(f"icerisk analyze: {error}", file=sys.stderr)
         return 2
     s = result.summary
-    print(f"{s['n']} runs analysed from {args.source}; wrote {len(written)} files to {args.out}")
+    lines = [f"{s['n']} runs analysed from {args.source}; wrote {len(written)} files to "
+             f"{args.out}", *exclusion_lines(excluded)]
     if s["risk"] is None:
-        print("no risk computed: give v_c_mps and alpha_c_deg (columns or options)")
-        return 0
-    for key in ("v_min", "alpha_max", "joint", "empirical"):
-        r = s["risk"][key]
-        print(f"  risk {key:9s} p = {r['p']:.4g}  [{r['ci_low']:.4g}, {r['ci_high']:.4g}]  "
-              f"MIL-STD-882 level {r['level']} ({r['level_name']}; {r['level_upper']} at ci high)")
+        lines.append("no risk computed: give v_c_mps and alpha_c_deg (columns or options)")
+    else:
+        for key in ("v_min", "alpha_max", "joint", "empirical"):
+            r = s["risk"][key]
+            lines.append(f"  risk {key:9s} p = {r['p']:.4g}  [{r['ci_low']:.4g}, "
+                         f"{r['ci_high']:.4g}]  MIL-STD-882 level {r['level']} "
+                         f"({r['level_name']}; {r['level_upper']} at ci high)")
+    risk = s["risk"] or {}
+    options.emit(args, lines, {
+        "command": "analyze", "source": str(args.source), "out": str(args.out), "n": s["n"],
+        "excluded_from_fits": s["excluded_from_fits"],
+        "risk": {k: {f: risk[k][f] for f in ("p", "ci_low", "ci_high", "level", "level_upper")}
+                 for k in ("v_min", "alpha_max", "joint", "empirical") if k in risk},
+        "files": [str(p) for p in written]})
     return 0

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from icerisk import scenario as scenario_mod
+from icerisk.campaign.lock import FolderBusyError
 from icerisk.campaign.manifest import CampaignFolderError
 from icerisk.campaign.runner import make_executor, run_campaign
 from icerisk.cli import options
@@ -16,23 +17,23 @@ from icerisk.flight.backend import resolve_factory
 def run(args: argparse.Namespace) -> int:
     """Handle ``icerisk campaign``."""
     try:
-        if args.runs < 1:
-            raise ValueError(f"--runs = {args.runs}: must be >= 1")
-        if args.seed < 0:
-            raise ValueError(f"--seed = {args.seed}: must be >= 0")
         scenario = scenario_mod.load(args.scenario, args.set or [])
         resolve_factory(args.backend)  # fail here, not in every worker, if it is missing
         executor = make_executor(args.backend, args.workers, args.scheduler)
         summary = run_campaign(scenario, args.runs, args.seed, Path(args.out), executor,
                                args.backend)
-    except (scenario_mod.ScenarioError, CampaignFolderError, ValueError) as error:
+    except (scenario_mod.ScenarioError, CampaignFolderError, FolderBusyError,
+            ValueError) as error:
         print(f"icerisk campaign: {error}", file=sys.stderr)
         return 2
     except (OSError, TimeoutError) as error:  # e.g. no Dask scheduler at --scheduler
         print(f"icerisk campaign: {type(error).__name__}: {error}; rerun the same command to "
               "resume", file=sys.stderr)
         return 1
-    print(summary.text())
+    options.emit(args, [summary.text()], {
+        "command": "campaign", "out": str(args.out), "runs": args.runs, "seed": args.seed,
+        "backend": args.backend, "flown": summary.flown, "skipped": summary.skipped,
+        "counts": summary.counts, "warnings": summary.warnings})
     return 0
 
 
@@ -42,12 +43,11 @@ def register(subparsers) -> None:
         "campaign", help="Monte-Carlo campaign into a results database",
         description="Fly --runs seeded draws of a scenario on a process pool or a Dask cluster; "
                     "results stream into DIR/results.sqlite. Rerunning the same command on the "
-                    "same DIR resumes it.")
+                    "same DIR resumes it (also after Ctrl-C, SIGTERM or SIGKILL).")
     options.add_scenario(parser)
     options.add_runs(parser, "number of runs")
     options.add_seed(parser)
     options.add_execution(parser)
     options.add_out(parser, "campaign folder")
+    options.add_json(parser)
     parser.set_defaults(handler=run)
-
-
