@@ -174,14 +174,14 @@ def analyze(source: str | Path, *, v_c_mps: float | None = None,
         Every number of the analysis (``describe``, ``marginals``, ``copulas``, ``risk``: each
         risk with ``p``, ``ci_low``, ``ci_high`` and its MIL-STD-882 ``level``).
     """
-    from icerisk.results import load
+    from icerisk.results import analyze_sample, load_with_exclusions
     from icerisk.stats import analysis, gof
 
-    data = load(Path(source))
+    data, excluded = load_with_exclusions(Path(source))
     v_c = v_c_mps if v_c_mps is not None else data.get("v_c_mps")
     alpha_c = alpha_c_deg if alpha_c_deg is not None else data.get("alpha_c_deg")
-    result = analysis.analyze(
-        data["v_min_mps"], data["alpha_max_deg"], v_c, alpha_c,
+    result = analyze_sample(
+        data, excluded, v_c, alpha_c,
         n_boot_gof=gof.DEFAULT_N_BOOT if n_boot_gof is None else n_boot_gof,
         n_boot_risk=analysis.DEFAULT_N_BOOT_RISK if n_boot_risk is None else n_boot_risk,
         seed=seed, source=str(source))

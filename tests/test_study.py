@@ -108,7 +108,7 @@ def test_rerun_resumes_and_other_seed_is_refused(study):
 def test_bad_options_fail_before_any_flight(tmp_path):
     done = _icerisk("study", "paper-case", "--runs", "10", "--out", str(tmp_path / "s"),
                     check=False)
-    assert done.returncode == 2 and "--runs must be >= 30" in done.stderr
+    assert done.returncode == 2 and "--runs: 10 is outside the allowed range [30," in done.stderr
     assert not (tmp_path / "s").exists()
     (tmp_path / "user").mkdir()
     (tmp_path / "user" / "notes.txt").write_text("mine")

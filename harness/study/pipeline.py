@@ -18,6 +18,7 @@ own sub-folder of the study folder and resumes when the same command is given ag
 from __future__ import annotations
 
 import json
+import re
 import sys
 import time
 from collections.abc import Iterator, Sequence
@@ -68,11 +69,44 @@ def check_options(options: StudyOptions) -> scenario_mod.Scenario:
     if options.compare_runs and options.compare_runs < 30:
         raise ValueError(f"--compare-runs must be 0 (no comparison) or >= 30, "
                          f"got {options.compare_runs}")
-    for name in options.windows:
-        window_run.load_spec(name)  # raises WindowSpecError naming the file and key
+    for name, value in (("--boot", options.n_boot_gof), ("n_boot_risk", options.n_boot_risk)):
+        if value < 1:
+            raise ValueError(f"{name} must be >= 1 (the statistics need a bootstrap), got {value}")
+    window_folders(options.windows)  # every spec loads, and every folder is inside the study
     if options.window_grid is not None:
         window_run.check_grid(options.window_grid, "--window-grid")
     return scenario_mod.load(options.scenario, list(options.overrides))
+
+
+def window_folder(spec: window_run.WindowSpec) -> str:
+    """Name of a window's sub-folder of the study: the spec's name reduced to letters, digits,
+    ``.``, ``_`` and ``-`` (never a path: ``../x`` and ``/abs`` stay inside the study)."""
+    safe = re.sub(r"[^A-Za-z0-9._-]+", "-", spec.name).strip(".-") or "window"
+    return safe if safe.startswith("window") else f"window-{safe}"
+
+
+def window_folders(names: Sequence[str]) -> dict[str, str]:
+    """Map each --window value to its sub-folder name, before any flight.
+
+    Raises
+    ------
+    icerisk.window.run.WindowSpecError
+        If a spec does not load (naming the file and key).
+    ValueError
+        If two windows would share a folder, or a name is reserved by another stage.
+    """
+    folders: dict[str, str] = {}
+    reserved = {"campaign", "analysis", "fig6", "hud", "factors", "compare"}
+    for name in names:
+        folder = window_folder(window_run.load_spec(name))
+        if folder in reserved:
+            raise ValueError(f"--window {name}: its folder name {folder!r} is a study stage's")
+        if folder in folders.values():
+            other = next(k for k, v in folders.items() if v == folder)
+            raise ValueError(f"--window {name} and --window {other} have the same name "
+                             f"{folder!r}; give each window its own name")
+        folders[name] = folder
+    return folders
 
 
 def prepare_folder(out_dir: Path, options: StudyOptions) -> None:
@@ -157,9 +191,9 @@ def run_study(options: StudyOptions, out_dir: Path, stream: TextIO | None = None
                 options.scenario, options.overrides, options.factor_runs, options.seed,
                 out_dir / "factors", executor, options.backend, n_boot_gof=options.n_boot_gof,
                 n_boot_risk=options.n_boot_risk, stream=stream)
-    for name in options.windows:
+    for name, folder in window_folders(options.windows).items():
         with _timed(outcome, name, stream):
-            outcome.windows[name] = _window(name, out_dir, options, stream)
+            outcome.windows[name] = _window(name, out_dir / folder, options, stream)
     if options.compare_runs:
         with _timed(outcome, "JSBSim vs native", stream):
             outcome.compare = _compare(options, out_dir / "compare")
@@ -167,16 +201,16 @@ def run_study(options: StudyOptions, out_dir: Path, stream: TextIO | None = None
     return outcome
 
 
-def _window(name: str, out_dir: Path, options: StudyOptions, stream: TextIO) -> dict:
-    """Draw one safety window into ``out_dir / name``; return its files and wall time."""
+def _window(name: str, folder: Path, options: StudyOptions, stream: TextIO) -> dict:
+    """Draw one safety window into ``folder``; return its files and wall time."""
     spec = window_run.load_spec(name)
     executor = campaign.make_executor(window_run.WINDOW_BACKENDS[options.backend],
                                       options.workers, options.scheduler)
-    result = window_run.run_window(spec, out_dir / name, executor, options.backend,
+    result = window_run.run_window(spec, folder, executor, options.backend,
                                    grid=options.window_grid, stream=stream)
     return {"title": spec.title, "files": [str(p) for p in result.files],
             "cells": len(result.cells), "flown": result.flown,
-            "wall_time_s": result.wall_time_s, "folder": str(out_dir / name)}
+            "wall_time_s": result.wall_time_s, "folder": str(folder)}
 
 
 def _compare(options: StudyOptions, out_dir: Path) -> dict:
@@ -191,6 +225,10 @@ def summary_lines(outcome: StudyOutcome) -> Sequence[str]:
     """Short text summary of a finished study for the terminal."""
     lines = [f"study folder {outcome.out_dir}",
              "runs: " + ", ".join(f"{n} {s}" for s, n in sorted(outcome.counts.items()))]
+    excluded = (outcome.analysis or {}).get("excluded_from_fits") or {}
+    if excluded.get("total"):
+        lines.append(f"{excluded['total']} runs excluded from the fits: " + ", ".join(
+            f"{n} {s}" for s, n in excluded["counts"].items()))
     if outcome.analysis and outcome.analysis.get("risk"):
         for key in ("v_min", "alpha_max", "joint", "empirical"):
             r = outcome.analysis["risk"][key]

@@ -37,6 +37,7 @@ import numpy as np
 
 from icerisk import scenario as scenario_mod
 from icerisk.campaign import manifest
+from icerisk.campaign.lock import FolderLock
 from icerisk.campaign.progress import Progress
 from icerisk.campaign.runner import DATABASE, batch_size_of
 from icerisk.campaign.store import ResultStore
@@ -650,45 +651,46 @@ def run_window(
     out_dir = Path(out_dir)
     palette_data = tomllib.loads(Path(spec.palette.source).read_text())
     backend_spec = WINDOW_BACKENDS.get(backend, backend)
-    for text in manifest.prepare(out_dir, window_manifest(
-            spec, palette_data, len(cell_list), n, duration, backend_spec)):
-        print(f"warning: {text}", file=stream)
-    by_index = {c.index: c for c in cell_list}
-    examples = example_cells(spec, cell_list, n)
-    spectra: dict[int, Spectrum] = {}
-    database = out_dir / DATABASE
-    with ResultStore(database, sorted(cell_list[0].scenario.draws)) as store:
-        table = CellTable(database)
-        try:
-            stored = store.done_indices()
-            done = stored & set(table.get_all())
-            todo = [c.scenario for c in cell_list if c.index not in done]
-            progress = Progress(total=len(cell_list), done=len(done), stream=stream)
-            for record in executor.run(todo):
-                history = record.extremes.pop(HISTORY_KEY, None)
-                cell = by_index[record.run_index]
-                try:
-                    result, spectrum = assess_cell(cell, record.status, history, spec.palette)
-                except (PaletteError, KeyError, ValueError) as exc:
-                    raise WindowSpecError(
-                        f"{spec.source}: cell {cell.index} ({dict(cell.scenario.draws)}) cannot "
-                        f"be coloured: {exc}"
-                    ) from exc
-                table.put(result)
-                if record.run_index not in stored:
-                    store.add(record)
-                if spectrum is not None and cell.index in examples:
-                    spectra[cell.index] = spectrum
-                progress.update(record.status)
-            progress.close()
-            rows = {r["run_index"]: r["status"] for r in store.rows()}
-            results = {
-                i: CellResult(i, rows.get(i, "missing"), v[0], dict(zip(CLASS_NAMES, v[1:],
-                                                                        strict=True)))
-                for i, v in table.get_all().items() if i in by_index
-            }
-        finally:
-            table.close()
+    with FolderLock(out_dir):  # one writer per folder (a second window is refused)
+        for text in manifest.prepare(out_dir, window_manifest(
+                spec, palette_data, len(cell_list), n, duration, backend_spec)):
+            print(f"warning: {text}", file=stream)
+        by_index = {c.index: c for c in cell_list}
+        examples = example_cells(spec, cell_list, n)
+        spectra: dict[int, Spectrum] = {}
+        database = out_dir / DATABASE
+        with ResultStore(database, sorted(cell_list[0].scenario.draws)) as store:
+            table = CellTable(database)
+            try:
+                stored = store.done_indices()
+                done = stored & set(table.get_all())
+                todo = [c.scenario for c in cell_list if c.index not in done]
+                progress = Progress(total=len(cell_list), done=len(done), stream=stream)
+                for record in executor.run(todo):
+                    history = record.extremes.pop(HISTORY_KEY, None)
+                    cell = by_index[record.run_index]
+                    try:
+                        result, spectrum = assess_cell(cell, record.status, history, spec.palette)
+                    except (PaletteError, KeyError, ValueError) as exc:
+                        raise WindowSpecError(
+                            f"{spec.source}: cell {cell.index} ({dict(cell.scenario.draws)}) "
+                            f"cannot be coloured: {exc}"
+                        ) from exc
+                    table.put(result)
+                    if record.run_index not in stored:
+                        store.add(record)
+                    if spectrum is not None and cell.index in examples:
+                        spectra[cell.index] = spectrum
+                    progress.update(record.status)
+                progress.close()
+                rows = {r["run_index"]: r["status"] for r in store.rows()}
+                results = {
+                    i: CellResult(i, rows.get(i, "missing"), v[0], dict(zip(CLASS_NAMES, v[1:],
+                                                                            strict=True)))
+                    for i, v in table.get_all().items() if i in by_index
+                }
+            finally:
+                table.close()
     files = [write_csv(spec, cell_list, results, out_dir / "window.csv")]
     files.append(plot_window(spec, cell_list, results, n, duration, out_dir / "window.png"))
     for index, spectrum in sorted(spectra.items()):

@@ -15,7 +15,12 @@ from pathlib import Path
 from icerisk.campaign import store
 from icerisk.cli import options
 from icerisk.cli.outputs import check_output_file, check_output_folder
-from icerisk.results import analyze_sample, exclusion_lines, load_with_exclusions
+from icerisk.results import (
+    PHYSICAL_RANGES,
+    analyze_sample,
+    exclusion_lines,
+    load_with_exclusions,
+)
 from icerisk.stats import analysis, gof
 from icerisk.stats.describe import SampleError
 
@@ -58,6 +63,12 @@ def run(args: argparse.Namespace) -> int:
         check_output_folder(args.out, "--out", inputs)
         if json_file is not None:
             check_output_file(json_file, "--json", inputs)
+        for option, column, value in (("--v-c-mps", "v_c_mps", args.v_c_mps),
+                                      ("--alpha-c-deg", "alpha_c_deg", args.alpha_c_deg)):
+            low, high = PHYSICAL_RANGES[column]
+            if value is not None and not low <= value <= high:
+                raise ValueError(f"{option} = {value!r} is outside the physical range "
+                                 f"[{low:g}, {high:g}]")
         data, excluded = load_with_exclusions(args.source)
         compare = load_with_exclusions(args.compare)[0] if args.compare is not None else None
         v_c = args.v_c_mps if args.v_c_mps is not None else data.get("v_c_mps")

@@ -35,7 +35,8 @@ def register(subparsers) -> None:
     options.add_runs(parser, "number of draws, at most 100000", minimum=30)
     options.add_seed(parser, default=1)
     parser.add_argument(
-        "--overlay", type=int, default=3, help="draws shown in overlay.png (0..10, default 3)"
+        "--overlay", type=options.bounded_int(0, 10), default=3,
+        help="draws shown in overlay.png (0..10, default 3)"
     )
     options.add_out(parser)
     parser.set_defaults(handler=run)

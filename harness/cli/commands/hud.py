@@ -8,6 +8,9 @@ from pathlib import Path
 
 from icerisk.study.hud import HudError, write_hud
 
+#: Least spacing of the replay page's frames (s): 840 frames for the 420 s paper case.
+MIN_EVERY_S = 0.5
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``hud`` sub-command."""
@@ -20,14 +23,23 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("run", type=Path, metavar="RUN", help="folder written by `icerisk fly`")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
     parser.add_argument("--time-s", type=float, metavar="T",
-                        help="instant of the still PNG frame (s); default: time of alpha_max")
+                        help="instant of the still PNG frame (s, >= 0); default: time of "
+                             "alpha_max")
     parser.add_argument("--every-s", type=float, default=5.0, metavar="S",
-                        help="spacing of the HTML page's frames (s, default 5)")
+                        help=f"spacing of the HTML page's frames (s, >= {MIN_EVERY_S:g}: at most "
+                             f"{420 / MIN_EVERY_S:.0f} frames for a 420 s flight; default 5)")
     parser.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Write the still frame and the replay page; return the exit status."""
+    if not args.every_s >= MIN_EVERY_S:  # also refuses NaN
+        print(f"icerisk hud: --every-s = {args.every_s:g} s is below the minimum "
+              f"{MIN_EVERY_S:g} s (each frame is a rendered image)", file=sys.stderr)
+        return 2
+    if args.time_s is not None and not args.time_s >= 0.0:
+        print(f"icerisk hud: --time-s = {args.time_s:g} s must be >= 0", file=sys.stderr)
+        return 2
     try:
         paths = write_hud(args.run, args.out, time_s=args.time_s, every_s=args.every_s)
     except HudError as error:

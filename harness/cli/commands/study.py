@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from icerisk.campaign.lock import FolderBusyError
 from icerisk.campaign.manifest import CampaignFolderError
 from icerisk.cli import options
 from icerisk.scenario import ScenarioError
@@ -26,17 +27,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     options.add_execution(parser)
     options.add_seed(parser)
     parser.add_argument("--factor-runs", type=int, default=0, metavar="M",
-                        help="runs per combination of unfavourable factors (default 0: none)")
+                        help="runs per combination of unfavourable factors: 0 (default: no "
+                             "factor study) or >= 30")
     parser.add_argument("--compare-runs", type=int, default=0, metavar="K",
-                        help="runs of the JSBSim-vs-native comparison (default 0: none)")
+                        help="runs of the JSBSim-vs-native comparison: 0 (default: none) or "
+                             ">= 30")
     parser.add_argument("--window", action="append", metavar="SPEC",
                         help=f"safety window spec to draw (repeatable; default "
                              f"{', '.join(DEFAULT_WINDOWS)}); --window none draws none")
     parser.add_argument("--window-grid", type=int, metavar="N",
-                        help="N x N cells per window panel (default: each spec's)")
-    parser.add_argument("--boot", type=int, default=199, metavar="B",
-                        help="bootstrap size of the goodness-of-fit p-values (default 199)")
+                        help="N x N cells per window panel, 2 to 101 (default: each spec's)")
+    parser.add_argument("--boot", type=options.bounded_int(1), default=199, metavar="B",
+                        help="bootstrap size of the goodness-of-fit p-values (>= 1; default "
+                             "199)")
     options.add_out(parser, "study folder")
+    options.add_json(parser)
     parser.set_defaults(handler=run)
 
 
@@ -49,16 +54,24 @@ def windows_option(values: list[str] | None) -> tuple[str, ...]:
 
 def run(args: argparse.Namespace) -> int:
     """Handle ``icerisk study``."""
-    options = StudyOptions(
+    study = StudyOptions(
         scenario=args.scenario, overrides=tuple(args.set), runs=args.runs, seed=args.seed,
         backend=args.backend, workers=args.workers, scheduler=args.scheduler,
         windows=windows_option(args.window), window_grid=args.window_grid,
         factor_runs=args.factor_runs, compare_runs=args.compare_runs, n_boot_gof=args.boot)
     try:
-        outcome = run_study(options, args.out)
+        outcome = run_study(study, args.out)
     except (ValueError, ScenarioError, WindowSpecError, StudyFolderError,
-            CampaignFolderError) as error:
+            CampaignFolderError, FolderBusyError) as error:
         print(f"icerisk study: {error}", file=sys.stderr)
         return 2
-    print("\n".join(summary_lines(outcome)))
+    analysis = outcome.analysis or {}
+    risk = analysis.get("risk") or {}
+    options.emit(args, summary_lines(outcome), {
+        "command": "study", "out": str(args.out), "counts": outcome.counts,
+        "excluded_from_fits": analysis.get("excluded_from_fits"),
+        "risk": {k: {f: risk[k][f] for f in ("p", "ci_low", "ci_high", "level", "level_upper")}
+                 for k in ("v_min", "alpha_max", "joint", "empirical") if k in risk},
+        "analysis_error": outcome.analysis_error or None, "report": outcome.report,
+        "stage_wall_s": outcome.stage_wall_s})
     return 0

@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from icerisk.campaign.lock import FolderBusyError
 from icerisk.campaign.manifest import CampaignFolderError
 from icerisk.campaign.runner import make_executor
 from icerisk.cli import options
@@ -42,17 +43,20 @@ def run(args: argparse.Namespace) -> int:
         executor = make_executor(backend_spec, args.workers, args.scheduler)
         outcome = run_window(spec, Path(args.out), executor, args.backend, grid=args.grid,
                              forecast_s=args.forecast_s)
-    except (WindowSpecError, PaletteError, ScenarioError, CampaignFolderError,
+    except (WindowSpecError, PaletteError, ScenarioError, CampaignFolderError, FolderBusyError,
             ValueError) as error:
         print(f"icerisk window: {error}", file=sys.stderr)
         return 2
     n_cells = len(outcome.cells)
-    print(f"{spec.name}: {n_cells} cells, {outcome.flown} flown now, {outcome.skipped} already "
-          f"done, {outcome.wall_time_s:.1f} s wall"
-          + (f" ({outcome.flown / outcome.wall_time_s:.2f} cells/s)" if outcome.flown else ""))
-    print("\n".join(_summary_lines(outcome, spec)))
-    for path in outcome.files:
-        print(f"wrote {path}")
+    panels = _summary_lines(outcome, spec)
+    lines = [f"{spec.name}: {n_cells} cells, {outcome.flown} flown now, {outcome.skipped} "
+             f"already done, {outcome.wall_time_s:.1f} s wall"
+             + (f" ({outcome.flown / outcome.wall_time_s:.2f} cells/s)" if outcome.flown else ""),
+             *panels, *(f"wrote {path}" for path in outcome.files)]
+    options.emit(args, lines, {
+        "command": "window", "spec": spec.name, "out": str(args.out), "cells": n_cells,
+        "flown": outcome.flown, "skipped": outcome.skipped, "wall_time_s": outcome.wall_time_s,
+        "panels": [line.strip() for line in panels], "files": [str(p) for p in outcome.files]})
     return 0
 
 
@@ -66,9 +70,15 @@ def register(subparsers) -> None:
                     "same command on the same DIR resumes it.")
     parser.add_argument("spec", metavar="SPEC", help="window name or TOML file")
     options.add_out(parser)
+    from icerisk.window.run import FORECAST_RANGE_S, GRID_RANGE
+
     parser.add_argument("--grid", type=int, metavar="N",
-                        help="N x N cells per panel (default: the spec's)")
+                        help=f"N x N cells per panel, {GRID_RANGE[0]} to {GRID_RANGE[1]} "
+                             "(default: the spec's)")
     parser.add_argument("--forecast-s", type=float, metavar="T",
-                        help="forecast interval flown by each cell (s; default: the spec's)")
+                        help="forecast interval flown by each cell, "
+                             f"{FORECAST_RANGE_S[0]:g} to {FORECAST_RANGE_S[1]:g} s (default: "
+                             "the spec's)")
     options.add_execution(parser)
+    options.add_json(parser)
     parser.set_defaults(handler=run)
