@@ -180,14 +180,26 @@ def differences(old: dict[str, Any], new: dict[str, Any]) -> str:
             flat_a, flat_b = _flatten(a), _flatten(b)
             names = sorted(k for k in flat_a.keys() | flat_b.keys()
                            if flat_a.get(k) != flat_b.get(k))
-            what = "scenario field" if key == "scenario" else "model file"
-            parts += [f"{what} {k}: {flat_a.get(k)!r} there, {flat_b.get(k)!r} now"
+            parts += [f"{_field_name(key, k)}: {flat_a.get(k)!r} there, {flat_b.get(k)!r} now"
                       for k in names[:5]]
             if len(names) > 5:
-                parts.append(f"{len(names) - 5} more {what}s")
+                parts.append(f"{len(names) - 5} more differences")
         else:
             parts.append(f"a different {key} ({_summary(key, a)} there, {_summary(key, b)} now)")
     return "; ".join(parts)
+
+
+def _field_name(key: str, flat: str) -> str:
+    """``values.icing.shape`` -> ``scenario field icing.shape``; distributions and model files
+    likewise."""
+    if key == "xml_sha256":
+        return f"model file {flat}"
+    head, _, rest = flat.partition(".")
+    if head == "values":
+        return f"scenario field {rest}"
+    if head == "distributions":
+        return f"distribution {rest}"
+    return f"scenario {flat}"
 
 
 def _flatten(table: dict[str, Any], prefix: str = "") -> dict[str, Any]:

@@ -1,0 +1,607 @@
+"""Fault tier: kill, corrupt and race on purpose (the cases of the campaign-integrity issue).
+
+Each test is one case of the fault table in docs/harness.md: the command a tester typed, and the
+promise (nothing lost, nothing relabelled, never a traceback). Campaigns use the closed-form toy
+backend of ``test_campaign`` (or a crashing variant defined here) through the API, and short
+JSBSim flights (``scenario.duration_s`` 5-30 s) through the command line.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from test_campaign import TOY, rows_without_wall_time, toy_scenario
+
+from icerisk.campaign import manifest
+from icerisk.campaign.lock import FolderBusyError, FolderLock
+from icerisk.campaign.manifest import MANIFEST, CampaignFolderError
+from icerisk.campaign.runner import DATABASE, SerialExecutor, run_campaign
+from icerisk.cli.main import main
+from icerisk.flight.backend import failed_record
+
+TESTS = Path(__file__).resolve().parent
+ENV = {**os.environ, "JSBSIM_DEBUG": "0", "OPENBLAS_NUM_THREADS": "1",
+       "PYTHONPATH": os.pathsep.join([str(TESTS), *filter(None, [os.environ.get("PYTHONPATH")])])}
+#: Short JSBSim flights for the command-line cases (faults moved inside the flight).
+SHORT = ["--set", "scenario.duration_s=30", "--set", "faults.aoa.onset_s=10",
+         "--set", "faults.elevator_left.onset_s=10"]
+CRASHY = "test_faults:crashy"
+
+
+class CrashyBackend:
+    """The toy's closed-form flight, but a run with eta_final > 0.26 ends in ground impact.
+
+    v_min = 100 - 100 eta (m/s) against V_c = 75 m/s and alpha_max = 10 + 20 tau (deg) against
+    alpha_c = 15 deg: an ok run exceeds a limit when tau > 0.25; eta > 0.26 is a crash.
+    """
+
+    name = "crashy"
+
+    def fly(self, scenarios, *, timeseries=False):
+        from icerisk.flight.backend import FlightResult, RunRecord
+
+        results = []
+        for s in scenarios:
+            eta, tau = s.icing.eta_final, s.pilot.tau_s
+            if eta > 0.26:
+                results.append(FlightResult(failed_record(s, "ground_impact",
+                                                          "altitude above ground <= 0", 0.0)))
+                continue
+            extremes = {"v_min_mps": 100.0 - 100.0 * eta, "alpha_max_deg": 10.0 + 20.0 * tau,
+                        "v_c_mps": 75.0, "alpha_c_deg": 15.0}
+            extremes["stall_exceeded"] = extremes["alpha_max_deg"] > 15.0
+            results.append(FlightResult(RunRecord(
+                run_index=s.run_index, seed=s.seed, draws=dict(s.draws), status="ok",
+                wall_time_s=0.0, extremes=extremes)))
+        return results
+
+
+def crashy():
+    return CrashyBackend()
+
+
+def icerisk(*args, timeout=300):
+    """Run the ``icerisk`` command line in a new process; return the completed process."""
+    return subprocess.run([sys.executable, "-m", "icerisk.cli.main", *map(str, args)],
+                          capture_output=True, text=True, timeout=timeout, env=ENV)
+
+
+def no_traceback(done) -> bool:
+    return "Traceback" not in done.stderr and "Traceback" not in done.stdout
+
+
+def snapshot(folder: Path) -> dict[str, bytes]:
+    """Every file of a folder with its bytes (to show that a refusal wrote nothing). SQLite's
+    ``-shm``/``-wal`` side files are left out: any reader of a WAL database recreates them."""
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())
+            if p.is_file() and not p.name.endswith(("-shm", "-wal"))}
+
+
+def count_rows(database: Path) -> int:
+    try:
+        db = sqlite3.connect(f"file:{database}?mode=ro", uri=True, timeout=1.0)
+        try:
+            return db.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
+        finally:
+            db.close()
+    except sqlite3.Error:  # not created yet
+        return 0
+
+
+def children(pid: int) -> set[int]:
+    out = subprocess.run(["ps", "--ppid", str(pid), "-o", "pid="], capture_output=True,
+                         text=True).stdout
+    return {int(x) for x in out.split()}
+
+
+def alive(pids: set[int]) -> set[int]:
+    """The pids that still run (zombies count as ended)."""
+    left = set()
+    for pid in pids:
+        try:
+            state = Path(f"/proc/{pid}/stat").read_text().split(")")[-1].split()[0]
+        except OSError:
+            continue
+        if state != "Z":
+            left.add(pid)
+    return left
+
+
+def toy_campaign(folder: Path, runs: int = 40, seed: int = 1, **changes):
+    return run_campaign(toy_scenario(**changes), runs, seed, folder, SerialExecutor(TOY), TOY)
+
+
+# ------------------------------------------------------------------ 1. relabelled results
+@pytest.mark.parametrize("change", [{"seed": 2}, {"icing__shape": "tail"},
+                                    {"pilot__kp_norm_per_deg": 0.2}])
+def test_a_deleted_manifest_does_not_let_old_runs_be_relabelled(tmp_path, change):
+    folder = tmp_path / "c"
+    toy_campaign(folder)
+    (folder / MANIFEST).unlink()
+    before = snapshot(folder)
+    seed = change.pop("seed", 1)
+    with pytest.raises(CampaignFolderError) as refused:
+        toy_campaign(folder, seed=seed, **change)
+    # The message names what differs; nothing at all was written (no new manifest).
+    named = ("seed" if seed != 1 else next(iter(change)).replace("__", "."))
+    assert named in str(refused.value)
+    assert snapshot(folder) == before
+
+
+def test_a_resume_with_another_set_names_the_field_that_differs(tmp_path):
+    folder = tmp_path / "c"
+    toy_campaign(folder)
+    with pytest.raises(CampaignFolderError,
+                       match=r"scenario field icing\.shape: 'all' there, 'tail' now"):
+        toy_campaign(folder, icing__shape="tail")
+
+
+def test_stored_runs_are_checked_against_the_command_seed_by_seed(tmp_path):
+    """A database without the campaign identity (older version) is still checked run by run."""
+    folder = tmp_path / "c"
+    toy_campaign(folder, runs=10)
+    db = sqlite3.connect(folder / DATABASE)
+    db.execute("DROP TABLE campaign_meta")
+    db.commit()
+    db.close()
+    (folder / MANIFEST).unlink()
+    with pytest.raises(CampaignFolderError, match="stored run 0 has seed"):
+        toy_campaign(folder, runs=10, seed=5)
+    summary = toy_campaign(folder, runs=12)  # the same command resumes and grows
+    assert (summary.skipped, summary.flown) == (10, 2)
+
+
+# ------------------------------------------------------------ 2. outputs over inputs
+def test_export_and_analyze_never_overwrite_their_input_or_a_store(tmp_path, capsys):
+    folder = tmp_path / "c"
+    toy_campaign(folder)
+    before = snapshot(folder)
+    for args, message in [
+        (["export", folder, "--csv", folder / DATABASE], "would overwrite the input"),
+        (["export", folder, "--csv", tmp_path], "is a folder"),
+        (["export", folder, "--parquet", folder / MANIFEST], "would overwrite the input"),
+        (["analyze", folder, "--out", tmp_path / "a", "--json", folder / MANIFEST],
+         "would overwrite the input"),
+        (["analyze", folder, "--out", folder / MANIFEST], "exists and is not a folder"),
+    ]:
+        assert main([str(a) for a in args]) == 2, args
+        assert message in capsys.readouterr().err, args
+    done = icerisk("export", folder, "--csv", folder / DATABASE)  # the command of the issue
+    assert done.returncode == 2 and "would overwrite the input" in done.stderr
+    assert no_traceback(done)
+    assert snapshot(folder) == before
+    other = tmp_path / "other.sqlite"
+    other.write_bytes((folder / DATABASE).read_bytes())
+    assert main(["export", str(folder), "--csv", str(other)]) == 2  # no database overwritten
+    assert other.read_bytes() == (folder / DATABASE).read_bytes()
+
+
+# --------------------------------------------------------------- 3. kills and orphans
+def _start_cli_campaign(folder: Path, runs: int, *extra):
+    return subprocess.Popen(
+        [sys.executable, "-m", "icerisk.cli.main", "campaign", "paper-case", "--runs", str(runs),
+         "--seed", "4", "--workers", "2", *SHORT, *extra, "--out", str(folder)],
+        env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        start_new_session=True)
+
+
+def _wait_for_rows(child, database: Path, n: int, timeout_s: float = 120.0) -> set[int]:
+    deadline = time.monotonic() + timeout_s
+    while count_rows(database) < n:
+        assert child.poll() is None, "the campaign ended before it could be stopped"
+        assert time.monotonic() < deadline, "the campaign made no progress"
+        time.sleep(0.05)
+    workers = children(child.pid)
+    assert len(workers) >= 2  # the pool's worker processes
+    return workers
+
+
+def _gone_within(pids: set[int], seconds: float) -> set[int]:
+    deadline = time.monotonic() + seconds
+    while alive(pids) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    return alive(pids)
+
+
+@pytest.mark.slow
+def test_sigkill_of_the_campaign_leaves_no_orphan_and_resumes_to_the_same_database(tmp_path):
+    killed, whole = tmp_path / "killed", tmp_path / "whole"
+    child = _start_cli_campaign(killed, 40)
+    workers = _wait_for_rows(child, killed / DATABASE, 4)
+    os.kill(child.pid, signal.SIGKILL)  # the campaign only, not its process group
+    child.wait()
+    # The workers die with their parent (PR_SET_PDEATHSIG, and a parent watch as a fallback):
+    # within 3 s, whereas before they lived on for ever under init (ps --ppid 1).
+    assert _gone_within(workers, 3.0) == set()
+    assert not workers & children(1)
+    assert count_rows(killed / DATABASE) < 40
+    for folder in (killed, whole):
+        done = icerisk("campaign", "paper-case", "--runs", 40, "--seed", 4, "--workers", 2,
+                       *SHORT, "--out", folder)
+        assert done.returncode == 0, done.stderr
+    from icerisk import scenario as sc
+
+    keys = sc.load("paper-case", SHORT[1::2]).random_keys()
+    assert rows_without_wall_time(killed, keys) == rows_without_wall_time(whole, keys)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("signum,code,name", [(signal.SIGTERM, 143, "SIGTERM"),
+                                              (signal.SIGINT, 130, "SIGINT")])
+def test_sigterm_and_sigint_end_the_campaign_cleanly_with_how_to_resume(tmp_path, signum,
+                                                                        code, name):
+    folder = tmp_path / "c"
+    child = _start_cli_campaign(folder, 60)
+    workers = _wait_for_rows(child, folder / DATABASE, 3)
+    os.kill(child.pid, signum)
+    _, err = child.communicate(timeout=60)
+    assert child.returncode == code
+    assert "Traceback" not in err
+    assert f"stopped by {name}" in err and "rerun the same command to resume" in err
+    assert _gone_within(workers, 3.0) == set()
+    done = icerisk("campaign", "paper-case", "--runs", 60, "--seed", 4, "--workers", 2, *SHORT,
+                   "--out", folder)
+    assert done.returncode == 0 and "60 ok" in done.stdout, done.stderr
+
+
+# ------------------------------------------- 4. results independent of the worker count
+RANDOM_TRIM = """
+[scenario]
+name = "random-trim"
+duration_s = 30.0
+[initial]
+altitude_m = 3000.0
+airspeed_mps = 120.0
+[icing]
+eta_final = 0.2
+tmax_s = 20.0
+[faults.elevator_left]
+mode = "stuck"
+value_deg = -10.0
+onset_s = 20.0
+[distributions]
+"initial.airspeed_mps" = { dist = "uniform", low = 110.0, high = 140.0 }
+"initial.altitude_m" = { dist = "uniform", low = 2000.0, high = 4000.0 }
+"initial.weight_lbf" = { dist = "uniform", low = 450000.0, high = 560000.0 }
+"initial.cg_mac" = { dist = "uniform", low = 0.2, high = 0.3 }
+"""
+
+
+@pytest.mark.slow
+def test_random_trim_conditions_give_the_same_extremes_on_one_and_two_workers(tmp_path):
+    """Before every reset built a new executive, 21 of these 24 runs differed in the last bits
+    (up to 1e-13 relative) between 1 and 2 workers: the trim started from the previous run's
+    initial-condition state. Bitwise equality is the promise, so no tolerance."""
+    spec = tmp_path / "random-trim.toml"
+    spec.write_text(RANDOM_TRIM)
+    for workers in (1, 2):
+        done = icerisk("campaign", spec, "--runs", 24, "--seed", 5, "--workers", workers,
+                       "--out", tmp_path / f"w{workers}")
+        assert done.returncode == 0 and "24 ok" in done.stdout, done.stderr
+    from icerisk import scenario as sc
+
+    keys = sc.load(str(spec)).random_keys()
+    one, two = (rows_without_wall_time(tmp_path / f"w{w}", keys) for w in (1, 2))
+    assert len({row["v_min_mps"] for row in one}) == 24  # really 24 different flights
+    assert one == two
+
+
+# ------------------------------------------------- 5. study paths inside the study folder
+def test_study_window_paths_stay_inside_the_study_and_are_checked_before_flying(tmp_path):
+    from icerisk.study.options import StudyOptions
+    from icerisk.study.pipeline import check_options, window_folders
+    from icerisk.window.run import spec_path
+
+    shipped = spec_path("window-case1").read_text()
+    outside = tmp_path / "elsewhere"
+    outside.mkdir()
+    (outside / "w.toml").write_text(shipped.replace('name = "window-case1"',
+                                                    'name = "../../escape"'))
+    study = tmp_path / "study"
+    relative = os.path.relpath(outside / "w.toml", Path.cwd())  # through ../
+    for given in (relative, str(outside / "w.toml")):
+        assert window_folders([given]) == {given: "window-escape"}  # a plain name, not a path
+    (tmp_path / "copy.toml").write_text(shipped)
+    with pytest.raises(ValueError, match="have the same name 'window-case1'"):
+        check_options(StudyOptions("paper-case", windows=("window-case1",
+                                                          str(tmp_path / "copy.toml"))))
+    done = icerisk("study", "paper-case", "--runs", 30, "--window", tmp_path / "missing.toml",
+                   "--out", study)
+    assert done.returncode == 2 and "missing.toml" in done.stderr and no_traceback(done)
+    assert not study.exists()  # refused before the folder, the campaign or any flight
+
+
+# ---------------------------------------------------- 6. excluded runs are risk events
+@pytest.mark.slow
+def test_analyze_says_how_many_runs_were_excluded_and_why(tmp_path):
+    from icerisk.results import accepts_excluded_runs
+
+    folder = tmp_path / "c"
+    scenario = toy_scenario()
+    run_campaign(scenario, 80, 3, folder, SerialExecutor(CRASHY), CRASHY)
+    db = sqlite3.connect(folder / DATABASE)
+    counts = dict(db.execute("SELECT status, COUNT(*) FROM runs GROUP BY status"))
+    db.close()
+    crashes = counts["ground_impact"]
+    assert 0 < crashes < 80 - 30  # eta ~ U[0.1, 0.3]: about 20 % of the runs crash
+    done = icerisk("analyze", folder, "--out", tmp_path / "a", "--n-boot-gof", 9,
+                   "--n-boot-risk", 10, timeout=600)
+    assert done.returncode == 0, done.stderr
+    assert f"{80 - crashes} runs analysed" in done.stdout
+    assert f"{crashes} runs excluded from the fits (no extremes to fit): {crashes} " \
+           "ground_impact" in done.stdout
+    record = json.loads((tmp_path / "a" / "analysis.json").read_text())
+    assert record["n"] == 80 - crashes
+    assert record["excluded_from_fits"]["counts"] == {"ground_impact": crashes}
+    assert record["excluded_from_fits"]["counted_as_risk_events"] == accepts_excluded_runs()
+    empirical = record["risk"]["empirical"]
+    ok_exceed = sum(1 for run in _toy_draws(scenario, 80, 3)
+                    if run[0] <= 0.26 and 10.0 + 20.0 * run[1] > 15.0)
+    if accepts_excluded_runs():  # ground impacts are losses: events of the empirical risk
+        assert empirical["k"] == ok_exceed + crashes and empirical["n"] == 80
+        assert "counted in the empirical and joint risk" in done.stdout
+    else:  # said loudly instead
+        assert empirical["k"] == ok_exceed
+        assert "NOT counted in the risks below" in done.stdout
+
+
+def _toy_draws(scenario, n, seed):
+    from icerisk.campaign import sampling
+
+    return [(r.icing.eta_final, r.pilot.tau_s) for r in sampling.resolved_runs(scenario, seed, n)]
+
+
+# --------------------------------------------------------- 7. values outside physics
+def _csv(path: Path, header, rows, encoding="utf-8"):
+    with path.open("w", newline="", encoding=encoding) as handle:
+        writer = csv.writer(handle)
+        writer.writerow(header)
+        writer.writerows(rows)
+    return path
+
+
+def _good_rows(n=40):
+    rng = np.random.default_rng(0)
+    return [[f"{v:.6f}", f"{a:.6f}"] for v, a in zip(rng.uniform(100, 115, n),
+                                                      rng.uniform(5, 11, n), strict=True)]
+
+
+@pytest.mark.parametrize("value,text", [("1e300", "1e+300"), ("nan", "nan"), ("-5", "-5.0"),
+                                        ("inf", "inf")])
+def test_a_value_outside_the_physical_range_is_refused_with_row_and_column(tmp_path, capsys,
+                                                                          value, text):
+    rows = _good_rows()
+    rows[6][0] = value
+    src = _csv(tmp_path / "x.csv", ["v_min_mps", "alpha_max_deg"], rows)
+    assert main(["analyze", str(src), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert f"x.csv: column 'v_min_mps', row 8: {text} is outside the physical range [0, 400]" \
+        in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_stored_value_outside_the_physical_range_names_the_run(tmp_path, capsys):
+    folder = tmp_path / "c"
+    toy_campaign(folder)
+    db = sqlite3.connect(folder / DATABASE)
+    db.execute("UPDATE runs SET alpha_max_deg = 1e300 WHERE run_index = 17")
+    db.commit()
+    db.close()
+    assert main(["analyze", str(folder), "--out", str(tmp_path / "out")]) == 2
+    assert "column 'alpha_max_deg', run 17: 1e+300 is outside the physical range" in \
+        capsys.readouterr().err
+
+
+# ------------------------------------------------------------ 9. messages, not tracebacks
+def test_two_identical_campaigns_in_one_folder_the_second_is_refused(tmp_path):
+    folder = tmp_path / "c"
+    with FolderLock(folder):  # what a first campaign holds while it flies
+        with pytest.raises(FolderBusyError, match=rf"another icerisk process \(pid "
+                                                  rf"{os.getpid()}\) is writing this folder"):
+            toy_campaign(folder)
+    assert not (folder / DATABASE).exists()
+
+
+@pytest.mark.slow
+def test_two_identical_campaign_processes_race_and_the_database_is_whole(tmp_path):
+    folder = tmp_path / "c"
+    child_code = ("import sys; from pathlib import Path; from test_campaign import TOY, "
+                  "toy_scenario; from icerisk.campaign.runner import PoolExecutor, "
+                  "run_campaign; run_campaign(toy_scenario(), 60, 2, Path(sys.argv[1]), "
+                  "PoolExecutor(TOY, 2), TOY)")
+    first = subprocess.Popen([sys.executable, "-c", child_code, str(folder)],
+                             env={**ENV, "TOY_SLEEP_S": "0.05"})
+    deadline = time.monotonic() + 60
+    while count_rows(folder / DATABASE) < 2:
+        assert time.monotonic() < deadline and first.poll() is None
+        time.sleep(0.02)
+    with pytest.raises(FolderBusyError, match=f"pid {first.pid}"):
+        run_campaign(toy_scenario(), 60, 2, folder, SerialExecutor(TOY), TOY)
+    assert first.wait(timeout=120) == 0
+    run_campaign(toy_scenario(), 60, 2, tmp_path / "whole", SerialExecutor(TOY), TOY)
+    assert rows_without_wall_time(folder) == rows_without_wall_time(tmp_path / "whole")
+
+
+def test_a_corrupt_database_is_a_message_in_campaign_export_and_analyze(tmp_path):
+    folder = tmp_path / "c"
+    toy_campaign(folder)
+    (folder / DATABASE).write_bytes(b"this is not a database\n" * 200)
+    damaged = "not a readable results database"
+    with pytest.raises(CampaignFolderError, match=damaged):
+        toy_campaign(folder)
+    for args in (["export", folder, "--csv", tmp_path / "x.csv"],
+                 ["analyze", folder, "--out", tmp_path / "a"]):
+        done = icerisk(*args)
+        assert done.returncode == 2 and damaged in done.stderr and no_traceback(done), args
+    assert not (tmp_path / "x.csv").exists()
+    (folder / MANIFEST).unlink()  # so that the command line meets the database first
+    done = icerisk("campaign", "paper-case", "--runs", 2, *SHORT, "--out", folder)
+    assert done.returncode == 2 and damaged in done.stderr and no_traceback(done)
+
+
+@pytest.mark.parametrize("content,message", [
+    ('{"scenario": {"name": "toy"', "not valid JSON"),
+    ("[1, 2, 3]", "not an icerisk manifest"),
+    ('"text"', "not an icerisk manifest"),
+    (b"\xff\xfe\x00binary", "not valid JSON"),
+])
+def test_a_damaged_manifest_is_refused_with_a_message(tmp_path, content, message):
+    folder = tmp_path / "c"
+    toy_campaign(folder, runs=5)
+    path = folder / MANIFEST
+    path.write_bytes(content if isinstance(content, bytes) else content.encode())
+    before = snapshot(folder)
+    with pytest.raises(CampaignFolderError, match=message):
+        toy_campaign(folder, runs=5)
+    assert snapshot(folder) == before
+
+
+@pytest.mark.parametrize("payload,message", [
+    (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR", "a binary file (NUL bytes)"),
+    (b"v_min_mps,alpha_max_deg\n\xff\xfe9\xff,3\n", "not UTF-8 text"),
+    (b"v_min_mps,alpha_max_deg,v_min_mps\n100,5,101\n", "'v_min_mps' appears more than once"),
+    (b"v_min_mps,alpha_max_deg\n100,5\n101\n", "row 3 has 1 fields, the header 2"),
+])
+def test_binary_and_malformed_csv_files_are_named_for_what_they_are(tmp_path, capsys, payload,
+                                                                   message):
+    src = tmp_path / "x.csv"
+    src.write_bytes(payload)
+    assert main(["analyze", str(src), "--out", str(tmp_path / "out")]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_a_bom_prefixed_csv_reads_like_the_same_file_without_it(tmp_path):
+    from icerisk.results import read_csv
+
+    rows = _good_rows()
+    plain = _csv(tmp_path / "plain.csv", ["v_min_mps", "alpha_max_deg"], rows)
+    bom = _csv(tmp_path / "bom.csv", ["v_min_mps", "alpha_max_deg"], rows, "utf-8-sig")
+    assert bom.read_bytes().startswith(b"\xef\xbb\xbf")
+    assert read_csv(bom) == read_csv(plain) and len(read_csv(plain)["v_min_mps"]) == 40
+
+
+def test_an_exported_csv_with_failed_runs_reads_its_ok_runs_and_counts_the_rest(tmp_path):
+    from icerisk.results import read_csv_with_exclusions
+
+    folder = tmp_path / "c"
+    run_campaign(toy_scenario(), 40, 3, folder, SerialExecutor(CRASHY), CRASHY)
+    assert main(["export", str(folder), "--csv", str(tmp_path / "all.csv")]) == 0
+    data, excluded = read_csv_with_exclusions(tmp_path / "all.csv")
+    crashes = sum(1 for eta, _ in _toy_draws(toy_scenario(), 40, 3) if eta > 0.26)
+    assert excluded["ground_impact"] == crashes > 0
+    assert len(data["v_min_mps"]) == 40 - crashes
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--runs", "1e11"], "'1e11' is not a whole number"),
+    (["--runs", "100000000000"], "outside the allowed range [1, 10000000]"),
+    (["--runs", "0"], "outside the allowed range [1, 10000000]"),
+    (["--runs", "5", "--workers", "0"], "--workers: 0 is outside the allowed range [1, 1024]"),
+    (["--runs", "5", "--seed", "-1"], "--seed: -1 is outside the allowed range >= 0"),
+])
+def test_bad_counts_are_refused_by_the_parser_before_any_work(tmp_path, capsys, args, message):
+    with pytest.raises(SystemExit) as stop:
+        main(["campaign", "paper-case", *args, "--out", str(tmp_path / "c")])
+    assert stop.value.code == 2 and message in capsys.readouterr().err
+    assert not (tmp_path / "c").exists()
+
+
+def test_hud_on_a_bad_time_series_is_a_message(tmp_path):
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "timeseries.csv").write_bytes(b"\x00\x01garbage")
+    done = icerisk("hud", run, "--out", tmp_path / "hud")
+    assert done.returncode == 2 and no_traceback(done), done.stderr
+    done = icerisk("hud", run, "--out", tmp_path / "hud", "--every-s", "0.001")
+    assert done.returncode == 2 and "below the minimum 0.5 s" in done.stderr
+
+
+# --------------------------------------------------------- 10. silent waits, late failures
+def test_study_boot_zero_and_workers_zero_fail_before_any_flight(tmp_path):
+    for args, message in ((["--boot", "0"], "--boot: 0 is outside the allowed range >= 1"),
+                          (["--workers", "0"], "--workers: 0 is outside")):
+        done = icerisk("study", "paper-case", "--runs", 30, *args, "--out", tmp_path / "s")
+        assert done.returncode == 2 and message in done.stderr, done.stderr
+        assert not (tmp_path / "s").exists()
+    from icerisk.study.options import StudyOptions
+    from icerisk.study.pipeline import check_options
+
+    with pytest.raises(ValueError, match="--boot must be >= 1"):
+        check_options(StudyOptions("paper-case", runs=30, n_boot_gof=0))
+
+
+def test_a_scenario_without_random_fields_says_its_runs_are_identical(tmp_path):
+    import io
+
+    from icerisk.scenario import build
+
+    stream = io.StringIO()
+    run_campaign(build({"scenario": {"name": "fixed"}}, "fixed.toml"), 3, 0, tmp_path / "c",
+                 SerialExecutor(TOY), TOY, stream=stream)
+    assert "no random field: the 3 runs are identical flights" in stream.getvalue()
+
+
+@pytest.mark.slow
+@pytest.mark.dask
+def test_a_dask_cluster_without_workers_says_so_instead_of_waiting(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    from icerisk.campaign.runner import DaskExecutor
+
+    with distributed.LocalCluster(n_workers=0, processes=False, dashboard_address=None,
+                                  host="127.0.0.1") as cluster:
+        executor = DaskExecutor(TOY, cluster.scheduler_address, worker_timeout_s=2.0)
+        start = time.monotonic()
+        with pytest.raises(TimeoutError, match="no Dask worker joined the scheduler"):
+            run_campaign(toy_scenario(), 4, 0, tmp_path / "c", executor, TOY)
+        assert time.monotonic() - start < 30
+
+
+def test_manifest_differences_name_each_scenario_field():
+    old = {"scenario": {"values": {"icing": {"shape": "all"}, "pilot": {"tau_s": 0.2}},
+                        "distributions": {"icing.eta_final": {"low": 0.1}}}, "root_seed": 1}
+    new = {"scenario": {"values": {"icing": {"shape": "tail"}, "pilot": {"tau_s": 0.2}},
+                        "distributions": {"icing.eta_final": {"low": 0.2}}}, "root_seed": 2}
+    text = manifest.differences(old, new)
+    assert "scenario field icing.shape: 'all' there, 'tail' now" in text
+    assert "distribution icing.eta_final.low: 0.1 there, 0.2 now" in text
+    assert "a different root_seed (1 there, 2 now)" in text
+    assert "pilot" not in text
+
+
+def test_pool_workers_ignore_sigint_and_exit_when_the_parent_is_gone():
+    """The pool initialiser's promises, in a worker forked by a process that is then killed."""
+    code = (
+        "import os, signal, sys, time\n"
+        "from icerisk.campaign import runner\n"
+        "if os.fork() == 0:\n"  # the 'campaign'
+        "    if os.fork() == 0:\n"  # its 'worker'
+        "        runner.init_worker('test_campaign:toy', os.getppid())\n"
+        "        ignored = signal.getsignal(signal.SIGINT) is signal.SIG_IGN\n"
+        "        print('worker', os.getpid(), ignored, flush=True)\n"
+        "        time.sleep(60)\n"
+        "        os._exit(0)\n"
+        "    print('campaign', os.getpid(), flush=True)\n"
+        "    time.sleep(60)\n"
+        "    os._exit(0)\n"
+    )
+    top = subprocess.Popen([sys.executable, "-c", code], env=ENV, stdout=subprocess.PIPE,
+                           text=True)
+    seen = dict(line.split(maxsplit=1) for line in (top.stdout.readline(),
+                                                      top.stdout.readline()))
+    campaign, (worker, ignored) = int(seen["campaign"]), seen["worker"].split()
+    worker = int(worker)
+    assert ignored == "True" and alive({worker, campaign}) == {worker, campaign}
+    os.kill(campaign, signal.SIGKILL)
+    assert _gone_within({worker}, 3.0) == set()
+    top.wait(timeout=10)
+    top.stdout.close()
