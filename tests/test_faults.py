@@ -42,7 +42,8 @@ class CrashyBackend:
     """The toy's closed-form flight, but a run with eta_final > 0.26 ends in ground impact.
 
     v_min = 100 - 100 eta (m/s) against V_c = 75 m/s and alpha_max = 10 + 20 tau (deg) against
-    alpha_c = 15 deg: an ok run exceeds a limit when tau > 0.25; eta > 0.26 is a crash.
+    alpha_c = 15 deg: an ok run exceeds a limit when eta > 0.25 or tau > 0.25; eta > 0.26 is a
+    crash.
     """
 
     name = "crashy"
@@ -206,6 +207,15 @@ def _wait_for_rows(child, database: Path, n: int, timeout_s: float = 120.0) -> s
     return workers
 
 
+def _kill(pids: set[int]) -> None:
+    """End what a failed test left running (the test's own processes, by pid)."""
+    for pid in alive(pids):
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+
+
 def _gone_within(pids: set[int], seconds: float) -> set[int]:
     deadline = time.monotonic() + seconds
     while alive(pids) and time.monotonic() < deadline:
@@ -222,8 +232,11 @@ def test_sigkill_of_the_campaign_leaves_no_orphan_and_resumes_to_the_same_databa
     child.wait()
     # The workers die with their parent (PR_SET_PDEATHSIG, and a parent watch as a fallback):
     # within 3 s, whereas before they lived on for ever under init (ps --ppid 1).
-    assert _gone_within(workers, 3.0) == set()
-    assert not workers & children(1)
+    try:
+        assert _gone_within(workers, 3.0) == set()
+        assert not workers & alive(children(1))  # none lives on under init (zombies are dead)
+    finally:
+        _kill(workers)
     assert count_rows(killed / DATABASE) < 40
     for folder in (killed, whole):
         done = icerisk("campaign", "paper-case", "--runs", 40, "--seed", 4, "--workers", 2,
@@ -248,7 +261,10 @@ def test_sigterm_and_sigint_end_the_campaign_cleanly_with_how_to_resume(tmp_path
     assert child.returncode == code
     assert "Traceback" not in err
     assert f"stopped by {name}" in err and "rerun the same command to resume" in err
-    assert _gone_within(workers, 3.0) == set()
+    try:
+        assert _gone_within(workers, 3.0) == set()
+    finally:
+        _kill(workers)
     done = icerisk("campaign", "paper-case", "--runs", 60, "--seed", 4, "--workers", 2, *SHORT,
                    "--out", folder)
     assert done.returncode == 0 and "60 ok" in done.stdout, done.stderr
@@ -346,7 +362,8 @@ def test_analyze_says_how_many_runs_were_excluded_and_why(tmp_path):
     assert record["excluded_from_fits"]["counted_as_risk_events"] == accepts_excluded_runs()
     empirical = record["risk"]["empirical"]
     ok_exceed = sum(1 for run in _toy_draws(scenario, 80, 3)
-                    if run[0] <= 0.26 and 10.0 + 20.0 * run[1] > 15.0)
+                    if run[0] <= 0.26 and (100.0 - 100.0 * run[0] < 75.0
+                                           or 10.0 + 20.0 * run[1] > 15.0))
     if accepts_excluded_runs():  # ground impacts are losses: events of the empirical risk
         assert empirical["k"] == ok_exceed + crashes and empirical["n"] == 80
         assert "counted in the empirical and joint risk" in done.stdout
@@ -557,7 +574,7 @@ def test_a_dask_cluster_without_workers_says_so_instead_of_waiting(tmp_path):
     distributed = pytest.importorskip("distributed")
     from icerisk.campaign.runner import DaskExecutor
 
-    with distributed.LocalCluster(n_workers=0, processes=False, dashboard_address=None,
+    with distributed.LocalCluster(n_workers=0, processes=True, dashboard_address=None,
                                   host="127.0.0.1") as cluster:
         executor = DaskExecutor(TOY, cluster.scheduler_address, worker_timeout_s=2.0)
         start = time.monotonic()
@@ -602,6 +619,9 @@ def test_pool_workers_ignore_sigint_and_exit_when_the_parent_is_gone():
     worker = int(worker)
     assert ignored == "True" and alive({worker, campaign}) == {worker, campaign}
     os.kill(campaign, signal.SIGKILL)
-    assert _gone_within({worker}, 3.0) == set()
-    top.wait(timeout=10)
-    top.stdout.close()
+    try:
+        assert _gone_within({worker}, 3.0) == set()
+    finally:
+        _kill({worker})
+        top.wait(timeout=10)
+        top.stdout.close()
