@@ -109,11 +109,16 @@ def add_seed(parser: argparse.ArgumentParser, default: int = 0) -> None:
 
 
 def add_runs(parser: argparse.ArgumentParser, what: str, *, default: int | None = None,
-             minimum: int = 1) -> None:
-    """Add ``--runs N`` (required when ``default`` is None), stating its allowed range."""
-    text = (f"{what} ({minimum} to {MAX_RUNS:,}"
+             minimum: int = 1, maximum: int = MAX_RUNS, parser_checks: bool = True) -> None:
+    """Add ``--runs N`` (required when ``default`` is None), stating its allowed range.
+
+    The parser refuses a value outside the range unless ``parser_checks`` is False (for a
+    command whose own check gives the message).
+    """
+    text = (f"{what} ({minimum} to {maximum:,}"
             + (f"; default {default})" if default is not None else ")"))
-    parser.add_argument("--runs", type=bounded_int(minimum, MAX_RUNS), metavar="N",
+    kind = bounded_int(minimum, maximum) if parser_checks else int
+    parser.add_argument("--runs", type=kind, metavar="N",
                         default=default, required=default is None, help=text)
 
 

@@ -32,7 +32,8 @@ def register(subparsers) -> None:
         "compare.md, overlay.png and qq.png into --out.",
     )
     options.add_scenario(parser)
-    options.add_runs(parser, "number of draws, at most 100000", minimum=30)
+    options.add_runs(parser, "number of draws", minimum=30, maximum=100_000,
+                     parser_checks=False)  # icerisk.study.compare checks and says why
     options.add_seed(parser, default=1)
     parser.add_argument(
         "--overlay", type=options.bounded_int(0, 10), default=3,

@@ -6,25 +6,35 @@ import argparse
 import json
 import sys
 
-from icerisk.fdm.session import FDMError
+from icerisk.aircraft import WEIGHT_RANGE_LBF
+from icerisk.fdm.session import IC_LIMITS, FDMError
+
+
+def _range(name: str) -> str:
+    low, high = IC_LIMITS[name]
+    return f"{low:g} to {high:g}"
 
 
 def add_condition_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the flight-condition options shared by ``trim`` and ``modes``."""
     altitude = parser.add_mutually_exclusive_group()
     altitude.add_argument("--altitude-m", type=float, metavar="H",
-                          help="altitude above sea level (m); default: the study point")
+                          help=f"altitude above sea level (m, {_range('altitude_m')}); "
+                               "default: the study point")
     altitude.add_argument("--altitude-ft", type=float, metavar="H",
-                          help="altitude above sea level (ft), instead of --altitude-m")
+                          help=f"altitude above sea level (ft, {_range('altitude_ft')}), "
+                               "instead of --altitude-m")
     speed = parser.add_mutually_exclusive_group()
     speed.add_argument("--speed-mps", type=float, metavar="V",
-                       help="true airspeed (m/s); default: the study point")
+                       help=f"true airspeed (m/s, {_range('speed_mps')}); default: the study "
+                            "point")
     speed.add_argument("--mach", type=float, metavar="M",
-                       help="Mach number, instead of --speed-mps")
+                       help=f"Mach number ({_range('mach')}), instead of --speed-mps")
     parser.add_argument("--flaps-deg", type=float, metavar="F",
                         help="flap setting (deg, one of 0/1/5/10/20/25/30); default: study")
     parser.add_argument("--weight-lbf", type=float, metavar="W",
-                        help="gross weight (lbf); default: the study configuration")
+                        help=f"gross weight (lbf, {WEIGHT_RANGE_LBF[0]:,.0f} to "
+                             f"{WEIGHT_RANGE_LBF[1]:,.0f}); default: the study configuration")
     parser.add_argument("--eta", type=float, default=0.0, metavar="E",
                         help="icing severity factor (0 clean .. 0.4); default 0")
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
