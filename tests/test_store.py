@@ -63,11 +63,26 @@ def test_csv_export_has_one_row_per_run(tmp_path):
 
 
 def test_parquet_export(tmp_path):
-    pytest.importorskip("pyarrow")
+    """The Parquet file holds exactly the database's rows (pyarrow: the 'parquet'/'test' extra)."""
+    pq = pytest.importorskip("pyarrow.parquet")
     path = tmp_path / "r.sqlite"
     with ResultStore(path, KEYS) as store:
-        store.add(record(0))
-    assert export_parquet(path, tmp_path / "out.parquet") == 1
+        for i in range(4):
+            store.add(record(i))
+        store.add(record(4, "trim_failed"))
+        expected = store.rows()
+        names = store.column_names
+    assert export_parquet(path, tmp_path / "out.parquet") == 5
+    table = pq.read_table(tmp_path / "out.parquet")
+    assert table.column_names == names
+    rows = table.to_pylist()
+    assert [r["run_index"] for r in rows] == list(range(5))
+    for got, want in zip(rows, expected, strict=True):
+        for name in names:  # exact: the same doubles; NULL extremes stay missing (None)
+            if isinstance(want[name], float) and math.isnan(want[name]):
+                assert got[name] is None, name
+            else:
+                assert got[name] == want[name], name
 
 
 def test_parquet_without_pyarrow_says_so(tmp_path, monkeypatch):
