@@ -79,3 +79,16 @@ def test_pool_campaign_equals_in_process_flights_and_exports(tmp_path, capsys):
         for key in ("v_min_mps", "alpha_max_deg", "altitude_loss_m", "nz_max_g", "seed",
                     "draw.pilot.tau_s"):
             assert float(row[key]) == mine[key] or (math.isnan(mine[key]) and row[key] == "")
+
+
+def test_campaign_json_prints_one_summary_on_stdout(tmp_path, capsys):
+    args = ["campaign", "paper-case", "--runs", "3", "--seed", "2", "--workers", "1", *SHORT,
+            "--out", str(tmp_path / "c"), "--json"]
+    assert main(args) == 0
+    captured = capsys.readouterr()
+    summary = json.loads(captured.out)
+    assert summary["counts"] == {"ok": 3} and (summary["flown"], summary["skipped"]) == (3, 0)
+    assert "3 runs flown now" in captured.err
+    assert main(args) == 0  # resumed: nothing to fly
+    again = json.loads(capsys.readouterr().out)
+    assert (again["flown"], again["skipped"], again["counts"]) == (0, 3, {"ok": 3})

@@ -92,3 +92,22 @@ def test_analyze_reports_bad_files_clearly(tmp_path, capsys, columns, message):
     err = capsys.readouterr().err
     assert message in err and "bad.csv" in err
     assert not (tmp_path / "out").exists()  # nothing written before the checks pass
+
+
+@pytest.mark.slow
+def test_analyze_json_alone_prints_one_summary_equal_to_analysis_json(tmp_path, capsys):
+    v, a = _sample(60, 4)
+    src = _write_csv(tmp_path / "runs.csv", {"v_min_mps": v, "alpha_max_deg": a,
+                                             "v_c_mps": np.full(60, V_C),
+                                             "alpha_c_deg": np.full(60, ALPHA_C)})
+    assert main(["analyze", str(src), "--out", str(tmp_path / "out"), "--json", *FAST]) == 0
+    captured = capsys.readouterr()
+    summary = json.loads(captured.out)  # stdout is exactly one JSON document
+    assert "runs analysed" in captured.err  # the text went to stderr
+    record = json.loads((tmp_path / "out" / "analysis.json").read_text())
+    assert summary["n"] == record["n"] == 60
+    assert summary["excluded_from_fits"] == record["excluded_from_fits"]
+    assert summary["excluded_from_fits"]["total"] == 0
+    for key in ("v_min", "alpha_max", "joint", "empirical"):
+        assert summary["risk"][key]["p"] == record["risk"][key]["p"]
+        assert summary["risk"][key]["level"] == record["risk"][key]["level"]
