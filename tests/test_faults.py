@@ -313,7 +313,8 @@ def test_random_trim_conditions_give_the_same_extremes_on_one_and_two_workers(tm
 
 
 # ------------------------------------------------- 5. study paths inside the study folder
-def test_study_window_paths_stay_inside_the_study_and_are_checked_before_flying(tmp_path):
+def test_study_window_paths_stay_inside_the_study_and_are_checked_before_flying(tmp_path,
+                                                                                  capsys):
     from icerisk.study.options import StudyOptions
     from icerisk.study.pipeline import check_options, window_folders
     from icerisk.window.run import spec_path
@@ -331,9 +332,9 @@ def test_study_window_paths_stay_inside_the_study_and_are_checked_before_flying(
     with pytest.raises(ValueError, match="have the same name 'window-case1'"):
         check_options(StudyOptions("paper-case", windows=("window-case1",
                                                           str(tmp_path / "copy.toml"))))
-    done = icerisk("study", "paper-case", "--runs", 30, "--window", tmp_path / "missing.toml",
-                   "--out", study)
-    assert done.returncode == 2 and "missing.toml" in done.stderr and no_traceback(done)
+    assert main(["study", "paper-case", "--runs", "30", "--window", str(tmp_path / "missing.toml"),
+                 "--out", str(study)]) == 2
+    assert "missing.toml" in capsys.readouterr().err
     assert not study.exists()  # refused before the folder, the campaign or any flight
 
 
@@ -449,21 +450,21 @@ def test_two_identical_campaign_processes_race_and_the_database_is_whole(tmp_pat
     assert rows_without_wall_time(folder) == rows_without_wall_time(tmp_path / "whole")
 
 
-def test_a_corrupt_database_is_a_message_in_campaign_export_and_analyze(tmp_path):
+def test_a_corrupt_database_is_a_message_in_campaign_export_and_analyze(tmp_path, capsys):
     folder = tmp_path / "c"
     toy_campaign(folder)
     (folder / DATABASE).write_bytes(b"this is not a database\n" * 200)
     damaged = "not a readable results database"
     with pytest.raises(CampaignFolderError, match=damaged):
         toy_campaign(folder)
-    for args in (["export", folder, "--csv", tmp_path / "x.csv"],
-                 ["analyze", folder, "--out", tmp_path / "a"]):
-        done = icerisk(*args)
-        assert done.returncode == 2 and damaged in done.stderr and no_traceback(done), args
-    assert not (tmp_path / "x.csv").exists()
-    (folder / MANIFEST).unlink()  # so that the command line meets the database first
-    done = icerisk("campaign", "paper-case", "--runs", 2, *SHORT, "--out", folder)
+    done = icerisk("export", folder, "--csv", tmp_path / "x.csv")  # the real command line
     assert done.returncode == 2 and damaged in done.stderr and no_traceback(done)
+    assert not (tmp_path / "x.csv").exists()
+    (folder / MANIFEST).unlink()  # so that the campaign meets the database first
+    for args in (["analyze", folder, "--out", tmp_path / "a"],
+                 ["campaign", "paper-case", "--runs", "2", *SHORT, "--out", folder]):
+        assert main([str(a) for a in args]) == 2, args
+        assert damaged in capsys.readouterr().err, args
 
 
 @pytest.mark.parametrize("content,message", [
@@ -533,22 +534,23 @@ def test_bad_counts_are_refused_by_the_parser_before_any_work(tmp_path, capsys, 
     assert not (tmp_path / "c").exists()
 
 
-def test_hud_on_a_bad_time_series_is_a_message(tmp_path):
+def test_hud_on_a_bad_time_series_is_a_message(tmp_path, capsys):
     run = tmp_path / "run"
     run.mkdir()
     (run / "timeseries.csv").write_bytes(b"\x00\x01garbage")
-    done = icerisk("hud", run, "--out", tmp_path / "hud")
-    assert done.returncode == 2 and no_traceback(done), done.stderr
-    done = icerisk("hud", run, "--out", tmp_path / "hud", "--every-s", "0.001")
-    assert done.returncode == 2 and "below the minimum 0.5 s" in done.stderr
+    assert main(["hud", str(run), "--out", str(tmp_path / "hud")]) == 2
+    assert "icerisk hud: " in capsys.readouterr().err
+    assert main(["hud", str(run), "--out", str(tmp_path / "hud"), "--every-s", "0.001"]) == 2
+    assert "below the minimum 0.5 s" in capsys.readouterr().err
 
 
 # --------------------------------------------------------- 10. silent waits, late failures
-def test_study_boot_zero_and_workers_zero_fail_before_any_flight(tmp_path):
+def test_study_boot_zero_and_workers_zero_fail_before_any_flight(tmp_path, capsys):
     for args, message in ((["--boot", "0"], "--boot: 0 is outside the allowed range >= 1"),
                           (["--workers", "0"], "--workers: 0 is outside")):
-        done = icerisk("study", "paper-case", "--runs", 30, *args, "--out", tmp_path / "s")
-        assert done.returncode == 2 and message in done.stderr, done.stderr
+        with pytest.raises(SystemExit) as stop:
+            main(["study", "paper-case", "--runs", "30", *args, "--out", str(tmp_path / "s")])
+        assert stop.value.code == 2 and message in capsys.readouterr().err
         assert not (tmp_path / "s").exists()
     from icerisk.study.options import StudyOptions
     from icerisk.study.pipeline import check_options
