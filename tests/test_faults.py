@@ -585,6 +585,56 @@ def test_a_dask_cluster_without_workers_says_so_instead_of_waiting(tmp_path):
         assert time.monotonic() - start < 30
 
 
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+@pytest.mark.slow
+@pytest.mark.dask
+def test_a_lost_dask_scheduler_is_one_message_and_relabels_no_run(tmp_path):
+    pytest.importorskip("distributed")
+    from icerisk.campaign.runner import DaskExecutor, SchedulerLostError
+
+    dask = str(Path(sys.executable).parent / "dask")
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    env = {**ENV, "TOY_SLEEP_S": "0.1"}
+    scheduler = subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                                  "--dashboard-address", "127.0.0.1:0"], env=env,
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    worker = subprocess.Popen([dask, "worker", address, "--nworkers", "1", "--nthreads", "1",
+                               "--host", "127.0.0.1", "--dashboard-address", "127.0.0.1:0"],
+                              env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    folder = tmp_path / "c"
+    try:
+        def kill_when_started():
+            deadline = time.monotonic() + 60
+            while count_rows(folder / DATABASE) < 5 and time.monotonic() < deadline:
+                time.sleep(0.05)
+            scheduler.kill()
+
+        import threading
+
+        killer = threading.Thread(target=kill_when_started, daemon=True)
+        killer.start()
+        executor = DaskExecutor(TOY, address, connect_timeout_s=3.0)
+        with pytest.raises(SchedulerLostError, match=f"lost the Dask scheduler {address}"):
+            run_campaign(toy_scenario(), 200, 0, folder, executor, TOY)
+        killer.join()
+    finally:
+        for process in (scheduler, worker):
+            process.kill()
+            process.wait()
+    db = sqlite3.connect(folder / DATABASE)
+    statuses = dict(db.execute("SELECT status, COUNT(*) FROM runs GROUP BY status"))
+    db.close()
+    assert set(statuses) == {"ok"} and 5 <= statuses["ok"] < 200  # no run turned into 'error'
+
+
 def test_manifest_differences_name_each_scenario_field():
     old = {"scenario": {"values": {"icing": {"shape": "all"}, "pilot": {"tau_s": 0.2}},
                         "distributions": {"icing.eta_final": {"low": 0.1}}}, "root_seed": 1}

@@ -31,6 +31,7 @@ or the order.
 from __future__ import annotations
 
 import ctypes
+import logging
 import os
 import signal
 import sys
@@ -38,7 +39,7 @@ import threading
 import time
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, CancelledError, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from multiprocessing import get_context
@@ -258,6 +259,10 @@ class PoolExecutor:
         pool.shutdown(wait=True, cancel_futures=True)
 
 
+class SchedulerLostError(ConnectionError):
+    """The Dask scheduler went away during the campaign (the runs stored so far are kept)."""
+
+
 class DaskExecutor:
     """Fly the runs on a Dask distributed cluster.
 
@@ -288,6 +293,11 @@ class DaskExecutor:
                                "'icerisk[dask]')") from error
         client = (self.address if isinstance(self.address, Client)
                   else Client(self.address, timeout=self.connect_timeout_s))
+        # distributed logs its reconnection attempts with tracebacks when the scheduler goes
+        # away; the campaign says so itself in one line (SchedulerLostError)
+        client_log = logging.getLogger("distributed.client")
+        level = client_log.level
+        client_log.setLevel(logging.CRITICAL)
         try:
             try:
                 client.wait_for_workers(1, timeout=self.worker_timeout_s)
@@ -312,11 +322,16 @@ class DaskExecutor:
                 else:
                     while pending and len(in_flight) < 2 * workers:
                         submit(pending.popleft(), False)
-                done = wait(list(in_flight), return_when="FIRST_COMPLETED").done
+                try:
+                    done = wait(list(in_flight), return_when="FIRST_COMPLETED").done
+                except (CancelledError, OSError) as error:
+                    raise self._lost(client, error) from None
                 for future in done:
                     batch, alone = in_flight.pop(future)
                     try:
                         yield from future.result()
+                    except (CancelledError, OSError) as error:  # not the run's failure
+                        raise self._lost(client, error) from None
                     except Exception as error:
                         died = type(error).__name__ == "KilledWorker"
                         if died and not alone:  # queued on a dying worker, or the culprit
@@ -329,6 +344,16 @@ class DaskExecutor:
         finally:
             if client is not self.address:
                 client.close()
+            client_log.setLevel(level)
+
+    def _lost(self, client, error: BaseException) -> SchedulerLostError:
+        reason = str(error).strip().splitlines()[0] if str(error).strip() else ""
+        address = (self.address if isinstance(self.address, str)
+                   else getattr(getattr(client, "scheduler", None), "address", "?"))
+        return SchedulerLostError(
+            f"lost the Dask scheduler {address} ({type(error).__name__}"
+            f"{': ' + reason if reason else ''}); the runs finished so far are stored: restart "
+            "the cluster and rerun the same command to resume")
 
 
 @dataclass

@@ -62,6 +62,9 @@ def main(argv: list[str] | None = None) -> int:
                 if args.command in RESUMABLE else "")
         print(f"icerisk {args.command}: stopped by {name}{hint}", file=sys.stderr)
         return 143 if isinstance(stop, Terminated) else 130
+    except ConnectionError as error:  # e.g. the Dask scheduler went away
+        print(f"icerisk {args.command}: {error}", file=sys.stderr)
+        return 1
     finally:
         signal.signal(signal.SIGTERM, previous)
 

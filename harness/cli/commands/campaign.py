@@ -9,7 +9,7 @@ from pathlib import Path
 from icerisk import scenario as scenario_mod
 from icerisk.campaign.lock import FolderBusyError
 from icerisk.campaign.manifest import CampaignFolderError
-from icerisk.campaign.runner import make_executor, run_campaign
+from icerisk.campaign.runner import SchedulerLostError, make_executor, run_campaign
 from icerisk.cli import options
 from icerisk.flight.backend import resolve_factory
 
@@ -26,6 +26,9 @@ def run(args: argparse.Namespace) -> int:
             ValueError) as error:
         print(f"icerisk campaign: {error}", file=sys.stderr)
         return 2
+    except SchedulerLostError as error:
+        print(f"icerisk campaign: {error}", file=sys.stderr)
+        return 1
     except (OSError, TimeoutError) as error:  # e.g. no Dask scheduler at --scheduler
         print(f"icerisk campaign: {type(error).__name__}: {error}; rerun the same command to "
               "resume", file=sys.stderr)
