@@ -111,3 +111,42 @@ def test_analyze_json_alone_prints_one_summary_equal_to_analysis_json(tmp_path, 
     for key in ("v_min", "alpha_max", "joint", "empirical"):
         assert summary["risk"][key]["p"] == record["risk"][key]["p"]
         assert summary["risk"][key]["level"] == record["risk"][key]["level"]
+
+
+@pytest.mark.parametrize("accepts", [False, True])
+def test_excluded_runs_are_passed_only_to_an_analyze_that_takes_them(monkeypatch, accepts):
+    """The guard on analyze()'s signature, both ways, with a stand-in that records its call."""
+    from icerisk import results
+    from icerisk.stats import analysis
+
+    calls = []
+
+    class Result:
+        summary: dict
+
+    def plain(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *, seed=0):
+        calls.append({"seed": seed})
+        result = Result()
+        result.summary = {"n": len(v_min_mps)}
+        return result
+
+    def taking(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *, seed=0,
+               excluded_runs=None):
+        calls.append({"seed": seed, "excluded_runs": excluded_runs})
+        result = Result()
+        result.summary = {"n": len(v_min_mps)}
+        return result
+
+    monkeypatch.setattr(analysis, "analyze", taking if accepts else plain)
+    data = {"v_min_mps": [90.0] * 30, "alpha_max_deg": [9.0] * 30}
+    result = results.analyze_sample(data, {"ground_impact": 4, "trim_failed": 1}, seed=3)
+    expected = {"ground_impact": 4, "non_finite": 0, "trim_failed": 1, "error": 0,
+                "worker_died": 0}
+    assert calls == ([{"seed": 3, "excluded_runs": expected}] if accepts else [{"seed": 3}])
+    record = result.summary["excluded_from_fits"]
+    assert record["total"] == 5 and record["counts"] == {"ground_impact": 4, "trim_failed": 1}
+    assert record["counted_as_risk_events"] is accepts
+    lines = results.exclusion_lines({"ground_impact": 4, "trim_failed": 1})
+    assert lines[0] == ("5 runs excluded from the fits (no extremes to fit): 4 ground_impact, "
+                        "1 trim_failed")
+    assert ("counted in the empirical and joint risk" in lines[-1]) is accepts

@@ -133,10 +133,6 @@ class ResultStore:
         """Return ``{status: number of runs}``."""
         return dict(self._db.execute("SELECT status, COUNT(*) FROM runs GROUP BY status"))
 
-    def identity(self) -> dict[str, Any] | None:
-        """The campaign identity stored with the runs (None if the database has none)."""
-        return stored_identity(self._db)
-
     @property
     def column_names(self) -> list[str]:
         """The table's column names, in order."""
