@@ -96,10 +96,16 @@ def test_report_loads_in_a_browser_with_every_section(study):
 @pytest.mark.slow
 def test_rerun_resumes_and_other_seed_is_refused(study):
     before = (study / "analysis" / "analysis.json").read_text()
-    _icerisk("study", "paper-case", "--runs", "30", "--factor-runs", "30", "--window-grid", "3",
-             "--compare-runs", "30", "--boot", "19", "--workers", "2", *_set_args(),
-             "--out", str(study))
+    again = _icerisk("study", "paper-case", "--runs", "30", "--factor-runs", "30",
+                     "--window-grid", "3", "--compare-runs", "30", "--boot", "19", "--workers",
+                     "2", *_set_args(), "--out", str(study), "--json")
     assert (study / "analysis" / "analysis.json").read_text() == before
+    summary = json.loads(again.stdout)  # --json: one JSON document on stdout
+    analysis = json.loads(before)
+    assert sum(summary["counts"].values()) == 30
+    assert summary["risk"]["joint"]["p"] == analysis["risk"]["joint"]["p"]
+    assert summary["excluded_from_fits"] == analysis["excluded_from_fits"]
+    assert summary["report"]["html"].endswith("report.html")
     refused = _icerisk("study", "paper-case", "--runs", "30", "--seed", "7", *_set_args(),
                        "--out", str(study), check=False)
     assert refused.returncode == 2 and "seed" in refused.stderr

@@ -9,13 +9,17 @@ Executors
   one at a time in a fresh pool, so the run that kills its worker is identified exactly and
   recorded as ``worker_died``; every other run is flown normally. A pool found broken when a
   batch is submitted (its worker died between two submissions) is handled the same way; the
-  batch that was being submitted never flew and goes back to the queue.
+  batch that was being submitted never flew and goes back to the queue. Workers ignore SIGINT and
+  die with the campaign process however it ends (:func:`init_worker`); an interrupt (SIGINT,
+  SIGTERM) of the campaign kills them and cancels the queued runs, the committed runs stay.
 - :class:`DaskExecutor`: a Dask ``distributed`` cluster (``--scheduler tcp://host:port``). Each
   worker process builds its backend on first use and flies one run at a time (a lock serialises
   threads, so start workers with ``--nthreads 1``). A task whose worker dies is retried by Dask;
   after Dask's ``allowed-failures`` its runs are flown again one at a time with nothing else in
   flight (tasks queued on a dying worker fail with it), and a run that still kills its worker is
-  recorded as ``worker_died``.
+  recorded as ``worker_died``. A scheduler that does not answer, or has no worker, is an error
+  after a timeout; a scheduler lost during the campaign ends it with
+  :class:`SchedulerLostError` (the runs stored so far are kept, none is relabelled).
 
 Runs are sent in batches of the backend's ``preferred_batch_size`` (a class attribute; 1 when
 absent, as for JSBSim; the batched native model flies a batch as arrays), or of an even share
