@@ -522,8 +522,8 @@ def test_an_exported_csv_with_failed_runs_reads_its_ok_runs_and_counts_the_rest(
 
 @pytest.mark.parametrize("args,message", [
     (["--runs", "1e11"], "'1e11' is not a whole number"),
-    (["--runs", "100000000000"], "outside the allowed range [1, 10000000]"),
-    (["--runs", "0"], "outside the allowed range [1, 10000000]"),
+    (["--runs", "100000000000"], "outside the allowed range [1, 1000000]"),
+    (["--runs", "0"], "outside the allowed range [1, 1000000]"),
     (["--runs", "5", "--workers", "0"], "--workers: 0 is outside the allowed range [1, 1024]"),
     (["--runs", "5", "--seed", "-1"], "--seed: -1 is outside the allowed range >= 0"),
 ])
