@@ -109,8 +109,22 @@ def draws(scenario: Scenario, root_seed: int, n_runs: int,
             for row, i in enumerate(indices)]
 
 
+#: Largest campaign. Every run's draws are built, validated and held in memory before the first
+#: flight: 2.4 KB and 0.6 ms per run of the paper case (measured), so 1,000,000 runs take 2.4 GB
+#: and 10 minutes before flying; more would end in a MemoryError, not a campaign.
+MAX_RUNS = 1_000_000
+
+
 def resolved_runs(scenario: Scenario, root_seed: int, n_runs: int,
                   indices: np.ndarray | list[int] | None = None) -> list[ResolvedScenario]:
-    """Return the :class:`ResolvedScenario` of each requested run (draws applied, validated)."""
+    """Return the :class:`ResolvedScenario` of each requested run (draws applied, validated).
+
+    Raises
+    ------
+    ValueError
+        If ``n_runs`` is outside ``[1, MAX_RUNS]``.
+    """
+    if not 1 <= n_runs <= MAX_RUNS:
+        raise ValueError(f"runs = {n_runs} is outside the allowed range [1, {MAX_RUNS}]")
     return [scenario.resolve(d.values, run_index=d.run_index, seed=d.seed)
             for d in draws(scenario, root_seed, n_runs, indices)]

@@ -14,12 +14,12 @@ import math
 import sys
 from pathlib import Path
 
+from icerisk.campaign import sampling
+
 #: Flight models a sub-command can fly on.
 BACKENDS = ("jsbsim", "native")
-#: Largest --runs accepted. Every run's draws are built and validated before the first flight and
-#: held in memory: 2.4 KB and 0.6 ms per run of the paper case (measured), so 1,000,000 runs take
-#: 2.4 GB and 10 minutes before flying; more would end in a MemoryError, not a campaign.
-MAX_RUNS = 1_000_000
+#: Largest --runs accepted (see :data:`icerisk.campaign.sampling.MAX_RUNS`).
+MAX_RUNS = sampling.MAX_RUNS
 #: Largest --workers accepted.
 MAX_WORKERS = 1024
 
