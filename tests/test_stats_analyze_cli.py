@@ -92,3 +92,53 @@ def test_analyze_reports_bad_files_clearly(tmp_path, capsys, columns, message):
     err = capsys.readouterr().err
     assert message in err and "bad.csv" in err
     assert not (tmp_path / "out").exists()  # nothing written before the checks pass
+
+
+@pytest.mark.slow
+def test_analyze_json_alone_prints_one_summary_equal_to_analysis_json(tmp_path, capsys):
+    v, a = _sample(60, 4)
+    src = _write_csv(tmp_path / "runs.csv", {"v_min_mps": v, "alpha_max_deg": a,
+                                             "v_c_mps": np.full(60, V_C),
+                                             "alpha_c_deg": np.full(60, ALPHA_C)})
+    assert main(["analyze", str(src), "--out", str(tmp_path / "out"), "--json", *FAST]) == 0
+    captured = capsys.readouterr()
+    summary = json.loads(captured.out)  # stdout is exactly one JSON document
+    assert "runs analysed" in captured.err  # the text went to stderr
+    record = json.loads((tmp_path / "out" / "analysis.json").read_text())
+    assert summary["n"] == record["n"] == 60
+    assert summary["excluded_from_fits"] == record["excluded_from_fits"]
+    assert summary["excluded_from_fits"]["total"] == 0
+    for key in ("v_min", "alpha_max", "joint", "empirical"):
+        assert summary["risk"][key]["p"] == record["risk"][key]["p"]
+        assert summary["risk"][key]["level"] == record["risk"][key]["level"]
+
+
+def test_only_loss_of_control_runs_reach_the_statistics_as_risk_events(monkeypatch):
+    """Ground impacts (and non-finite states) are risk events passed to analyze(); runs without
+    a flight outcome (a failed trim) are excluded but not counted; a stand-in records the call."""
+    from icerisk import results
+    from icerisk.stats import analysis
+
+    calls = []
+
+    class Result:
+        summary: dict
+
+    def taking(v_min_mps, alpha_max_deg, v_c_mps=None, alpha_c_deg=None, *, seed=0,
+               excluded=None):
+        calls.append({"seed": seed, "excluded": excluded})
+        result = Result()
+        result.summary = {"n": len(v_min_mps)}
+        return result
+
+    monkeypatch.setattr(analysis, "analyze", taking)
+    data = {"v_min_mps": [90.0] * 30, "alpha_max_deg": [9.0] * 30}
+    result = results.analyze_sample(data, {"ground_impact": 4, "trim_failed": 1}, seed=3)
+    assert calls == [{"seed": 3, "excluded": {"ground_impact": 4}}]
+    record = result.summary["excluded_from_fits"]
+    assert record["total"] == 5 and record["counts"] == {"ground_impact": 4, "trim_failed": 1}
+    assert record["counted_as_risk_events"] is True
+    lines = results.exclusion_lines({"ground_impact": 4, "trim_failed": 1})
+    assert lines[0] == ("5 runs excluded from the fits (no extremes to fit): 4 ground_impact, "
+                        "1 trim_failed")
+    assert "counted in the empirical and joint risk" in lines[-1]
