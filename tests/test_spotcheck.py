@@ -55,3 +55,15 @@ def test_a_native_record_off_by_a_metre_per_second_is_reported(native_campaign, 
     result = spotcheck.spot_check(folder, scenario, 12, 3, SerialExecutor("jsbsim"), k=4)
     assert result["max_abs_diff"]["v_min_mps"] == pytest.approx(1.0, abs=0.05)
     assert not result["within_tolerance"] and "DISAGREES" in spotcheck.summary_line(result)
+
+
+@pytest.mark.slow
+def test_a_native_campaign_command_reports_its_spot_check(tmp_path, capsys):
+    from icerisk.cli.main import main
+
+    args = ["campaign", "paper-case", *[f"--set={s}" for s in SETS], "--runs", "6",
+            "--backend", "native", "--workers", "1", "--spot-check", "2", "--out",
+            str(tmp_path / "c")]
+    assert main(args) == 0
+    assert "JSBSim spot-check of 2 runs" in capsys.readouterr().out
+    assert (tmp_path / "c" / spotcheck.SPOTCHECK).is_file()

@@ -33,10 +33,18 @@ def run(args: argparse.Namespace) -> int:
         print(f"icerisk campaign: {type(error).__name__}: {error}; rerun the same command to "
               "resume", file=sys.stderr)
         return 1
-    options.emit(args, [summary.text()], {
+    lines, check = [summary.text()], None
+    if args.backend != "jsbsim" and args.spot_check:
+        from icerisk.campaign import spotcheck
+
+        check = spotcheck.spot_check(Path(args.out), scenario, args.runs, args.seed,
+                                     make_executor("jsbsim", args.workers, args.scheduler),
+                                     k=args.spot_check)
+        lines.append(spotcheck.summary_line(check))
+    options.emit(args, lines, {
         "command": "campaign", "out": str(args.out), "runs": args.runs, "seed": args.seed,
         "backend": args.backend, "flown": summary.flown, "skipped": summary.skipped,
-        "counts": summary.counts, "warnings": summary.warnings})
+        "counts": summary.counts, "warnings": summary.warnings, "spot_check": check})
     return 0
 
 
@@ -52,5 +60,8 @@ def register(subparsers) -> None:
     options.add_seed(parser)
     options.add_execution(parser)
     options.add_out(parser, "campaign folder")
+    parser.add_argument("--spot-check", type=options.bounded_int(0, 1000), default=10,
+                        metavar="K", help="with a native backend, re-fly K seeded runs on "
+                        "JSBSim and state the largest differences (0..1000, default 10; 0: off)")
     options.add_json(parser)
     parser.set_defaults(handler=run)
