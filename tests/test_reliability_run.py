@@ -99,3 +99,17 @@ def test_given_data_indices_of_a_campaign_rank_the_driving_input(toy_file, tmp_p
     assert abs(by_name["pilot.tau_s"]) < 0.05
     written = sensitivity_drv.write(result, tmp_path / "s")
     assert json.loads(written[0].read_text())["method"] == "given-data"
+
+
+def test_every_stored_run_carries_its_limit_state_margin(toy_file, tmp_path):
+    """The store's column limit_state_g is g = min(1 - V_c/V_min, 1 - alpha_max/alpha_c) of the
+    run's own extremes (toy: V_c 75 m/s, alpha_c 15 deg), the reliability margin of the flight."""
+    _run(toy_file, tmp_path / "g", method="mc", max_runs=200, target_cov=0.01)
+    db = sqlite3.connect(tmp_path / "g" / "results.sqlite")
+    rows = db.execute("SELECT v_min_mps, alpha_max_deg, limit_state_g FROM runs").fetchall()
+    assert len(rows) == 200
+    for v_min, a_max, g in rows:
+        assert g == pytest.approx(min(1.0 - 75.0 / v_min, 1.0 - a_max / 15.0), rel=1e-12)
+    from icerisk.flight.backend import RunRecord
+
+    assert RunRecord(0, 0, {}, "ground_impact").to_row()["limit_state_g"] == -1.0

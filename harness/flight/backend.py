@@ -29,7 +29,7 @@ STATUSES = ("ok", "trim_failed", "non_finite", "ground_impact", "error", "worker
 EXTREME_FIELDS = (
     "v_min_mps", "t_v_min_s", "alpha_max_deg", "t_alpha_max_s", "nz_min_g", "nz_max_g",
     "theta_min_deg", "theta_max_deg", "phi_abs_max_deg", "q_abs_max_deg_s", "altitude_loss_m",
-    "v_c_mps", "alpha_c_deg",
+    "v_c_mps", "alpha_c_deg", "limit_state_g",
 )
 #: Boolean flags of a run.
 FLAG_FIELDS = ("stall_exceeded", "ground_impact", "non_finite", "extreme_at_end")
@@ -74,8 +74,27 @@ class RunRecord:
         row.update({f"draw.{k}": v for k, v in sorted(self.draws.items())})
         row.update(status=self.status, reason=self.reason, wall_time_s=self.wall_time_s)
         row.update({k: float(self.extremes.get(k, math.nan)) for k in EXTREME_FIELDS})
+        row["limit_state_g"] = limit_margin(self.status, self.extremes)
         row.update({k: bool(self.extremes.get(k, False)) for k in FLAG_FIELDS})
         return row
+
+
+def limit_margin(status: str, extremes: Mapping[str, Any]) -> float:
+    """The run's margin ``g`` of the paper's risk event (column ``limit_state_g``, -).
+
+    ``g = min(1 - V_c / V_min, 1 - alpha_max / alpha_c)`` for an ``ok`` run
+    (:func:`icerisk.stats.reliability.limit_state`), ``g <= 0`` the risk event; -1 for a ground
+    impact or a non-finite state (a loss of control); NaN for a run without a flight outcome
+    (failed trim, error, dead worker) or without stall limits.
+    """
+    from icerisk.stats.reliability import limit_state
+
+    names = ("v_min_mps", "v_c_mps", "alpha_max_deg", "alpha_c_deg")
+    values = [float(extremes.get(k, math.nan)) for k in names]
+    try:
+        return float(limit_state(*values, status, no_outcome=math.nan))
+    except ValueError:  # an ok run whose stall limits could not be evaluated
+        return math.nan
 
 
 def failed_record(scenario: ResolvedScenario, status: str, reason: str,
