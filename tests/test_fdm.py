@@ -98,9 +98,10 @@ def test_unknown_property_raises_naming_it_and_is_not_created():
     with pytest.raises(KeyError, match="elevator-lefft-pos-deg"):
         fdm.set(name, 1.0)
     assert not fdm.has_property(name)
+    fdm.set("pilot/column-norm", 0.125)
     with pytest.raises(KeyError, match="no-such/property"):
         fdm.set_properties({"pilot/column-norm": 0.5, "no-such/property": 1.0})
-    assert fdm.get("pilot/column-norm") == 0.0  # nothing written when one name is wrong
+    assert fdm.get("pilot/column-norm") == 0.125  # nothing written when one name is wrong
 
 
 def test_properties_read_by_the_session_exist():

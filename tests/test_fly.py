@@ -80,6 +80,28 @@ def test_stall_limits_use_the_frame_of_each_extreme():
                                  lambda *a: 100.0)["stall_exceeded"])
 
 
+def test_extremes_of_an_untied_series():
+    # The synthetic series above has two equal minima (t = 2.5 s and 12.5 s). Here the second
+    # period flies 0.5 m/s slower and 0.1 deg higher (a step at t = 10 s, away from the
+    # extremes), so the minima are distinct and still on the grid: the smallest 109.5 m/s at
+    # t = 12.5 s, the second smallest 110 m/s at 2.5 s; the alpha peaks 8.1 deg at 17.5 s and
+    # 8.0 deg at 7.5 s. Exact on the grid, so the checks are exact: an extreme taken at the
+    # second-smallest airspeed is 0.5 m/s and 10 s off.
+    series = synthetic()
+    t = series["time_s"]
+    later = t > 10.0
+    series["airspeed_mps"] = 120.0 - 10.0 * np.sin(2 * np.pi * t / 10.0) - 0.5 * later
+    series["alpha_deg"] = 5.0 + 3.0 * np.sin(2 * np.pi * (t - 5.0) / 10.0) + 0.1 * later
+    found = extremes(series, 3000.0)
+    assert found["v_min_mps"] == pytest.approx(109.5, abs=1e-12)
+    assert found["t_v_min_s"] == pytest.approx(12.5, abs=1e-12)
+    assert found["altitude_at_v_min_m"] == pytest.approx(3000.0 - 2.0 * 12.5, abs=1e-9)
+    assert found["eta_at_v_min"] == pytest.approx(0.3 * 12.5 / 20.0, abs=1e-12)
+    assert found["alpha_max_deg"] == pytest.approx(8.1, abs=1e-12)
+    assert found["t_alpha_max_s"] == pytest.approx(17.5, abs=1e-12)
+    assert found["eta_at_alpha_max"] == pytest.approx(0.3 * 17.5 / 20.0, abs=1e-12)
+
+
 def test_extremes_refuse_incomplete_series():
     series = synthetic()
     del series["mach"]
@@ -126,6 +148,13 @@ def test_run_parameters_reach_jsbsim(backend):
                            "faults.aoa.onset_s=10", "faults.aoa.value_deg=3"])
     ts = result.timeseries
     t = ts["time_s"]
+    # The record's extremes are those of the recorded series, exactly (the same frames); the
+    # minimum is untied (strictly below the second-smallest value), so V_min taken at any other
+    # frame fails.
+    v, alpha, ext = ts["airspeed_mps"], ts["alpha_deg"], result.record.extremes
+    assert ext["v_min_mps"] == np.min(v) < np.partition(v, 1)[1]
+    assert ext["t_v_min_s"] == t[np.argmin(v)]
+    assert ext["alpha_max_deg"] == np.max(alpha) > -np.partition(-alpha, 1)[1]
     # icing.xml's ramp against the closed form eta_final * (t - t0) / (tmax - t0) (round-off).
     assert np.max(np.abs(ts["eta"] - np.clip(t / 20.0, 0, 1) * 0.2)) < 1e-12
     after = t > 6.0  # the jam: the left elevator sits at the stuck angle after its onset
