@@ -92,3 +92,37 @@ def test_analyze_reports_bad_files_clearly(tmp_path, capsys, columns, message):
     err = capsys.readouterr().err
     assert message in err and "bad.csv" in err
     assert not (tmp_path / "out").exists()  # nothing written before the checks pass
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("rotation", [90, 270])
+def test_analyze_joint_risk_of_a_rotated_copula(tmp_path, rotation):
+    """End to end through ``icerisk analyze``: a non-exchangeable (rotated) copula of the
+    oriented pair, against the closed form ``1 - C(F_v(1), F_a(1))`` of the generating model.
+
+    The oriented variables Y_v = V_c / V_min and Y_a = alpha_max / alpha_c are normal with
+    F_v(1), F_a(1) = 0.2, 0.8 (0.8, 0.2 at 270 deg), coupled by a Clayton copula (theta 3)
+    rotated by ``rotation``: there C(u, v) and C(v, u) differ most, so the joint risk with the
+    two margins exchanged is 0.959 instead of 0.901. Tolerance 0.03: three binomial standard
+    errors of a probability near 0.9 from 1000 runs (the model estimate is no less precise
+    than the empirical fraction).
+    """
+    from scipy import stats as st
+
+    clayton = copulas.Copula("clayton", rotation, 3.0)
+    f_v, f_a = (0.2, 0.8) if rotation == 90 else (0.8, 0.2)
+    truth = float(1.0 - clayton.cdf(np.array(f_v), np.array(f_a)))
+    swapped = float(1.0 - clayton.cdf(np.array(f_a), np.array(f_v)))
+    tolerance = 3.0 * np.sqrt(0.9 * 0.1 / 1000)
+    assert abs(truth - swapped) > 2.0 * tolerance  # the case tells the two orders apart
+    uw = clayton.sample(1000, np.random.default_rng(rotation))
+    y_v = st.norm.ppf(uw[:, 0], 1.0 + 0.05 * st.norm.ppf(1.0 - f_v), 0.05)
+    y_a = st.norm.ppf(uw[:, 1], 1.0 - 0.1 * st.norm.ppf(f_a), 0.1)
+    src = _write_csv(tmp_path / "runs.csv", {"v_min_mps": V_C / y_v,
+                                             "alpha_max_deg": ALPHA_C * y_a})
+    rc = main(["analyze", str(src), "--out", str(tmp_path / "out"), "--v-c-mps", str(V_C),
+               "--alpha-c-deg", str(ALPHA_C), *FAST])
+    assert rc == 0
+    joint = json.loads((tmp_path / "out" / "analysis.json").read_text())["risk"]["joint"]
+    assert joint["copula_rotation"] in (90, 270)  # a negatively dependent oriented pair
+    assert joint["p"] == pytest.approx(truth, abs=tolerance), (joint, truth, swapped)
