@@ -54,8 +54,9 @@ REFERENCE = {
 RELATIVE = dict(CL_alpha=0.03, CD_alpha=0.05, Cm_alpha=0.04, CL_q=0.05, Cm_q=0.04,
                 CL_alphadot=0.05, Cm_alphadot=0.05, CL_de=0.03, Cm_de=0.03)
 LATERAL_RELATIVE = {2: 0.03, 5: 0.10, 9: 0.03}
-#: Absolute floors for derivatives near zero (digitizing resolution of the curves): 1e-3.
-ABSOLUTE_FLOOR = 1e-3
+#: No absolute floor: a floor as large as the smallest published derivatives (Cn_da 2e-4 at
+#: condition 9) would let a wrongly signed one pass. The relative tolerances hold for every
+#: derivative (the model's tables reproduce the published values to 0.2 % or better).
 
 
 @pytest.fixture(scope="module")
@@ -156,7 +157,7 @@ def test_derivative_matches_reference(measured, condition, name):
     model, reference = measured[condition][name], REFERENCE[condition][name]
     tolerance = RELATIVE.get(name, LATERAL_RELATIVE[condition])
     error = model - reference
-    allowed = max(tolerance * abs(reference), ABSOLUTE_FLOOR if name not in RELATIVE else 0.0)
+    allowed = tolerance * abs(reference)
     percent = 100.0 * error / reference
     assert abs(error) <= allowed, (f"condition {condition} {name}: model {model:.5g}, "
                                    f"reference {reference:.5g}, error {percent:+.2f} % "

@@ -55,14 +55,15 @@ def test_interface_table_is_parsed():
     assert len(names) > 60, len(names)
 
 
-@pytest.mark.parametrize("name", sorted(set(interface_properties())))
-def test_interface_property_exists(session, name):
-    assert session.has_property(name), f"{name} (docs/interfaces.md) does not exist after load"
-
-
-@pytest.mark.parametrize("name", aircraft.HARNESS_PROPERTIES)
-def test_harness_property_exists(session, name):
-    assert session.has_property(name), f"{name} (icerisk.aircraft) does not exist after load"
+def test_every_named_property_exists(session):
+    """One test for all names: the properties of docs/interfaces.md and of icerisk.aircraft
+    exist after load; the failure lists every missing one with where it is named."""
+    named = {**{n: "docs/interfaces.md" for n in interface_properties()},
+             **{n: "icerisk.aircraft" for n in aircraft.HARNESS_PROPERTIES}}
+    missing = sorted(f"{name} ({source})" for name, source in named.items()
+                     if not session.has_property(name))
+    assert missing == [], f"{len(missing)} named properties do not exist after load: {missing}"
+    assert len(named) > 60  # both lists were read
 
 
 def test_misspelt_property_fails(session):

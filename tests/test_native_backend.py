@@ -20,9 +20,12 @@ def paper_runs(n: int, duration_s: float = 2.0):
 
 
 def test_batch_size_respects_the_recording_budget():
-    assert batch_size(420.0, 0.02) == 1500  # the cap: 400e6 values > 1500 * 11 * 21001
-    assert batch_size(420.0, 0.02, timeseries=True) == 400_000_000 // (19 * 21001)  # 1002
-    assert batch_size(1e6, 0.02) == 1
+    # 420 s at 20 ms is 21001 frames. Core channels: 1500 * 11 * 21001 = 3.47e8 values, inside
+    # the 4e8 budget, so the cap of 1500 draws holds. With the 19 time-series channels one
+    # draw records 399,019 values and 4e8 / 399,019 = 1002.46: 1002 draws.
+    assert batch_size(420.0, 0.02) == 1500
+    assert batch_size(420.0, 0.02, timeseries=True) == 1002
+    assert batch_size(1e6, 0.02) == 1  # over budget for a single draw: still one
 
 
 def test_extremes_in_chunks_equal_the_whole_batch(monkeypatch):

@@ -12,6 +12,13 @@ GEV_V, GEV_A = (-0.1, 0.85, 0.06), (0.05, 0.72, 0.11)
 V_C, ALPHA_C = 80.0, 14.0
 
 
+def mil_std_882_level(p):
+    """MIL-STD-882D probability level from the standard's table (per-run probabilities):
+    A frequent > 1e-1 >= B probable > 1e-2 >= C occasional > 1e-3 >= D remote > 1e-6 >= E."""
+    return next(level for level, lower in (("A", 1e-1), ("B", 1e-2), ("C", 1e-3), ("D", 1e-6),
+                                           ("E", -1.0)) if p > lower)
+
+
 def known_sample(n, seed, theta=2.0):
     """(v_min_mps, alpha_max_deg) whose oriented pair has GEV margins and a Clayton copula."""
     uv = copulas.Copula("clayton", 0, theta).sample(n, np.random.default_rng(seed))
@@ -39,8 +46,9 @@ def test_record_has_the_documented_names(small_result):
     assert sorted(c["rank"] for c in s["copulas"]) == list(range(1, 21))
     for key in ("v_min", "alpha_max", "joint", "empirical"):
         r = s["risk"][key]
-        assert 0.0 <= r["ci_low"] < r["ci_high"] <= 1.0, key
-        assert r["level"] in "ABCDE"
+        assert 0.0 <= r["ci_low"] <= r["p"] <= r["ci_high"] <= 1.0, key
+        assert r["ci_low"] < r["ci_high"], key
+        assert r["level"] == mil_std_882_level(r["p"]), key
     emp = s["risk"]["empirical"]
     assert emp["ci_low"] <= emp["p"] <= emp["ci_high"]
     # Table 1 is of the raw samples, in their own units
@@ -104,7 +112,12 @@ def test_pipeline_joint_risk_matches_the_exact_probability():
         se = (r["ci_high"] - r["ci_low"]) / (2 * 1.96)
         err = abs(r["p"] - p_true)
         assert err < 4 * se, f"{key}: estimate {r['p']:.4f}, exact {p_true:.4f}, error {err:.4f}"
-    assert s["copulas"][0]["family"] in ("clayton", "gaussian", "frank", "gumbel", "joe")
+    # the generating copula is the one selected: Clayton's lower tail sets it apart from the
+    # other families at 3000 pairs, and theta within 4 standard errors (tau = 0.5 from 3000
+    # pairs: SE(tau) about 0.01, SE(theta) = 2 / (1 - tau)^2 SE(tau) = 0.08)
+    best = s["copulas"][0]
+    assert (best["family"], best["rotation"]) == ("clayton", 0), best
+    assert best["theta"] == pytest.approx(theta, abs=4 * 0.08)
 
 
 @pytest.mark.parametrize("mutate,message", [

@@ -47,7 +47,11 @@ def test_analyze_csv_with_per_run_limits_and_comparison(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "risk joint" in text and "MIL-STD-882 level" in text
     data = json.loads((tmp_path / "a.json").read_text())
-    assert data["n"] == 200 and data["risk"]["joint"]["level"] in "ABCDE"
+    joint = data["risk"]["joint"]
+    # MIL-STD-882D: level C (occasional) for 1e-3 < p <= 1e-2, B for 1e-2 < p <= 1e-1, ...
+    bounds = {"A": (1e-1, 1.0), "B": (1e-2, 1e-1), "C": (1e-3, 1e-2), "D": (1e-6, 1e-3)}
+    low, high = bounds.get(joint["level"], (-1.0, 1e-6))
+    assert data["n"] == 200 and low < joint["p"] <= high, joint
     assert set(data["twosample"]) == {"v_min_mps", "alpha_max_deg"}
     # the same data from the options instead of the columns gives the same numbers
     src2 = _write_csv(tmp_path / "bare.csv", {"v_min_mps": v, "alpha_max_deg": a})

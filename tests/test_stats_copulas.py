@@ -268,6 +268,24 @@ def _observed_se(u, v, f):
     return 1.0 / math.sqrt(-(ll(f.theta + h) - 2.0 * ll(f.theta) + ll(f.theta - h)) / h**2)
 
 
+def _reference_loglik(family, rotation, theta, u, v):
+    """Pseudo-log-likelihood from statsmodels' copula densities (Joe's from Joe 1997, eq. 5.2,
+    by hand), rotated by the module's convention: densities c(1-u, v), c(1-u, 1-v), c(u, 1-v)."""
+    from statsmodels.distributions.copula import api as smc
+
+    u, v = {0: (u, v), 90: (1 - u, v), 180: (1 - u, 1 - v), 270: (u, 1 - v)}[rotation]
+    if family == "joe":
+        a, b = (1 - u) ** theta, (1 - v) ** theta
+        s = a + b - a * b
+        log_c = ((1 / theta - 2) * np.log(s) + (theta - 1) * np.log((1 - u) * (1 - v))
+                 + np.log(theta - 1 + s))
+        return float(np.sum(log_c))
+    model = {"gaussian": lambda t: smc.GaussianCopula(corr=t),
+             "frank": smc.FrankCopula, "clayton": smc.ClaytonCopula,
+             "gumbel": smc.GumbelCopula}[family](theta)
+    return float(np.sum(model.logpdf(np.column_stack([u, v]))))
+
+
 @pytest.mark.parametrize("family", cop.FAMILIES)
 @pytest.mark.parametrize("rotation", cop.ROTATIONS)
 def test_fit_recovers_theta(family, rotation):
@@ -283,8 +301,12 @@ def test_fit_recovers_theta(family, rotation):
     err = abs(f.theta - theta)
     assert err < 4.0 * 1.6 * se, f"theta {f.theta} vs {theta}: error {err}, SE {se}"
     assert f.n == 2000 and f.rank == 0 and not f.at_bound
-    assert f.aic == pytest.approx(2.0 - 2.0 * f.loglik)
-    assert f.bic == pytest.approx(math.log(2000) - 2.0 * f.loglik)
+    # the log-likelihood from a second implementation of the density, and AIC / BIC by their
+    # definitions (one parameter, n = 2000)
+    reference = _reference_loglik(family, rotation, f.theta, u[:, 0], u[:, 1])
+    assert f.loglik == pytest.approx(reference, rel=1e-9, abs=1e-9)
+    assert f.aic == pytest.approx(2.0 - 2.0 * reference, rel=1e-9)
+    assert f.bic == pytest.approx(math.log(2000) - 2.0 * reference, rel=1e-9)
     # the optimum: the log-likelihood is lower a little to either side
     for step in (-0.2 * se, 0.2 * se):
         t = f.theta + step
@@ -316,7 +338,7 @@ def test_pseudo_observations_are_ranks_over_n_plus_one():
 def test_chi_square_statistic_by_independent_counting():
     c = cop.Copula("frank", 0, 3.0)  # bounded density: Gauss-Legendre cell integrals are exact
     x = cop.pseudo_observations(c.sample(600, np.random.default_rng(8)))
-    stat, p, dof = cop.chi_square_gof(x[:, 0], x[:, 1], c, k=3)
+    stat, _, dof = cop.chi_square_gof(x[:, 0], x[:, 1], c, k=3)
     edges = np.linspace(0.0, 1.0, 4)
     obs, _, _ = np.histogram2d(x[:, 0], x[:, 1], bins=[edges, edges])
     expected = 600 * np.array([[_integrate_pdf(c, edges[i], edges[i + 1], edges[j], edges[j + 1])
@@ -324,7 +346,9 @@ def test_chi_square_statistic_by_independent_counting():
     assert expected.min() > cop.MIN_EXPECTED  # no merging in this set-up
     ref = float(np.sum((obs - expected) ** 2 / expected))
     assert stat == pytest.approx(ref, rel=1e-9)
-    assert 0.0 <= p <= 1.0 and 0.5 < dof <= 3.0
+    # the dof is below the 3 of a fixed-margin 3 x 3 table with one fitted parameter (the
+    # p-value's law is tested against the contingency value in the next test)
+    assert 0.5 < dof <= 3.0
 
 
 def test_chi_square_dof_under_independence_is_the_contingency_value():

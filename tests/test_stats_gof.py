@@ -32,7 +32,9 @@ def test_chi2_matches_scipy_chisquare_with_reduced_dof():
     ref = sps.chisquare(counts, ddof=2)  # dof = 10 - 1 - 2
     assert (k, dof) == (10, 7)
     assert abs(stat - ref.statistic) < 1e-10 and abs(p - ref.pvalue) < 1e-12
-    assert gof.chi2_bins(3000) == round(2 * 3000**0.4)  # Moore's rule, 49 cells
+    # Moore's rule, k = 2 n^(2/5) rounded, by hand: 2 x 6.31 = 12.6, 2 x 15.85 = 31.7,
+    # 2 x 24.50 = 49.0 cells for n = 100, 1000, 3000
+    assert [gof.chi2_bins(n) for n in (100, 1000, 3000)] == [13, 32, 49]
 
 
 def test_fit_and_test_ranks_the_true_family_first_and_flags_support():
