@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint clean-venv
+.PHONY: demo test browser mutation lint clean-venv
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -24,8 +24,51 @@ demo: $(STAMP)
 	$(BIN)/icerisk trim --altitude-m 3000 --speed-mps 120
 	$(BIN)/icerisk study paper-case $(DEMO_ARGS) --out $(DEMO_OUT)
 
+# The suite runs on two workers (pytest-xdist) in a random order (pytest-randomly; the seed is
+# printed: rerun one order with TEST_ARGS='-p randomly -p "randomly_seed=N"').
+TEST_ARGS ?=
 test: $(STAMP)
-	OPENBLAS_NUM_THREADS=1 $(BIN)/python -m pytest -q
+	OPENBLAS_NUM_THREADS=1 $(BIN)/python -m pytest -q -n 2 $(TEST_ARGS)
+
+# Set-up for the page test (tests/test_study.py, marker browser): Debian's chromium, installed
+# with apt-get when missing and when run as root; without it the test is skipped with the reason.
+browser:
+	@if command -v chromium >/dev/null || command -v chromium-browser >/dev/null; then \
+		echo "chromium: $$(command -v chromium || command -v chromium-browser)"; \
+	elif command -v apt-get >/dev/null && [ "$$(id -u)" = 0 ]; then \
+		DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
+		DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; \
+	else \
+		echo "chromium is absent and cannot be installed here (needs root apt-get):" \
+		     "the browser test will be skipped"; \
+	fi
+
+# Mutation testing (mutmut, in place, one module at a time with only the tests that cover it;
+# docs/testing.md has the scores). MUTATE=<module> runs one entry of the list below.
+MUTATION_TARGETS := \
+	stats/risk.py:tests/test_stats_risk.py \
+	harness/flight/extremes.py:tests/test_fly.py \
+	harness/pilot.py:tests/test_pilot.py \
+	harness/campaign/store.py:tests/test_store.py \
+	stats/describe.py:tests/test_stats_describe_twosample.py \
+	stats/twosample.py:tests/test_stats_describe_twosample.py \
+	stats/gof.py:tests/test_stats_gof.py \
+	stats/marginals.py:tests/test_stats_marginals.py \
+	stats/copulas.py:tests/test_stats_copulas.py \
+	stats/analysis.py:tests/test_stats_analysis.py
+MUTATE ?=
+mutation: $(STAMP)
+	$(BIN)/pip install --quiet "mutmut>=2.4,<3"
+	@for target in $(MUTATION_TARGETS); do \
+		module=$${target%%:*}; tests=$${target#*:}; \
+		if [ -n "$(MUTATE)" ] && [ "$(MUTATE)" != "$$module" ]; then continue; fi; \
+		echo "== $$module ($$tests)"; rm -f .mutmut-cache; \
+		OPENBLAS_NUM_THREADS=1 JSBSIM_DEBUG=0 MPLBACKEND=Agg $(BIN)/mutmut run \
+			--paths-to-mutate $$module --simple-output \
+			--runner "$(BIN)/python -m pytest -x -q -p no:randomly -p no:cacheprovider $$tests" \
+			> /dev/null || true; \
+		$(BIN)/mutmut results; \
+	done
 
 lint: $(STAMP)
 	$(BIN)/ruff check harness stats tests scripts

@@ -1,10 +1,8 @@
-"""Headless Chromium for page tests: found on the machine, or installed with apt when missing."""
+"""Headless Chromium for page tests: found on the machine (``make browser`` installs it)."""
 
 from __future__ import annotations
 
-import os
 import shutil
-import subprocess
 
 import pytest
 
@@ -15,27 +13,17 @@ CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-
 
 
 def chromium_path() -> str:
-    """Return the path of a Chromium binary, installing Debian's ``chromium`` if needed.
+    """Return the path of a Chromium binary; skip the calling test, with why, when there is none.
 
-    Skips the calling test, with the reason, when Chromium is absent and cannot be installed
-    (not root, no apt-get, or the install fails).
+    The test run installs nothing: ``make browser`` (called by ``.ci/run`` before ``make test``)
+    installs Debian's ``chromium`` with apt-get where it can.
     """
     for name in ("chromium", "chromium-browser"):
         found = shutil.which(name)
         if found:
             return found
-    if shutil.which("apt-get") is None or os.geteuid() != 0:
-        pytest.skip("chromium is not installed and cannot be installed here (needs root apt-get)")
-    env = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
-    for command in (["apt-get", "update", "-qq"], ["apt-get", "install", "-y", "-qq", "chromium"]):
-        done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=900)
-        if done.returncode != 0:
-            pytest.skip(f"chromium could not be installed: {' '.join(command)} failed: "
-                        f"{done.stderr.strip()[-300:]}")
-    found = shutil.which("chromium")
-    if found is None:
-        pytest.skip("apt-get installed chromium but no chromium binary is on PATH")
-    return found
+    pytest.skip("no chromium on PATH: the page test needs a headless Chromium; install it with "
+                "`make browser` (Debian's chromium through apt-get, as root)")
 
 
 def open_page(url: str):

@@ -64,17 +64,88 @@ def test_exceedance_probability_is_the_survival_function():
     assert abs(p - ref) < 1e-14
 
 
-@pytest.mark.parametrize("p,level", [(0.5, "A"), (0.1000001, "A"), (0.1, "B"), (0.0974, "B"),
-                                     (0.0793, "B"), (0.01, "C"), (0.005, "C"), (1e-3, "D"),
-                                     (1e-5, "D"), (1e-6, "E"), (0.0, "E")])
+@pytest.mark.parametrize("p,level", [(1.0, "A"), (0.5, "A"), (0.1000001, "A"), (0.1, "B"),
+                                     (0.0974, "B"), (0.0793, "B"), (0.01, "C"), (0.005, "C"),
+                                     (1e-3, "D"), (1e-5, "D"), (1.5e-6, "D"), (1e-6, "E"),
+                                     (0.0, "E")])
 def test_mil_std_882_levels(p, level):
     # boundaries from ../shared/reference/icing-pilot-risk.md: A is P > 1e-1, B 1e-2 < P <= 1e-1 ...
     assert risk.risk_level(p) == level
 
 
 def test_level_rejects_non_probabilities():
-    with pytest.raises(ValueError, match="probability must be in"):
-        risk.risk_level(1.2)
+    for bad in (1.2, -1e-9, float("nan")):
+        with pytest.raises(ValueError, match=r"probability must be in \[0, 1\], got"):
+            risk.risk_level(bad)
+
+
+def test_level_names_are_the_standards():
+    # MIL-STD-882D, Table A-II: frequent, probable, occasional, remote, improbable
+    names = {lv: risk.level_name(lv) for lv in "ABCDE"}
+    assert names == {"A": "Frequent", "B": "Probable", "C": "Occasional", "D": "Remote",
+                     "E": "Improbable"}
+
+
+def test_limit_events_are_strict_inequalities():
+    # Eq. 9: the event is V_min < V_c or alpha_max > alpha_c; at the limit itself it is not.
+    speed, stall = risk.limit_events([79.0, 80.0, 81.0], 80.0, [13.5, 14.0, 13.0], 14.0)
+    assert speed.tolist() == [True, False, False]
+    assert stall.tolist() == [False, False, False]
+    speed, stall = risk.limit_events(80.0, [80.0, 79.9], [14.0, 14.1], [14.0, 14.0])
+    assert speed.tolist() == [False, False] and stall.tolist() == [False, True]
+
+
+def test_empirical_record_fields():
+    events = np.r_[np.ones(7, dtype=bool), np.zeros(93, dtype=bool)]
+    r = risk.empirical_risk(events, confidence=0.9)
+    # Clopper-Pearson at 90 %: beta quantiles 0.05 / 0.95 (k = 7, n = 100)
+    low, high = sps.beta.ppf(0.05, 7, 94), sps.beta.ppf(0.95, 8, 93)
+    assert (r["k"], r["n"], r["p"], r["confidence"]) == (7, 100, 0.07, 0.9)
+    assert r["ci_low"] == pytest.approx(low, rel=1e-10)
+    assert r["ci_high"] == pytest.approx(high, rel=1e-10)
+    assert (r["interval"], r["level"], r["level_name"]) == ("clopper-pearson", "B", "Probable")
+    assert r["level_upper"] == "A"  # ci_high 0.128
+
+
+def test_model_risk_record_is_the_percentile_interval():
+    boot = np.r_[np.linspace(0.0, 0.1, 1001), np.nan]  # the NaN resample is left out
+    rec = risk.model_risk_record(0.05, boot, confidence=0.9, model="gev")
+    # percentiles 5 % and 95 % of an even grid on [0, 0.1] (numpy's linear rule, exact here)
+    assert rec["ci_low"] == pytest.approx(0.005, abs=1e-15)
+    assert rec["ci_high"] == pytest.approx(0.095, abs=1e-15)
+    assert {k: rec[k] for k in ("p", "interval", "confidence", "n_boot", "level",
+                                "level_name", "level_upper", "model")} == {
+        "p": 0.05, "interval": "bootstrap-percentile", "confidence": 0.9, "n_boot": 1001,
+        "level": "B", "level_name": "Probable", "level_upper": "B", "model": "gev"}
+    empty = risk.model_risk_record(0.05, [np.nan])
+    assert empty["n_boot"] == 0 and empty["level_upper"] is None
+
+
+def test_bootstrap_risks_per_resample_against_scipy():
+    """Each resample's risks recomputed independently: normal margins refitted by scipy's MLE
+    (closed form: mean and the n-divisor SD), the independence copula returned by the refit,
+    so p_joint = 1 - (1 - p_v)(1 - p_a) exactly; every run is drawn (about n_boot times)."""
+    rng = np.random.default_rng(5)
+    y_v, y_a = rng.normal(0.9, 0.05, 50), rng.normal(0.95, 0.04, 50)
+    y_v[0] = 1.3  # an outlier run: its draws move the resamples' fits
+    seen = []
+
+    def refit(a, b):
+        seen.append((a.copy(), b.copy()))
+        return lambda u, v: u * v
+
+    models = (("normal", np.array([0.9, 0.05])), ("normal", np.array([0.95, 0.04])))
+    p_v, p_a, p_j = risk.bootstrap_risks(y_v, y_a, *models, refit, 40, np.random.default_rng(2),
+                                         limit_v=1.0, limit_a=1.02)
+    assert len(seen) == 40
+    for b, (a, c) in enumerate(seen):
+        assert p_v[b] == pytest.approx(sps.norm.sf(1.0, *sps.norm.fit(a)), rel=1e-9)
+        assert p_a[b] == pytest.approx(sps.norm.sf(1.02, *sps.norm.fit(c)), rel=1e-9)
+        assert p_j[b] == pytest.approx(1.0 - (1.0 - p_v[b]) * (1.0 - p_a[b]), rel=1e-12)
+    drawn = np.concatenate([a for a, _ in seen])
+    counts = np.array([np.sum(drawn == value) for value in y_v])
+    # 2000 draws over 50 runs: each run about 40 times (binomial SD 6.2); none left out
+    assert counts.min() > 10 and counts[0] > 10
 
 
 def test_empirical_intervals_match_closed_forms():
