@@ -25,7 +25,7 @@ demo: $(STAMP)
 	$(BIN)/icerisk study paper-case $(DEMO_ARGS) --out $(DEMO_OUT)
 
 # The suite runs on two workers (pytest-xdist) in a random order (pytest-randomly; the seed is
-# printed: rerun one order with TEST_ARGS='-p randomly -p "randomly_seed=N"').
+# printed: rerun one order with TEST_ARGS=--randomly-seed=N).
 TEST_ARGS ?=
 test: $(STAMP)
 	OPENBLAS_NUM_THREADS=1 $(BIN)/python -m pytest -q -n 2 $(TEST_ARGS)
