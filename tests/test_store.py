@@ -63,11 +63,21 @@ def test_csv_export_has_one_row_per_run(tmp_path):
 
 
 def test_parquet_export(tmp_path):
-    pytest.importorskip("pyarrow")
+    # pyarrow is in the test extra, so this runs wherever `make test` does
+    parquet = pytest.importorskip("pyarrow.parquet")
     path = tmp_path / "r.sqlite"
     with ResultStore(path, KEYS) as store:
-        store.add(record(0))
-    assert export_parquet(path, tmp_path / "out.parquet") == 1
+        for i in (0, 1):
+            store.add(record(i))
+        store.add(record(2, "trim_failed"))
+        names, rows = store.column_names, store.rows()
+    assert export_parquet(path, tmp_path / "out.parquet") == 3
+    table = parquet.read_table(tmp_path / "out.parquet").to_pydict()
+    assert list(table) == names and table["run_index"] == [0, 1, 2]
+    assert table["v_min_mps"][:2] == [90.0, 90.0 + 1 / 7]  # doubles kept exactly
+    assert table["v_min_mps"][2] is None or math.isnan(table["v_min_mps"][2])
+    assert table["status"] == ["ok", "ok", "trim_failed"] and table["reason"][2] == "why"
+    assert table["draw.icing.eta_final"] == [r["draw.icing.eta_final"] for r in rows]
 
 
 def test_parquet_without_pyarrow_says_so(tmp_path, monkeypatch):
