@@ -7,10 +7,12 @@ the draws, so every expected value is known exactly. Worker processes import it 
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
 import time
+from pathlib import Path
 
 import pytest
 
@@ -129,7 +131,13 @@ def test_serial_campaign_records_every_run_with_closed_form_extremes(tmp_path):
     assert manifest["root_seed"] == 5 and manifest["n_runs"] == 12
     assert manifest["sampling_method"] == "mc" and manifest["backend"] == TOY
     assert set(manifest["packages"]) >= {"python", "numpy", "scipy", "jsbsim"}
-    assert isinstance(manifest["xml_sha256"], dict) and manifest["code_version"]
+    assert manifest["code_version"]
+    # every XML file of the model with its SHA-256, recomputed here from the files on disk
+    root = Path(__file__).resolve().parent.parent
+    files = [p for folder in ("aircraft", "systems") for p in (root / folder).rglob("*.xml")]
+    on_disk = {str(p.relative_to(root)): hashlib.sha256(p.read_bytes()).hexdigest()
+               for p in files}
+    assert manifest["xml_sha256"] == on_disk and len(on_disk) >= 5
     assert (tmp_path / "c" / MARKER).is_file()
 
 
