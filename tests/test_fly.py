@@ -102,6 +102,46 @@ def test_extremes_of_an_untied_series():
     assert found["eta_at_alpha_max"] == pytest.approx(0.3 * 17.5 / 20.0, abs=1e-12)
 
 
+@pytest.mark.parametrize("status", ["ok", "ground_impact", "non_finite"])
+def test_run_extremes_record_fields_and_flags(status):
+    # The record of one run: the extremes of the series as floats, the stall limits of the
+    # model's envelope at the frames of the extremes (evaluated here directly), the flag of
+    # the run's status.
+    from icerisk import envelope
+    from icerisk import scenario as sc
+    from icerisk.flight.extremes import run_extremes
+
+    run = sc.load("paper-case").resolve()
+    init, shape = run.initial, run.icing.shape
+    values, note = run_extremes(synthetic(), run, status)
+    assert note == ""
+    assert values["v_min_mps"] == 110.0 and values["t_v_min_s"] == 2.5
+    assert type(values["v_min_mps"]) is float and values["altitude_loss_m"] == pytest.approx(
+        init.altitude_m - (3000.0 - 2.0 * 20.0), abs=1e-9)
+    alpha_c = float(envelope.stall_alpha_deg(init.flaps_deg, 0.365, 0.0375, shape=shape))
+    v_c = float(envelope.stall_speed_mps(init.weight_lbf, init.flaps_deg, 0.365, 0.0375,
+                                         2995.0, shape=shape))
+    assert values["alpha_c_deg"] == alpha_c and values["v_c_mps"] == v_c
+    assert values["stall_exceeded"] is (8.0 > alpha_c or 110.0 < v_c) is False
+    stalled = synthetic()
+    stalled["alpha_deg"] = stalled["alpha_deg"] + 12.0  # 20 deg: past any flapped stall AOA
+    assert alpha_c < 20.0 and run_extremes(stalled, run, status)[0]["stall_exceeded"] is True
+    assert values["ground_impact"] is (status == "ground_impact")
+    assert values["non_finite"] is (status == "non_finite")
+
+
+def test_run_extremes_outside_the_envelope_leave_the_limits_unset():
+    from icerisk import scenario as sc
+    from icerisk.flight.extremes import run_extremes
+
+    series = synthetic()
+    series["mach"] = np.full(series["time_s"].size, 1.2)  # beyond the envelope's Mach range
+    values, note = run_extremes(series, sc.load("paper-case").resolve(), "ok")
+    assert note.startswith("stall limits not evaluated: ") and len(note) > 30
+    assert math.isnan(values["alpha_c_deg"]) and math.isnan(values["v_c_mps"])
+    assert values["stall_exceeded"] is False and values["v_min_mps"] == 110.0
+
+
 def test_extremes_refuse_incomplete_series():
     series = synthetic()
     del series["mach"]
