@@ -67,8 +67,10 @@ def test_compare_command_end_to_end(tmp_path):
     assert status == 0
     summary = json.loads((out / "compare.json").read_text())
     for name in ("v_min_mps", "alpha_max_deg"):
-        assert 0.0 <= summary[name]["ks_statistic"] <= 1.0
-        assert 0.0 <= summary[name]["ks_pvalue"] <= 1.0
+        # every draw flies on both (the statistic itself is tested against scipy's ks_2samp
+        # in test_stats_describe_twosample.py)
+        assert summary[name]["n_jsbsim"] == summary[name]["n_native"] == 30
+        assert summary[name]["ks_rejects_at_5pct"] is False
         # the same draws on two implementations of one model: K-S must not reject at 5 %
         assert summary[name]["ks_pvalue"] > 0.05, summary[name]
     assert set(summary["risk"]) == {"jsbsim", "native"}
