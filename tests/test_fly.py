@@ -44,6 +44,7 @@ def test_extremes_of_known_series():
     assert found["phi_abs_max_deg"] == pytest.approx(7.0, abs=7 * 5e-5)  # t/3 = pi/2 at 4.71 s
     assert found["altitude_loss_m"] == pytest.approx(40.0, abs=1e-9)
     assert found["eta_at_v_min"] == pytest.approx(0.3 * 2.5 / 20.0)
+    assert {np.shape(v) for v in found.values()} == {()}  # one run: scalars
 
 
 def test_batch_with_nan_tail_matches_single_runs():
@@ -53,6 +54,7 @@ def test_batch_with_nan_tail_matches_single_runs():
         second_short[name][600:] = np.nan  # the second run ended at frame 600
     batch = {k: np.stack([first[k], second_short[k]], axis=1) for k in REQUIRED}
     found = extremes(batch, np.array([3000.0, 3000.0]))
+    assert {np.shape(v) for v in found.values()} == {(2,)}  # one value per run
     alone = extremes({k: v[:600] for k, v in second.items()}, 3000.0)
     for key, value in alone.items():
         assert found[key][1] == value, key
@@ -145,8 +147,24 @@ def test_run_extremes_outside_the_envelope_leave_the_limits_unset():
 def test_extremes_refuse_incomplete_series():
     series = synthetic()
     del series["mach"]
-    with pytest.raises(ValueError, match="mach"):
+    with pytest.raises(ValueError, match=r"time series lacks \['mach'\]"):
         extremes(series, 3000.0)
+    short = synthetic()
+    short["eta"] = short["eta"][:-1]
+    with pytest.raises(ValueError, match=r"every column must have the shape of time_s \(1001,\)"):
+        extremes(short, 3000.0)
+    cube = {k: v.reshape(1001, 1, 1) for k, v in synthetic().items()}
+    with pytest.raises(ValueError, match="every column must have the shape"):
+        extremes(cube, 3000.0)
+    with pytest.raises(ValueError, match="empty time series"):
+        extremes({k: v[:0] for k, v in synthetic().items()}, 3000.0)
+    lost = synthetic()
+    batch = {k: np.stack([v, np.full_like(v, np.nan)], axis=1) for k, v in lost.items()}
+    with pytest.raises(ValueError, match="a run has no finite airspeed or alpha frame"):
+        extremes(batch, np.array([3000.0, 3000.0]))
+    batch["airspeed_mps"][:, 1] = 100.0  # airspeed recorded, alpha lost: still refused
+    with pytest.raises(ValueError, match="a run has no finite airspeed or alpha frame"):
+        extremes(batch, np.array([3000.0, 3000.0]))
 
 
 # ---------------------------------------------------------------- flights through JSBSim
