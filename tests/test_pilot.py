@@ -87,28 +87,44 @@ def test_column_is_clipped_to_travel():
     out = run_batch(ScalarPilot(0.5, 0.15, 0.1, DT_S), np.full(200, 10.0))
     assert out.max() == 1.0 and out.min() >= 0.0
     out = run_batch(PilotModel(0.5, 0.15, 0.1, DT_S), np.full(200, -10.0))
-    assert out.min() == -1.0
+    assert out.min() == -1.0 and out.max() <= 0.0
+    out = run_batch(ScalarPilot(0.5, 0.15, 0.1, DT_S), np.full(200, -10.0))
+    assert out.min() == -1.0 and out[-1] == -1.0
 
 
 def test_dc_gain_is_kp():
+    # A constant error of 2 deg held for 12 s (80 time constants of 0.15 s): the column
+    # settles at K_p x 2 = 0.2, exp(-80) of the way there, on both implementations.
+    for pilot in (ScalarPilot(0.1, 0.2, 0.15, DT_S), PilotModel(0.1, 0.2, 0.15, DT_S)):
+        out = np.ravel(run_batch(pilot, np.full(600, 2.0)))
+        assert out[-1] == pytest.approx(0.2, rel=1e-12)
     c = coefficients(0.1, 0.2, 0.15, DT_S)
-    # Steady state y = K_p (b0 + b1)/(1 - a) e; b0 + b1 = 1 - a exactly, to round-off.
-    assert abs((c.b0 + c.b1)[0] - (1.0 - c.a[0])) < 1e-15
+    # 0.2 s = 10 whole frames, no fraction: the whole weight on the newer sample
+    assert (int(c.m[0]), float(c.b1[0])) == (10, pytest.approx(0.0, abs=1e-15))
+    assert c.a[0] == pytest.approx(np.exp(-DT_S / 0.15), rel=1e-15)
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    ({"tau_s": -0.1}, "tau_s"),
-    ({"tn_s": 0.0}, "tn_s"),
-    ({"kp_norm_per_deg": np.nan}, "kp_norm_per_deg"),
-    ({"kp_norm_per_deg": [0.1, 0.2], "tau_s": [0.1, 0.2, 0.3]}, "expected 1 or 3"),
+    ({"tau_s": -0.1}, r"tau_s must be >= 0, got \[-0.1\]"),
+    ({"tn_s": 0.0}, r"tn_s must be > 0, got \[0.\]"),
+    ({"kp_norm_per_deg": np.nan}, "kp_norm_per_deg must be finite"),
+    ({"kp_norm_per_deg": [[0.1, 0.2]]}, r"kp_norm_per_deg must be a scalar or a 1-D array, got "
+                                        r"shape \(1, 2\)"),
+    ({"kp_norm_per_deg": [0.1, 0.2], "tau_s": [0.1, 0.2, 0.3]},
+     "kp_norm_per_deg has 2 values, expected 1 or 3"),
+    ({"dt_s": 0.0}, "dt_s must be > 0, got 0.0"),
+    ({"dt_s": np.inf}, "dt_s must be > 0, got inf"),
 ])
 def test_bad_parameters_are_refused(kwargs, match):
-    args = {"kp_norm_per_deg": 0.1, "tau_s": 0.2, "tn_s": 0.15} | kwargs
-    with pytest.raises(ValueError, match=match):
-        PilotModel(dt_s=DT_S, **args)
+    args = {"kp_norm_per_deg": 0.1, "tau_s": 0.2, "tn_s": 0.15, "dt_s": DT_S} | kwargs
+    with pytest.raises(ValueError, match="pilot: " + match):
+        PilotModel(**args)
 
 
 def test_altitude_task_target_is_limited():
     assert attitude_target_deg("attitude", 4.0, 100.0, 0.05, 5.0) == 4.0
     assert attitude_target_deg("altitude", 4.0, 20.0, 0.05, 5.0) == pytest.approx(5.0)
     assert attitude_target_deg("altitude", 4.0, -1000.0, 0.05, 5.0) == pytest.approx(-1.0)
+    assert attitude_target_deg("altitude", 4.0, 1000.0, 0.05, 5.0) == pytest.approx(9.0)
+    assert attitude_target_deg("altitude", 4.0, -10.0, 0.05, 5.0) == pytest.approx(3.5)
+    assert attitude_target_deg("none", 4.0, 100.0, 0.05, 5.0) == 4.0
