@@ -93,3 +93,47 @@ def test_parquet_without_pyarrow_says_so(tmp_path, monkeypatch):
     monkeypatch.setattr(builtins, "__import__", no_pyarrow)
     with pytest.raises(RuntimeError, match="pyarrow"):
         export_parquet(tmp_path / "r.sqlite", tmp_path / "out.parquet")
+
+
+def test_read_ok_extremes_reads_ok_runs_in_order(tmp_path):
+    from icerisk.campaign.store import DATABASE, read_ok_extremes
+
+    with ResultStore(tmp_path / DATABASE, KEYS) as store:
+        for i in (4, 1, 0):
+            store.add(record(i))
+        store.add(record(2, "non_finite"))
+        limited = record(3)
+        limited.extremes.update(v_c_mps=80.0, alpha_c_deg=float("nan"))
+        store.add(limited)
+    data = read_ok_extremes(tmp_path)
+    # runs 0, 1, 3, 4 (run 2 failed), by index; v_c recorded for one run only is kept (NaN
+    # elsewhere), alpha_c NULL for every run is left out
+    assert data["v_min_mps"] == [90.0, 90.0 + 1 / 7, 90.0 + 3 / 7, 90.0 + 4 / 7]
+    assert data["alpha_max_deg"] == [12.5, 12.5 - 1 / 3, 12.5 - 1.0, 12.5 - 4 / 3]
+    assert [math.isnan(v) for v in data["v_c_mps"]] == [True, True, False, True]
+    assert data["v_c_mps"][2] == 80.0 and set(data) == {"v_min_mps", "alpha_max_deg", "v_c_mps"}
+
+
+def test_missing_databases_and_columns_are_named(tmp_path):
+    from icerisk.campaign.store import DATABASE, open_existing, read_ok_extremes
+
+    with pytest.raises(ValueError, match=r"no results.sqlite \(not a campaign folder\)"):
+        read_ok_extremes(tmp_path)
+    with pytest.raises(FileNotFoundError, match="no results database"):
+        open_existing(tmp_path / "absent.sqlite")
+    sqlite3.connect(tmp_path / "empty.sqlite").close()
+    with pytest.raises(ValueError, match="empty.sqlite: no runs table"):
+        open_existing(tmp_path / "empty.sqlite")
+    db = sqlite3.connect(tmp_path / DATABASE)
+    db.execute("CREATE TABLE runs (run_index INTEGER, status TEXT, v_min_mps REAL)")
+    db.close()
+    with pytest.raises(ValueError, match="table 'runs' has no column 'alpha_max_deg'"):
+        read_ok_extremes(tmp_path)
+
+
+def test_record_that_does_not_fit_the_table_is_refused(tmp_path):
+    with ResultStore(tmp_path / "r.sqlite", ["icing.eta_final"]) as store:
+        with pytest.raises(ValueError, match=r"record of run 0 does not match the table "
+                                             r"\(columns differing: \['draw.pilot.tau_s'\]\)"):
+            store.add(record(0))
+        assert store.done_indices() == set()
