@@ -80,6 +80,11 @@ def test_stall_limits_use_the_frame_of_each_extreme():
     assert calls["speed"][4] == pytest.approx(3000.0 - 2.0 * 2.5)
     assert not bool(stall_limits(found, 5.6e5, 10.0, lambda *a: 9.0,
                                  lambda *a: 100.0)["stall_exceeded"])
+    # the events are strict: alpha_max = alpha_c (8 deg) or V_min = V_c (110 m/s) is no stall
+    assert not bool(stall_limits(found, 5.6e5, 10.0, lambda *a: 8.0,
+                                 lambda *a: 110.0)["stall_exceeded"])
+    assert bool(stall_limits(found, 5.6e5, 10.0, lambda *a: 9.0,
+                             lambda *a: 110.0 + 1e-9)["stall_exceeded"])
 
 
 def test_extremes_of_an_untied_series():
@@ -147,16 +152,17 @@ def test_run_extremes_outside_the_envelope_leave_the_limits_unset():
 def test_extremes_refuse_incomplete_series():
     series = synthetic()
     del series["mach"]
-    with pytest.raises(ValueError, match=r"time series lacks \['mach'\]"):
+    with pytest.raises(ValueError, match=r"^extremes: time series lacks \['mach'\]$"):
         extremes(series, 3000.0)
     short = synthetic()
     short["eta"] = short["eta"][:-1]
-    with pytest.raises(ValueError, match=r"every column must have the shape of time_s \(1001,\)"):
+    with pytest.raises(ValueError,
+                       match=r"^extremes: every column must have the shape of time_s \(1001,\)$"):
         extremes(short, 3000.0)
     cube = {k: v.reshape(1001, 1, 1) for k, v in synthetic().items()}
     with pytest.raises(ValueError, match="every column must have the shape"):
         extremes(cube, 3000.0)
-    with pytest.raises(ValueError, match="empty time series"):
+    with pytest.raises(ValueError, match="^extremes: empty time series$"):
         extremes({k: v[:0] for k, v in synthetic().items()}, 3000.0)
     lost = synthetic()
     batch = {k: np.stack([v, np.full_like(v, np.nan)], axis=1) for k, v in lost.items()}
@@ -164,6 +170,10 @@ def test_extremes_refuse_incomplete_series():
         extremes(batch, np.array([3000.0, 3000.0]))
     batch["airspeed_mps"][:, 1] = 100.0  # airspeed recorded, alpha lost: still refused
     with pytest.raises(ValueError, match="a run has no finite airspeed or alpha frame"):
+        extremes(batch, np.array([3000.0, 3000.0]))
+    batch["alpha_deg"][:, 1], batch["airspeed_mps"][:, 1] = 5.0, np.nan  # and the other way
+    with pytest.raises(ValueError, match="^extremes: a run has no finite airspeed or alpha "
+                                         "frame$"):
         extremes(batch, np.array([3000.0, 3000.0]))
 
 

@@ -75,7 +75,7 @@ def test_mil_std_882_levels(p, level):
 
 def test_level_rejects_non_probabilities():
     for bad in (1.2, -1e-9, float("nan")):
-        with pytest.raises(ValueError, match=r"probability must be in \[0, 1\], got"):
+        with pytest.raises(ValueError, match=rf"^probability must be in \[0, 1\], got {bad!r}$"):
             risk.risk_level(bad)
 
 
