@@ -107,18 +107,31 @@ def test_dc_gain_is_kp():
 @pytest.mark.parametrize("kwargs, match", [
     ({"tau_s": -0.1}, r"tau_s must be >= 0, got \[-0.1\]"),
     ({"tn_s": 0.0}, r"tn_s must be > 0, got \[0.\]"),
-    ({"kp_norm_per_deg": np.nan}, "kp_norm_per_deg must be finite"),
+    ({"kp_norm_per_deg": np.nan}, r"kp_norm_per_deg must be finite, got \[nan\]"),
     ({"kp_norm_per_deg": [[0.1, 0.2]]}, r"kp_norm_per_deg must be a scalar or a 1-D array, got "
                                         r"shape \(1, 2\)"),
+    ({"tau_s": np.nan}, r"tau_s must be finite, got \[nan\]"),
+    ({"tn_s": [[0.1]]}, r"tn_s must be a scalar or a 1-D array, got shape \(1, 1\)"),
     ({"kp_norm_per_deg": [0.1, 0.2], "tau_s": [0.1, 0.2, 0.3]},
      "kp_norm_per_deg has 2 values, expected 1 or 3"),
+    ({"kp_norm_per_deg": [0.1, 0.2, 0.3], "tau_s": [0.1, 0.2]},
+     "tau_s has 2 values, expected 1 or 3"),
+    ({"kp_norm_per_deg": [0.1, 0.2, 0.3], "tn_s": [0.1, 0.2]},
+     "tn_s has 2 values, expected 1 or 3"),
     ({"dt_s": 0.0}, "dt_s must be > 0, got 0.0"),
     ({"dt_s": np.inf}, "dt_s must be > 0, got inf"),
 ])
 def test_bad_parameters_are_refused(kwargs, match):
     args = {"kp_norm_per_deg": 0.1, "tau_s": 0.2, "tn_s": 0.15, "dt_s": DT_S} | kwargs
-    with pytest.raises(ValueError, match="pilot: " + match):
+    with pytest.raises(ValueError, match="^pilot: " + match + "$"):
         PilotModel(**args)
+
+
+def test_coefficients_are_read_only():
+    import dataclasses
+
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        coefficients(0.1, 0.2, 0.15, DT_S).a = np.zeros(1)
 
 
 def test_altitude_task_target_is_limited():
