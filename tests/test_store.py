@@ -45,8 +45,21 @@ def test_duplicates_and_foreign_tables_are_refused(tmp_path):
         store.add(record(0))
         with pytest.raises(sqlite3.IntegrityError):
             store.add(record(0))
-    with pytest.raises(ValueError, match="columns"):
+    with pytest.raises(ValueError, match=r"^.*r\.sqlite: the runs table has columns \[.*"
+                                         r"'draw\.pilot\.tau_s'.*\], this campaign needs "
+                                         r"\[[^\]]*\]$") as refused:
         ResultStore(path, ["icing.eta_final"])
+    assert "'draw.pilot.tau_s'" not in str(refused.value).split("needs")[1]
+    # the same campaign opens its own table again (a resume) and finds its runs
+    with ResultStore(path, KEYS) as again:
+        assert again.done_indices() == {0}
+
+
+def test_column_names_are_quoted_for_sql():
+    from icerisk.campaign.store import _quote
+
+    assert _quote("draw.icing.eta_final") == '"draw.icing.eta_final"'
+    assert _quote('odd"name') == '"odd""name"'  # SQL doubles an embedded quote
 
 
 def test_csv_export_has_one_row_per_run(tmp_path):
@@ -106,6 +119,11 @@ def test_read_ok_extremes_reads_ok_runs_in_order(tmp_path):
         limited.extremes.update(v_c_mps=80.0, alpha_c_deg=float("nan"))
         store.add(limited)
     data = read_ok_extremes(tmp_path)
+    with ResultStore(tmp_path / DATABASE, KEYS) as store:
+        both = record(5)
+        both.extremes.update(v_c_mps=81.0, alpha_c_deg=14.5)
+        store.add(both)
+    assert read_ok_extremes(tmp_path)["alpha_c_deg"][-1] == 14.5  # recorded once: kept
     # runs 0, 1, 3, 4 (run 2 failed), by index; v_c recorded for one run only is kept (NaN
     # elsewhere), alpha_c NULL for every run is left out
     assert data["v_min_mps"] == [90.0, 90.0 + 1 / 7, 90.0 + 3 / 7, 90.0 + 4 / 7]
