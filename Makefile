@@ -55,7 +55,8 @@ MUTATION_TARGETS := \
 	stats/gof.py:tests/test_stats_gof.py \
 	stats/marginals.py:tests/test_stats_marginals.py \
 	stats/copulas.py:tests/test_stats_copulas.py \
-	stats/analysis.py:tests/test_stats_analysis.py
+	stats/analysis.py:tests/test_stats_analysis.py \
+	harness/fdm/fly.py:tests/test_fly.py
 MUTATE ?=
 mutation: $(STAMP)
 	$(BIN)/pip install --quiet "mutmut>=2.4,<3"
@@ -67,7 +68,7 @@ mutation: $(STAMP)
 			--paths-to-mutate $$module --simple-output \
 			--runner "$(BIN)/python -m pytest -x -q -p no:randomly -p no:cacheprovider $$tests" \
 			> /dev/null || true; \
-		$(BIN)/mutmut results; \
+		$(BIN)/mutmut show all; \
 	done
 
 lint: $(STAMP)
