@@ -55,6 +55,21 @@ def test_duplicates_and_foreign_tables_are_refused(tmp_path):
         assert again.done_indices() == {0}
 
 
+def test_existing_database_is_opened_read_only(tmp_path):
+    from icerisk.campaign.store import open_existing
+
+    with ResultStore(tmp_path / "r.sqlite", KEYS) as store:
+        store.add(record(0))
+        expected = store.column_names
+    db, names = open_existing(tmp_path / "r.sqlite")
+    try:
+        assert names == expected
+        with pytest.raises(sqlite3.OperationalError, match="readonly"):
+            db.execute("DELETE FROM runs")
+    finally:
+        db.close()
+
+
 def test_column_names_are_quoted_for_sql():
     from icerisk.campaign.store import _quote
 
@@ -104,7 +119,7 @@ def test_parquet_without_pyarrow_says_so(tmp_path, monkeypatch):
         return real_import(name, *args, **kwargs)
 
     monkeypatch.setattr(builtins, "__import__", no_pyarrow)
-    with pytest.raises(RuntimeError, match="pyarrow"):
+    with pytest.raises(RuntimeError, match=r"^--parquet needs pyarrow \(pip install pyarrow\)$"):
         export_parquet(tmp_path / "r.sqlite", tmp_path / "out.parquet")
 
 
@@ -135,17 +150,18 @@ def test_read_ok_extremes_reads_ok_runs_in_order(tmp_path):
 def test_missing_databases_and_columns_are_named(tmp_path):
     from icerisk.campaign.store import DATABASE, open_existing, read_ok_extremes
 
-    with pytest.raises(ValueError, match=r"no results.sqlite \(not a campaign folder\)"):
+    with pytest.raises(ValueError, match=r"^.+: no results\.sqlite \(not a campaign folder\)$"):
         read_ok_extremes(tmp_path)
-    with pytest.raises(FileNotFoundError, match="no results database"):
+    with pytest.raises(FileNotFoundError, match=r"^.+absent\.sqlite: no results database$"):
         open_existing(tmp_path / "absent.sqlite")
     sqlite3.connect(tmp_path / "empty.sqlite").close()
-    with pytest.raises(ValueError, match="empty.sqlite: no runs table"):
+    with pytest.raises(ValueError, match=r"^.+empty\.sqlite: no runs table$"):
         open_existing(tmp_path / "empty.sqlite")
     db = sqlite3.connect(tmp_path / DATABASE)
     db.execute("CREATE TABLE runs (run_index INTEGER, status TEXT, v_min_mps REAL)")
     db.close()
-    with pytest.raises(ValueError, match="table 'runs' has no column 'alpha_max_deg'"):
+    with pytest.raises(ValueError,
+                       match=r"^.+results\.sqlite: table 'runs' has no column 'alpha_max_deg'$"):
         read_ok_extremes(tmp_path)
 
 
