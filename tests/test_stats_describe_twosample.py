@@ -59,3 +59,45 @@ def test_two_sample_tests_accept_same_law_and_reject_shift():
 def test_two_sample_rejects_bad_second_sample():
     with pytest.raises(SampleError, match="second sample: column 'alpha_max_deg' has 5"):
         twosample.compare(np.arange(40.0), np.arange(5.0), "alpha_max_deg")
+
+
+def test_describe_record_against_the_standard_library():
+    import statistics
+
+    x = [1.0, 2.0, 2.0, 3.0, 7.0, 9.0, 4.0, 4.5, 5.0, 10.0] * 3
+    d = describe(np.array(x))
+    assert d["mean"] == pytest.approx(statistics.fmean(x), rel=1e-15)
+    assert d["std"] == pytest.approx(statistics.stdev(x), rel=1e-14)  # n - 1 divisor
+    assert (d["min"], d["max"], d["n"]) == (1.0, 10.0, 30)
+
+
+def test_sample_size_limit_and_default_names():
+    assert validate_sample(np.arange(30.0), "v").size == 30  # 30 runs are enough
+    with pytest.raises(SampleError, match=r"^input: column 'x' has 29 value\(s\); at least 30 "
+                                          r"are needed$"):
+        describe(np.arange(29.0))
+    with pytest.raises(SampleError, match=r"^runs\.csv: column 'v' has 2 non-finite value\(s\) "
+                                          r"\(first at row 3\); all values must be finite "
+                                          r"numbers$"):
+        validate_sample(np.r_[np.ones(3), np.nan, np.ones(30), np.inf], "v", "runs.csv")
+
+
+def test_two_sample_record_against_scipy():
+    rng = np.random.default_rng(2)
+    a, b = rng.normal(0.0, 1.0, 200), rng.normal(0.1, 1.0, 60)
+    rec = twosample.compare(a, b, "v_min_mps", seed=3)
+    # the A-D permutation p-value recomputed with scipy from the same seed: 199 permutations
+    reference = sps.anderson_ksamp(
+        [a, b], variant="midrank",
+        method=sps.PermutationMethod(n_resamples=199, random_state=np.random.default_rng(3)))
+    assert rec["ad"] == pytest.approx(reference.statistic, rel=1e-12)
+    assert rec["ad_p"] == reference.pvalue and 0.05 < rec["ad_p"] < 0.95
+    assert (rec["variable"], rec["n_a"], rec["n_b"], rec["ad_permutations"]) == (
+        "v_min_mps", 200, 60, 199)
+    prob, qa, qb = twosample.qq_points(a, b)
+    assert (rec["qq_prob"], rec["qq_a"], rec["qq_b"]) == (prob.tolist(), qa.tolist(),
+                                                          qb.tolist())
+    # the smallest permutation p-value: 1 / (199 + 1)
+    assert twosample.compare(a, b + 3.0, "v_min_mps", seed=3)["ad_p"] == 0.005
+    with pytest.raises(SampleError, match=r"^first sample: column 'v_min_mps' has 5 value"):
+        twosample.compare(a[:5], b, "v_min_mps")
