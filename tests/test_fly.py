@@ -50,6 +50,7 @@ def test_extremes_of_known_series():
     assert found["phi_abs_max_deg"] == pytest.approx(7.0, abs=7 * 5e-5)  # t/3 = pi/2 at 4.71 s
     assert found["altitude_loss_m"] == pytest.approx(40.0, abs=1e-9)
     assert found["eta_at_v_min"] == pytest.approx(0.3 * 2.5 / 20.0)
+    assert {np.shape(v) for v in found.values()} == {()}  # one run: scalars
 
 
 def test_batch_with_nan_tail_matches_single_runs():
@@ -59,6 +60,7 @@ def test_batch_with_nan_tail_matches_single_runs():
         second_short[name][600:] = np.nan  # the second run ended at frame 600
     batch = {k: np.stack([first[k], second_short[k]], axis=1) for k in REQUIRED}
     found = extremes(batch, np.array([3000.0, 3000.0]))
+    assert {np.shape(v) for v in found.values()} == {(2,)}  # one value per run
     alone = extremes({k: v[:600] for k, v in second.items()}, 3000.0)
     for key, value in alone.items():
         assert found[key][1] == value, key
@@ -84,6 +86,73 @@ def test_stall_limits_use_the_frame_of_each_extreme():
     assert calls["speed"][4] == pytest.approx(3000.0 - 2.0 * 2.5)
     assert not bool(stall_limits(found, 5.6e5, 10.0, lambda *a: 9.0,
                                  lambda *a: 100.0)["stall_exceeded"])
+    # the events are strict: alpha_max = alpha_c (8 deg) or V_min = V_c (110 m/s) is no stall
+    assert not bool(stall_limits(found, 5.6e5, 10.0, lambda *a: 8.0,
+                                 lambda *a: 110.0)["stall_exceeded"])
+    assert bool(stall_limits(found, 5.6e5, 10.0, lambda *a: 9.0,
+                             lambda *a: 110.0 + 1e-9)["stall_exceeded"])
+
+
+def test_extremes_of_an_untied_series():
+    # The synthetic series above has two equal minima (t = 2.5 s and 12.5 s). Here the second
+    # period flies 0.5 m/s slower and 0.1 deg higher (a step at t = 10 s, away from the
+    # extremes), so the minima are distinct and still on the grid: the smallest 109.5 m/s at
+    # t = 12.5 s, the second smallest 110 m/s at 2.5 s; the alpha peaks 8.1 deg at 17.5 s and
+    # 8.0 deg at 7.5 s. Exact on the grid, so the checks are exact: an extreme taken at the
+    # second-smallest airspeed is 0.5 m/s and 10 s off.
+    series = synthetic()
+    t = series["time_s"]
+    later = t > 10.0
+    series["airspeed_mps"] = 120.0 - 10.0 * np.sin(2 * np.pi * t / 10.0) - 0.5 * later
+    series["alpha_deg"] = 5.0 + 3.0 * np.sin(2 * np.pi * (t - 5.0) / 10.0) + 0.1 * later
+    found = extremes(series, 3000.0)
+    assert found["v_min_mps"] == pytest.approx(109.5, abs=1e-12)
+    assert found["t_v_min_s"] == pytest.approx(12.5, abs=1e-12)
+    assert found["altitude_at_v_min_m"] == pytest.approx(3000.0 - 2.0 * 12.5, abs=1e-9)
+    assert found["eta_at_v_min"] == pytest.approx(0.3 * 12.5 / 20.0, abs=1e-12)
+    assert found["alpha_max_deg"] == pytest.approx(8.1, abs=1e-12)
+    assert found["t_alpha_max_s"] == pytest.approx(17.5, abs=1e-12)
+    assert found["eta_at_alpha_max"] == pytest.approx(0.3 * 17.5 / 20.0, abs=1e-12)
+
+
+@pytest.mark.parametrize("status", ["ok", "ground_impact", "non_finite"])
+def test_run_extremes_record_fields_and_flags(status):
+    # The record of one run: the extremes of the series as floats, the stall limits of the
+    # model's envelope at the frames of the extremes (evaluated here directly), the flag of
+    # the run's status.
+    from icerisk import envelope
+    from icerisk import scenario as sc
+    from icerisk.flight.extremes import run_extremes
+
+    run = sc.load("paper-case").resolve()
+    init, shape = run.initial, run.icing.shape
+    values, note = run_extremes(synthetic(), run, status)
+    assert note == ""
+    assert values["v_min_mps"] == 110.0 and values["t_v_min_s"] == 2.5
+    assert type(values["v_min_mps"]) is float and values["altitude_loss_m"] == pytest.approx(
+        init.altitude_m - (3000.0 - 2.0 * 20.0), abs=1e-9)
+    alpha_c = float(envelope.stall_alpha_deg(init.flaps_deg, 0.365, 0.0375, shape=shape))
+    v_c = float(envelope.stall_speed_mps(init.weight_lbf, init.flaps_deg, 0.365, 0.0375,
+                                         2995.0, shape=shape))
+    assert values["alpha_c_deg"] == alpha_c and values["v_c_mps"] == v_c
+    assert values["stall_exceeded"] is (8.0 > alpha_c or 110.0 < v_c) is False
+    stalled = synthetic()
+    stalled["alpha_deg"] = stalled["alpha_deg"] + 12.0  # 20 deg: past any flapped stall AOA
+    assert alpha_c < 20.0 and run_extremes(stalled, run, status)[0]["stall_exceeded"] is True
+    assert values["ground_impact"] is (status == "ground_impact")
+    assert values["non_finite"] is (status == "non_finite")
+
+
+def test_run_extremes_outside_the_envelope_leave_the_limits_unset():
+    from icerisk import scenario as sc
+    from icerisk.flight.extremes import run_extremes
+
+    series = synthetic()
+    series["mach"] = np.full(series["time_s"].size, 1.2)  # beyond the envelope's Mach range
+    values, note = run_extremes(series, sc.load("paper-case").resolve(), "ok")
+    assert note.startswith("stall limits not evaluated: ") and len(note) > 30
+    assert math.isnan(values["alpha_c_deg"]) and math.isnan(values["v_c_mps"])
+    assert values["stall_exceeded"] is False and values["v_min_mps"] == 110.0
 
 
 def test_extremes_window_ignores_frames_after_its_end():
@@ -144,8 +213,29 @@ def test_extremes_window_closes_a_settling_period_after_the_last_event():
 def test_extremes_refuse_incomplete_series():
     series = synthetic()
     del series["mach"]
-    with pytest.raises(ValueError, match="mach"):
+    with pytest.raises(ValueError, match=r"^extremes: time series lacks \['mach'\]$"):
         extremes(series, 3000.0)
+    short = synthetic()
+    short["eta"] = short["eta"][:-1]
+    with pytest.raises(ValueError,
+                       match=r"^extremes: every column must have the shape of time_s \(1001,\)$"):
+        extremes(short, 3000.0)
+    cube = {k: v.reshape(1001, 1, 1) for k, v in synthetic().items()}
+    with pytest.raises(ValueError, match="every column must have the shape"):
+        extremes(cube, 3000.0)
+    with pytest.raises(ValueError, match="^extremes: empty time series$"):
+        extremes({k: v[:0] for k, v in synthetic().items()}, 3000.0)
+    lost = synthetic()
+    batch = {k: np.stack([v, np.full_like(v, np.nan)], axis=1) for k, v in lost.items()}
+    with pytest.raises(ValueError, match="a run has no finite airspeed or alpha frame"):
+        extremes(batch, np.array([3000.0, 3000.0]))
+    batch["airspeed_mps"][:, 1] = 100.0  # airspeed recorded, alpha lost: still refused
+    with pytest.raises(ValueError, match="a run has no finite airspeed or alpha frame"):
+        extremes(batch, np.array([3000.0, 3000.0]))
+    batch["alpha_deg"][:, 1], batch["airspeed_mps"][:, 1] = 5.0, np.nan  # and the other way
+    with pytest.raises(ValueError, match="^extremes: a run has no finite airspeed or alpha "
+                                         "frame$"):
+        extremes(batch, np.array([3000.0, 3000.0]))
 
 
 # ---------------------------------------------------------------- flights through JSBSim
@@ -190,6 +280,13 @@ def test_run_parameters_reach_jsbsim(backend):
                            "faults.aoa.onset_s=10", "faults.aoa.value_deg=3"])
     ts = result.timeseries
     t = ts["time_s"]
+    # The record's extremes are those of the recorded series, exactly (the same frames); the
+    # minimum is untied (strictly below the second-smallest value), so V_min taken at any other
+    # frame fails.
+    v, alpha, ext = ts["airspeed_mps"], ts["alpha_deg"], result.record.extremes
+    assert ext["v_min_mps"] == np.min(v) < np.partition(v, 1)[1]
+    assert ext["t_v_min_s"] == t[np.argmin(v)]
+    assert ext["alpha_max_deg"] == np.max(alpha) > -np.partition(-alpha, 1)[1]
     # icing.xml's ramp against the closed form eta_final * (t - t0) / (tmax - t0) (round-off).
     assert np.max(np.abs(ts["eta"] - np.clip(t / 20.0, 0, 1) * 0.2)) < 1e-12
     after = t > 6.0  # the jam: the left elevator sits at the stuck angle after its onset

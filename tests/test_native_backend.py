@@ -20,9 +20,12 @@ def paper_runs(n: int, duration_s: float = 2.0):
 
 
 def test_batch_size_respects_the_recording_budget():
-    assert batch_size(420.0, 0.02) == 1500  # the cap: 400e6 values > 1500 * 11 * 21001
-    assert batch_size(420.0, 0.02, timeseries=True) == 400_000_000 // (19 * 21001)  # 1002
-    assert batch_size(1e6, 0.02) == 1
+    # 420 s at 20 ms is 21001 frames. Core channels: 1500 * 11 * 21001 = 3.47e8 values, inside
+    # the 4e8 budget, so the cap of 1500 draws holds. With the 19 time-series channels one
+    # draw records 399,019 values and 4e8 / 399,019 = 1002.46: 1002 draws.
+    assert batch_size(420.0, 0.02) == 1500
+    assert batch_size(420.0, 0.02, timeseries=True) == 1002
+    assert batch_size(1e6, 0.02) == 1  # over budget for a single draw: still one
 
 
 def test_extremes_in_chunks_equal_the_whole_batch(monkeypatch):
@@ -92,8 +95,10 @@ def test_compare_command_end_to_end(tmp_path):
     assert status == 0
     summary = json.loads((out / "compare.json").read_text())
     for name in ("v_min_mps", "alpha_max_deg"):
-        assert 0.0 <= summary[name]["ks_statistic"] <= 1.0
-        assert 0.0 <= summary[name]["ks_pvalue"] <= 1.0
+        # every draw flies on both (the statistic itself is tested against scipy's ks_2samp
+        # in test_stats_describe_twosample.py)
+        assert summary[name]["n_jsbsim"] == summary[name]["n_native"] == 30
+        assert summary[name]["ks_rejects_at_5pct"] is False
         # the same draws on two implementations of one model: K-S must not reject at 5 %
         assert summary[name]["ks_pvalue"] > 0.05, summary[name]
     assert set(summary["risk"]) == {"jsbsim", "native"}

@@ -47,7 +47,11 @@ def test_analyze_csv_with_per_run_limits_and_comparison(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "risk joint" in text and "MIL-STD-882 level" in text
     data = json.loads((tmp_path / "a.json").read_text())
-    assert data["n"] == 200 and data["risk"]["joint"]["level"] in "ABCDE"
+    joint = data["risk"]["joint"]
+    # MIL-STD-882D: level C (occasional) for 1e-3 < p <= 1e-2, B for 1e-2 < p <= 1e-1, ...
+    bounds = {"A": (1e-1, 1.0), "B": (1e-2, 1e-1), "C": (1e-3, 1e-2), "D": (1e-6, 1e-3)}
+    low, high = bounds.get(joint["level"], (-1.0, 1e-6))
+    assert data["n"] == 200 and low < joint["p"] <= high, joint
     assert set(data["twosample"]) == {"v_min_mps", "alpha_max_deg"}
     # the same data from the options instead of the columns gives the same numbers
     src2 = _write_csv(tmp_path / "bare.csv", {"v_min_mps": v, "alpha_max_deg": a})
@@ -142,3 +146,36 @@ def test_only_loss_of_control_runs_reach_the_statistics_as_risk_events(monkeypat
     assert lines[0] == ("5 runs excluded from the fits (no extremes to fit): 4 ground_impact, "
                         "1 trim_failed")
     assert "counted in the empirical and joint risk" in lines[-1]
+
+
+@pytest.mark.parametrize("rotation", [90, 270])
+def test_analyze_joint_risk_of_a_rotated_copula(tmp_path, rotation):
+    """End to end through ``icerisk analyze``: a non-exchangeable (rotated) copula of the
+    oriented pair, against the closed form ``1 - C(F_v(1), F_a(1))`` of the generating model.
+
+    The oriented variables Y_v = V_c / V_min and Y_a = alpha_max / alpha_c are normal with
+    F_v(1), F_a(1) = 0.2, 0.8 (0.8, 0.2 at 270 deg), coupled by a Clayton copula (theta 3)
+    rotated by ``rotation``: there C(u, v) and C(v, u) differ most, so the joint risk with the
+    two margins exchanged is 0.959 instead of 0.901. Tolerance 0.03: three binomial standard
+    errors of a probability near 0.9 from 1000 runs (the model estimate is no less precise
+    than the empirical fraction).
+    """
+    from scipy import stats as st
+
+    clayton = copulas.Copula("clayton", rotation, 3.0)
+    f_v, f_a = (0.2, 0.8) if rotation == 90 else (0.8, 0.2)
+    truth = float(1.0 - clayton.cdf(np.array(f_v), np.array(f_a)))
+    swapped = float(1.0 - clayton.cdf(np.array(f_a), np.array(f_v)))
+    tolerance = 3.0 * np.sqrt(0.9 * 0.1 / 1000)
+    assert abs(truth - swapped) > 2.0 * tolerance  # the case tells the two orders apart
+    uw = clayton.sample(1000, np.random.default_rng(rotation))
+    y_v = st.norm.ppf(uw[:, 0], 1.0 + 0.05 * st.norm.ppf(1.0 - f_v), 0.05)
+    y_a = st.norm.ppf(uw[:, 1], 1.0 - 0.1 * st.norm.ppf(f_a), 0.1)
+    src = _write_csv(tmp_path / "runs.csv", {"v_min_mps": V_C / y_v,
+                                             "alpha_max_deg": ALPHA_C * y_a})
+    rc = main(["analyze", str(src), "--out", str(tmp_path / "out"), "--v-c-mps", str(V_C),
+               "--alpha-c-deg", str(ALPHA_C), *FAST])
+    assert rc == 0
+    joint = json.loads((tmp_path / "out" / "analysis.json").read_text())["risk"]["joint"]
+    assert joint["copula_rotation"] in (90, 270)  # a negatively dependent oriented pair
+    assert joint["p"] == pytest.approx(truth, abs=tolerance), (joint, truth, swapped)

@@ -45,8 +45,36 @@ def test_duplicates_and_foreign_tables_are_refused(tmp_path):
         store.add(record(0))
         with pytest.raises(sqlite3.IntegrityError):
             store.add(record(0))
-    with pytest.raises(ValueError, match="columns"):
+    with pytest.raises(ValueError, match=r"^.*r\.sqlite: the runs table has columns \[.*"
+                                         r"'draw\.pilot\.tau_s'.*\], this campaign needs "
+                                         r"\[[^\]]*\]$") as refused:
         ResultStore(path, ["icing.eta_final"])
+    assert "'draw.pilot.tau_s'" not in str(refused.value).split("needs")[1]
+    # the same campaign opens its own table again (a resume) and finds its runs
+    with ResultStore(path, KEYS) as again:
+        assert again.done_indices() == {0}
+
+
+def test_existing_database_is_opened_read_only(tmp_path):
+    from icerisk.campaign.store import open_existing
+
+    with ResultStore(tmp_path / "r.sqlite", KEYS) as store:
+        store.add(record(0))
+        expected = store.column_names
+    db, names = open_existing(tmp_path / "r.sqlite")
+    try:
+        assert names == expected
+        with pytest.raises(sqlite3.OperationalError, match="readonly"):
+            db.execute("DELETE FROM runs")
+    finally:
+        db.close()
+
+
+def test_column_names_are_quoted_for_sql():
+    from icerisk.campaign.store import _quote
+
+    assert _quote("draw.icing.eta_final") == '"draw.icing.eta_final"'
+    assert _quote('odd"name') == '"odd""name"'  # SQL doubles an embedded quote
 
 
 def test_csv_export_has_one_row_per_run(tmp_path):
@@ -96,5 +124,55 @@ def test_parquet_without_pyarrow_says_so(tmp_path, monkeypatch):
         return real_import(name, *args, **kwargs)
 
     monkeypatch.setattr(builtins, "__import__", no_pyarrow)
-    with pytest.raises(RuntimeError, match="pyarrow"):
+    with pytest.raises(RuntimeError, match=r"^--parquet needs pyarrow \(pip install pyarrow\)$"):
         export_parquet(tmp_path / "r.sqlite", tmp_path / "out.parquet")
+
+
+def test_read_ok_extremes_reads_ok_runs_in_order(tmp_path):
+    from icerisk.campaign.store import DATABASE, read_ok_extremes
+
+    with ResultStore(tmp_path / DATABASE, KEYS) as store:
+        for i in (4, 1, 0):
+            store.add(record(i))
+        store.add(record(2, "non_finite"))
+        limited = record(3)
+        limited.extremes.update(v_c_mps=80.0, alpha_c_deg=float("nan"))
+        store.add(limited)
+    data = read_ok_extremes(tmp_path)
+    with ResultStore(tmp_path / DATABASE, KEYS) as store:
+        both = record(5)
+        both.extremes.update(v_c_mps=81.0, alpha_c_deg=14.5)
+        store.add(both)
+    assert read_ok_extremes(tmp_path)["alpha_c_deg"][-1] == 14.5  # recorded once: kept
+    # runs 0, 1, 3, 4 (run 2 failed), by index; v_c recorded for one run only is kept (NaN
+    # elsewhere), alpha_c NULL for every run is left out
+    assert data["v_min_mps"] == [90.0, 90.0 + 1 / 7, 90.0 + 3 / 7, 90.0 + 4 / 7]
+    assert data["alpha_max_deg"] == [12.5, 12.5 - 1 / 3, 12.5 - 1.0, 12.5 - 4 / 3]
+    assert [math.isnan(v) for v in data["v_c_mps"]] == [True, True, False, True]
+    assert data["v_c_mps"][2] == 80.0 and set(data) == {"v_min_mps", "alpha_max_deg", "v_c_mps"}
+
+
+def test_missing_databases_and_columns_are_named(tmp_path):
+    from icerisk.campaign.store import DATABASE, open_existing, read_ok_extremes
+
+    with pytest.raises(ValueError, match=r"^.+: no results\.sqlite \(not a campaign folder\)$"):
+        read_ok_extremes(tmp_path)
+    with pytest.raises(FileNotFoundError, match=r"^.+absent\.sqlite: no results database$"):
+        open_existing(tmp_path / "absent.sqlite")
+    sqlite3.connect(tmp_path / "empty.sqlite").close()
+    with pytest.raises(ValueError, match=r"^.+empty\.sqlite: no runs table$"):
+        open_existing(tmp_path / "empty.sqlite")
+    db = sqlite3.connect(tmp_path / DATABASE)
+    db.execute("CREATE TABLE runs (run_index INTEGER, status TEXT, v_min_mps REAL)")
+    db.close()
+    with pytest.raises(ValueError,
+                       match=r"^.+results\.sqlite: table 'runs' has no column 'alpha_max_deg'$"):
+        read_ok_extremes(tmp_path)
+
+
+def test_record_that_does_not_fit_the_table_is_refused(tmp_path):
+    with ResultStore(tmp_path / "r.sqlite", ["icing.eta_final"]) as store:
+        with pytest.raises(ValueError, match=r"record of run 0 does not match the table "
+                                             r"\(columns differing: \['draw.pilot.tau_s'\]\)"):
+            store.add(record(0))
+        assert store.done_indices() == set()
