@@ -153,7 +153,7 @@ def _dirty_then_fly(column: float) -> np.ndarray:
     fdm.set_initial_conditions(6000.0, mach=0.6)
     fdm.reset({**aircraft.configuration_properties(weight_lbf=700_000.0, flaps_deg=0.0),
                "icing/eta-final": 0.2, "icing/tmax-s": 0.0})
-    fdm.trim()
+    fdm.trim(strict=False)  # converged or not, it leaves its state behind
     fdm.set("pilot/column-norm", -0.5)
     fdm.set("propulsion/fuel_freeze", 1.0)  # a JSBSim input that a reset does not restore
     fdm.run(300)

@@ -271,6 +271,10 @@ class FDMSession:
         self._fdm = fdm
         self._manager = fdm.get_property_manager()
         self._handles: dict[str, PropertyHandle] = {}
+        #: Value of each property (initial conditions aside) when this executive first handed
+        #: out its handle: the load-time value unless it was written around the session. Tests
+        #: use it to leave the process's session as they found it (tests/conftest.py).
+        self._fresh_values: dict[str, float] = {}
         self._set_integrators()
 
     def _set_integrators(self) -> None:
@@ -302,6 +306,8 @@ class FDMSession:
                                f"{self.aircraft!r}")
             handle = PropertyHandle(name, self._manager.get_node(name))
             self._handles[name] = handle
+            if not name.startswith("ic/"):
+                self._fresh_values[name] = handle.get()
         return handle
 
     def get(self, name: str) -> float:
