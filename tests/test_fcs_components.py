@@ -149,7 +149,8 @@ LAW_PARAMS = {  # design constants of systems/fbw-pitch.xml, read back from the 
         "kp-deg_g", "ki-deg_g_s", "design-qbar-pa", "trim-gain-1_s",
         "alpha-prot-margin-deg", "alpha-max-margin-deg",
         "alpha-limit-gain-g_deg", "alpha-phase-advance-s", "theta-limit-gain-g_deg",
-        "overspeed-gain-g_mps", "overspeed-gain-g_mach", "vmo-cas-mps", "mmo"]
+        "overspeed-gain-g_mps", "overspeed-gain-g_mach", "vmo-cas-mps", "mmo",
+        "ice-protection-norm"]
 }
 LAW_OUTPUTS = ["fcs/fbw/elevator-left-cmd-deg", "fcs/fbw/elevator-right-cmd-deg",
                "fcs/fbw/stabilizer-cmd-deg", "fcs/fbw/cstar-integral-deg",
@@ -172,7 +173,10 @@ PROTECTION_CASES = {
     # the C* error (0.64 g)
     "alpha_rate_advance": {"sensors/alpha-deg": 9.0, "sensors/q-deg_sec": 4.0,
                            "pilot/column-norm": 0.5},
-    "lower_stall_alpha": {"sensors/alpha-deg": 9.0, "aero/alpha-stall-clean-deg": 12.0},
+    "lower_stall_alpha": {"sensors/alpha-deg": 9.0, "aero/alpha-stall-clean-deg": 12.0,
+                          "aero/alpha-stall-deg": 12.0},
+    # iced: the icing envelope protection takes the limits from the iced stall AOA (9 deg)
+    "iced_stall_alpha": {"sensors/alpha-deg": 6.0, "aero/alpha-stall-deg": 9.0},
     "theta_above_max": {"sensors/theta-deg": 35.0},
     "theta_below_min": {"sensors/theta-deg": -20.0},
     "theta_below_min_full_forward": {"sensors/theta-deg": -20.0, "pilot/column-norm": -1.0},
@@ -367,7 +371,7 @@ def _expected_protection(params, inputs):
     x = {"pilot/column-norm": 0.0, "sensors/theta-deg": 0.0, "sensors/phi-deg": 0.0,
          "sensors/nz-g": 1.0, "sensors/q-deg_sec": 0.0, "sensors/cas-mps": 103.4,
          "sensors/mach": 0.365, "sensors/airspeed-mps": 120.0, "sensors/alpha-deg": 2.0,
-         "aero/alpha-stall-clean-deg": 15.0,
+         "aero/alpha-stall-clean-deg": 15.0, "aero/alpha-stall-deg": 15.0,
          "fcs/flap-pos-deg": 0.0, "fcs/ap/engaged": 0.0, "fcs/ap/column-cmd-norm": 0.0}
     x.update(inputs)
     column = x["fcs/ap/column-cmd-norm"] if x["fcs/ap/engaged"] >= 0.5 else x["pilot/column-norm"]
@@ -376,7 +380,8 @@ def _expected_protection(params, inputs):
     nz_ref = math.cos(math.radians(x["sensors/theta-deg"])) / math.cos(
         math.radians(min(max(x["sensors/phi-deg"], -33.0), 33.0)))
     dnz = x["sensors/nz-g"] - nz_ref
-    stall = x["aero/alpha-stall-clean-deg"]
+    clean, iced = x["aero/alpha-stall-clean-deg"], x["aero/alpha-stall-deg"]
+    stall = clean - params["ice-protection-norm"] * (clean - iced)
     prot, amax = stall - params["alpha-prot-margin-deg"], stall - params["alpha-max-margin-deg"]
     alpha_cmd = prot + min(max(column, 0.0), 1.0) * (amax - prot)
     alpha_lead = x["sensors/alpha-deg"] + params["alpha-phase-advance-s"] * (

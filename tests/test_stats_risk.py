@@ -134,9 +134,14 @@ def test_bootstrap_risks_per_resample_against_scipy():
         seen.append((a.copy(), b.copy()))
         return lambda u, v: u * v
 
-    models = (("normal", np.array([0.9, 0.05])), ("normal", np.array([0.95, 0.04])))
-    p_v, p_a, p_j = risk.bootstrap_risks(y_v, y_a, *models, refit, 40, np.random.default_rng(2),
-                                         limit_v=1.0, limit_a=1.02)
+    def normal_refit(limit):
+        """Each resample row's normal MLE cdf at ``limit`` (the marginal refit of a family)."""
+        def refit_rows(yb):
+            return np.array([sps.norm.cdf(limit, *sps.norm.fit(row)) for row in yb])
+        return refit_rows
+
+    p_v, p_a, p_j = risk.bootstrap_risks(y_v, y_a, normal_refit(1.0), normal_refit(1.02), refit,
+                                         40, np.random.default_rng(2))
     assert len(seen) == 40
     for b, (a, c) in enumerate(seen):
         assert p_v[b] == pytest.approx(sps.norm.sf(1.0, *sps.norm.fit(a)), rel=1e-9)

@@ -63,5 +63,6 @@ def test_analyze_command_names_the_csv_line(tmp_path, capsys):
     rc = main(["analyze", str(path), "--out", str(tmp_path / "out"), "--v-c-mps", "80",
                "--alpha-c-deg", "14"])
     err = capsys.readouterr().err
-    assert rc == 2 and "runs.csv: row 6, column 'v_min_mps'" in err, err  # header is line 1
+    # the CSV reader (icerisk.results) names the file, column and line (header is line 1)
+    assert rc == 2 and "runs.csv: column 'v_min_mps', row 6: 1e+300 is outside" in err, err
     assert not (tmp_path / "out").exists()

@@ -124,7 +124,8 @@ def test_parquet_without_pyarrow_says_so(tmp_path, monkeypatch):
         return real_import(name, *args, **kwargs)
 
     monkeypatch.setattr(builtins, "__import__", no_pyarrow)
-    with pytest.raises(RuntimeError, match=r"^--parquet needs pyarrow \(pip install pyarrow\)$"):
+    with pytest.raises(RuntimeError,
+                       match=r"^--parquet needs pyarrow \(pip install 'icerisk\[parquet\]'\)$"):
         export_parquet(tmp_path / "r.sqlite", tmp_path / "out.parquet")
 
 
@@ -160,7 +161,8 @@ def test_missing_databases_and_columns_are_named(tmp_path):
     with pytest.raises(FileNotFoundError, match=r"^.+absent\.sqlite: no results database$"):
         open_existing(tmp_path / "absent.sqlite")
     sqlite3.connect(tmp_path / "empty.sqlite").close()
-    with pytest.raises(ValueError, match=r"^.+empty\.sqlite: no runs table$"):
+    with pytest.raises(ValueError,
+                       match=r"^.+empty\.sqlite: no runs table \(not a campaign results database\)$"):
         open_existing(tmp_path / "empty.sqlite")
     db = sqlite3.connect(tmp_path / DATABASE)
     db.execute("CREATE TABLE runs (run_index INTEGER, status TEXT, v_min_mps REAL)")

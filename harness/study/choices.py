@@ -101,7 +101,8 @@ def summarize(folder: Path) -> dict:
 
 
 def run_choices(scenario: str, runs: int, seed: int, out_dir: Path, executor, backend: str,
-                *, choices: Sequence[Choice] = CHOICES, n_boot_gof: int = 99,
+                *, overrides: Sequence[str] = (), choices: Sequence[Choice] = CHOICES,
+                n_boot_gof: int = 99,
                 n_boot_risk: int = 100, stream: TextIO | None = None) -> dict:
     """Fly a campaign per modelling choice and tabulate how far each moves the risk.
 
@@ -119,6 +120,8 @@ def run_choices(scenario: str, runs: int, seed: int, out_dir: Path, executor, ba
         Campaign executor (:func:`icerisk.campaign.runner.make_executor`).
     backend : str
         Backend spec of the executor.
+    overrides : sequence of str, optional
+        ``--set`` overrides of the study, applied before each choice's own.
     choices : sequence of Choice, optional
         The variants (default :data:`CHOICES`).
     n_boot_gof, n_boot_risk : int, optional
@@ -136,7 +139,7 @@ def run_choices(scenario: str, runs: int, seed: int, out_dir: Path, executor, ba
     stream = sys.stderr if stream is None else stream
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    variants = [(c, scenario_mod.load(scenario, list(c.overrides))) for c in choices]
+    variants = [(c, scenario_mod.load(scenario, [*overrides, *c.overrides])) for c in choices]
     records = []
     for choice, loaded in variants:
         folder = out_dir / choice.name
@@ -157,6 +160,20 @@ def run_choices(scenario: str, runs: int, seed: int, out_dir: Path, executor, ba
     (out_dir / "choices.json").write_text(json.dumps(result, indent=2, allow_nan=True) + "\n")
     (out_dir / "choices.md").write_text(markdown(result))
     return result
+
+
+def table_rows(result: dict) -> tuple[list[str], list[list]]:
+    """Header and rows of the modelling-choices table (levels: estimate / upper bound)."""
+    header = ["choice", "empirical k/n", "empirical risk [95 %] (levels)",
+              "joint model risk [95 %] (levels)", "ground impacts",
+              "altitude loss median / max (m)", "nz_min (g)"]
+    rows = []
+    for c in result["choices"]:
+        emp = c["empirical"]
+        rows.append([c["label"], f"{emp['k']}/{emp['n']}", _interval(emp), _interval(c["joint"]),
+                     c["n_failed_flight"], f"{c['altitude_loss_median_m']:.0f} / "
+                     f"{c['altitude_loss_max_m']:.0f}", f"{c['nz_min_g']:.2f}"])
+    return header, rows
 
 
 def _interval(r: dict | None) -> str:

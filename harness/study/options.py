@@ -39,6 +39,8 @@ class StudyOptions:
         N of the N x N window grids (default: each spec's).
     factor_runs : int
         Runs per combination of unfavourable factors (0: no factor study).
+    choice_runs : int
+        Runs per modelling choice of the modelling-choices table (0: none).
     compare_runs : int
         Runs of the JSBSim-vs-native comparison (0: none).
     n_boot_gof, n_boot_risk : int
@@ -56,6 +58,7 @@ class StudyOptions:
     window_grid: int | None = None
     factor_runs: int = 0
     compare_runs: int = 0
+    choice_runs: int = 0
     n_boot_gof: int = 199
     n_boot_risk: int = 200
 
@@ -71,6 +74,7 @@ class StudyOutcome:
     factors: dict | None = None
     windows: dict[str, dict] = field(default_factory=dict)
     compare: dict | None = None
+    choices: dict | None = None
     fig6: dict | None = None
     hud: dict | None = None
     stage_wall_s: dict[str, float] = field(default_factory=dict)

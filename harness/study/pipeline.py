@@ -66,6 +66,9 @@ def check_options(options: StudyOptions) -> scenario_mod.Scenario:
     if options.factor_runs and options.factor_runs < 30:
         raise ValueError(f"--factor-runs must be 0 (no factor study) or >= 30, "
                          f"got {options.factor_runs}")
+    if options.choice_runs and options.choice_runs < 30:
+        raise ValueError(f"--choice-runs must be 0 (no modelling-choices table) or >= 30, "
+                         f"got {options.choice_runs}")
     if options.compare_runs and options.compare_runs < 30:
         raise ValueError(f"--compare-runs must be 0 (no comparison) or >= 30, "
                          f"got {options.compare_runs}")
@@ -191,6 +194,14 @@ def run_study(options: StudyOptions, out_dir: Path, stream: TextIO | None = None
                 options.scenario, options.overrides, options.factor_runs, options.seed,
                 out_dir / "factors", executor, options.backend, n_boot_gof=options.n_boot_gof,
                 n_boot_risk=options.n_boot_risk, stream=stream)
+    if options.choice_runs:
+        from icerisk.study.choices import run_choices
+
+        with _timed(outcome, "modelling choices", stream):
+            outcome.choices = run_choices(
+                options.scenario, options.choice_runs, options.seed, out_dir / "choices",
+                executor, options.backend, overrides=options.overrides,
+                n_boot_gof=options.n_boot_gof, n_boot_risk=options.n_boot_risk, stream=stream)
     for name, folder in window_folders(options.windows).items():
         with _timed(outcome, name, stream):
             outcome.windows[name] = _window(name, out_dir / folder, options, stream)

@@ -514,6 +514,26 @@ def _factors_section(outcome: StudyOutcome) -> Section | None:
     )
 
 
+def _choices_section(outcome: StudyOutcome) -> Section | None:
+    if outcome.choices is None:
+        return None
+    from icerisk.study.choices import table_rows as choice_rows
+
+    header, rows = choice_rows(outcome.choices)
+    risks = [c["empirical"]["p"] for c in outcome.choices["choices"]]
+    return Section(
+        "Modelling choices: how far each moves the answer", "choices",
+        paragraphs=[f"The scenario and one variant per modelling decision, "
+                    f"{outcome.choices['runs_per_choice']} runs each with the same root seed "
+                    "(the same draws of the random inputs in every row). Ground impacts and "
+                    "non-finite runs count as risk events. Across these equally defensible "
+                    f"choices the empirical risk ranges from {min(risks):.3g} to "
+                    f"{max(risks):.3g}: read any single risk of this study with this table."],
+        tables=[Table("Risk and hazard figures per modelling choice (MIL-STD-882 level of the "
+                      "estimate / of the interval's upper bound)", header, rows)],
+    )
+
+
 def window_regions(csv_path: Path) -> list[dict]:
     """Share of the cells of each window panel in each colour region (from ``window.csv``).
 
@@ -649,7 +669,8 @@ def build_report(outcome: StudyOutcome, scenario: Scenario, options: StudyOption
     lead = _answer_sections(outcome, scenario, options, written)
     sections = [*lead, _runs_section(outcome), _nominal_section(outcome),
                 *_statistics_sections(outcome)]
-    sections += [s for s in (_factors_section(outcome), _windows_section(outcome),
+    sections += [s for s in (_factors_section(outcome), _choices_section(outcome),
+                             _windows_section(outcome),
                              _hud_section(outcome), _compare_section(outcome)) if s is not None]
     stage_rows = [[stage, wall] for stage, wall in outcome.stage_wall_s.items()]
     sections.append(Section("Run times", "timing",

@@ -29,6 +29,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--factor-runs", type=int, default=0, metavar="M",
                         help="runs per combination of unfavourable factors: 0 (default: no "
                              "factor study) or >= 30")
+    parser.add_argument("--choice-runs", type=int, default=0, metavar="C",
+                        help="runs per modelling choice of the modelling-choices table "
+                             "(flaps, weight, pilot task, stall-AOA loss, yaw damper, icing "
+                             "protection, AOA bias): 0 (default: none) or >= 30")
     parser.add_argument("--compare-runs", type=int, default=0, metavar="K",
                         help="runs of the JSBSim-vs-native comparison: 0 (default: none) or "
                              ">= 30")
@@ -58,7 +62,8 @@ def run(args: argparse.Namespace) -> int:
         scenario=args.scenario, overrides=tuple(args.set), runs=args.runs, seed=args.seed,
         backend=args.backend, workers=args.workers, scheduler=args.scheduler,
         windows=windows_option(args.window), window_grid=args.window_grid,
-        factor_runs=args.factor_runs, compare_runs=args.compare_runs, n_boot_gof=args.boot)
+        factor_runs=args.factor_runs, compare_runs=args.compare_runs,
+        choice_runs=args.choice_runs, n_boot_gof=args.boot)
     try:
         outcome = run_study(study, args.out)
     except (ValueError, ScenarioError, WindowSpecError, StudyFolderError,

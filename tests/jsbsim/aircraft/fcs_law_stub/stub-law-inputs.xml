@@ -15,6 +15,7 @@
  <property value="120">sensors/airspeed-mps</property>
  <property value="2">sensors/alpha-deg</property>
  <property value="15">aero/alpha-stall-clean-deg</property>
+ <property value="15">aero/alpha-stall-deg</property>
  <property value="0">fcs/fbw/engaged</property>
  <property value="0">fcs/elevator-left-cmd-deg</property>
  <property value="0">fcs/elevator-right-cmd-deg</property>

@@ -1,0 +1,63 @@
+"""The modelling-choices table: one campaign per choice with the same seed, counted and shown."""
+
+from __future__ import annotations
+
+import io
+
+import pytest
+from scipy import stats as sps
+
+from icerisk.campaign.runner import SerialExecutor
+from icerisk.study import choices as ch
+
+TOY = "test_campaign:ToyBackend"
+
+
+@pytest.fixture()
+def toy_file(tmp_path):
+    """The toy 'flight' of tests/test_campaign.py (v_min = 100 - 100 eta, V_c 75 m/s; alpha_max
+    = 10 + 20 tau, alpha_c 15 deg) with eta ~ N(0.2, 0.02) and tau ~ N(0.2, 0.01)."""
+    path = tmp_path / "toy.toml"
+    path.write_text(
+        '[scenario]\nname = "toy"\nduration_s = 10.0\n[icing]\neta_final = 0.2\n'
+        '[distributions]\n"icing.eta_final" = { dist = "normal", mean = 0.2, std = 0.02 }\n'
+        '"pilot.tau_s" = { dist = "normal", mean = 0.2, std = 0.01 }\n')
+    return str(path)
+
+
+def test_each_choice_is_flown_with_the_same_draws_and_counted(toy_file, tmp_path):
+    # baseline: P(eta > 0.25) = 1 - Phi(2.5) = 0.0062; the second choice fixes eta at 0.26, so
+    # every run crosses V_c (v_min = 74 m/s); the third fixes it at 0.2: none does
+    variants = (ch.Choice("base", "as drawn", ()),
+                ch.Choice("heavy-ice", "eta 0.26", ("icing.eta_final=0.26",)),
+                ch.Choice("light-ice", "eta 0.2", ("icing.eta_final=0.2",)))
+    result = ch.run_choices(toy_file, 40, 2, tmp_path / "c", SerialExecutor(TOY), TOY,
+                            choices=variants, n_boot_gof=9, n_boot_risk=10,
+                            stream=io.StringIO())
+    by_name = {c["name"]: c for c in result["choices"]}
+    assert by_name["heavy-ice"]["empirical"]["k"] == 40
+    assert by_name["light-ice"]["empirical"]["k"] == 0
+    base = by_name["base"]["empirical"]
+    # 40 runs at p = 0.0062: at most a couple of exceedances, and the exact interval holds p
+    assert base["k"] <= 2 and base["ci_low"] <= 1 - sps.norm.cdf(2.5) <= base["ci_high"]
+    header, rows = ch.table_rows(result)
+    assert len(rows) == 3 and rows[1][1] == "40/40" and header[0] == "choice"
+    assert "| eta 0.26 | 40/40 |" in (tmp_path / "c" / "choices.md").read_text()
+
+
+def test_the_study_report_shows_the_table(tmp_path):
+    from icerisk.study.options import StudyOutcome
+    from icerisk.study.report import _choices_section
+
+    record = {"k": 3, "n": 30, "p": 0.1, "ci_low": 0.02, "ci_high": 0.27, "level": "B",
+              "level_upper": "A"}
+    outcome = StudyOutcome(out_dir=tmp_path, choices={"runs_per_choice": 30, "choices": [
+        {"name": "a", "label": "flaps 5", "empirical": record, "joint": None,
+         "n_failed_flight": 1, "altitude_loss_median_m": 800.0, "altitude_loss_max_m": 1200.0,
+         "nz_min_g": 0.5}]})
+    section = _choices_section(outcome)
+    assert section.anchor == "choices"
+    table = section.tables[0]
+    assert table.rows[0][:3] == ["flaps 5", "3/30", "0.1 [0.02, 0.27] (B/A)"]
+    assert table.rows[0][3] == "n/a"
+    assert _choices_section(StudyOutcome(out_dir=tmp_path)) is None
