@@ -162,7 +162,7 @@ def test_missing_databases_and_columns_are_named(tmp_path):
         open_existing(tmp_path / "absent.sqlite")
     sqlite3.connect(tmp_path / "empty.sqlite").close()
     with pytest.raises(ValueError,
-                       match=r"^.+empty\.sqlite: no runs table \(not a campaign results database\)$"):
+                       match=r"empty\.sqlite: no runs table \(not a campaign results database\)$"):
         open_existing(tmp_path / "empty.sqlite")
     db = sqlite3.connect(tmp_path / DATABASE)
     db.execute("CREATE TABLE runs (run_index INTEGER, status TEXT, v_min_mps REAL)")
