@@ -61,3 +61,25 @@ def test_the_study_report_shows_the_table(tmp_path):
     assert table.rows[0][:3] == ["flaps 5", "3/30", "0.1 [0.02, 0.27] (B/A)"]
     assert table.rows[0][3] == "n/a"
     assert _choices_section(StudyOutcome(out_dir=tmp_path)) is None
+
+
+def test_failed_flights_are_risk_events_of_the_empirical_risk(tmp_path):
+    """3 ok runs (one past V_c), 2 ground impacts and a failed trim: k = 1 + 2 over n = 5 (the
+    trim failure has no flight outcome); the factor table's fallback reads the same."""
+    from icerisk.campaign.store import ResultStore
+    from icerisk.flight.backend import RunRecord
+    from icerisk.study.factors import _empirical_only
+
+    folder = tmp_path / "c"
+    folder.mkdir()
+    limits = {"v_c_mps": 75.0, "alpha_c_deg": 15.0, "alpha_max_deg": 10.0}
+    with ResultStore(folder / "results.sqlite", []) as store:
+        for i, v_min in enumerate((80.0, 70.0, 90.0)):
+            store.add(RunRecord(i, i, {}, "ok", extremes={"v_min_mps": v_min, **limits}))
+        store.add(RunRecord(3, 3, {}, "ground_impact", "ground impact at t = 1 s"))
+        store.add(RunRecord(4, 4, {}, "ground_impact", "ground impact at t = 2 s"))
+        store.add(RunRecord(5, 5, {}, "trim_failed", "no trim"))
+    summary = ch.summarize(folder)
+    assert (summary["empirical"]["k"], summary["empirical"]["n"]) == (3, 5)
+    assert summary["n_failed_flight"] == 2 and summary["n_not_flown"] == 1
+    assert _empirical_only(folder)["k"] == 3

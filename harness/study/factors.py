@@ -26,7 +26,6 @@ import numpy as np  # noqa: E402
 
 from icerisk import scenario as scenario_mod
 from icerisk.campaign import runner as campaign  # noqa: E402
-from icerisk.campaign import store  # noqa: E402
 from icerisk.results import analyze_campaign  # noqa: E402
 from icerisk.stats import analysis  # noqa: E402
 from icerisk.stats import risk as risk_mod  # noqa: E402
@@ -66,11 +65,11 @@ RISK_KEYS = ("v_min", "alpha_max", "joint", "empirical")
 
 
 def _empirical_only(folder: Path) -> dict:
-    """Exceedance fraction with its interval when the model-based statistics cannot be fitted."""
-    data = store.read_ok_extremes(folder)
-    speed, stall = risk_mod.limit_events(data["v_min_mps"], data["v_c_mps"],
-                                         data["alpha_max_deg"], data["alpha_c_deg"])
-    return risk_mod.empirical_risk(speed | stall)
+    """Exceedance fraction with its interval when the model-based statistics cannot be fitted;
+    ground impacts and non-finite runs count as risk events (as in the analysis)."""
+    from icerisk.study.choices import summarize
+
+    return summarize(folder)["empirical"]
 
 
 def run_factors(scenario: str, overrides: Sequence[str], runs: int, seed: int, out_dir: Path,
