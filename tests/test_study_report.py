@@ -106,7 +106,11 @@ def test_failed_tests_bounds_bimodal_samples_and_excluded_runs_are_warned():
     assert "clayton copula sits at a parameter bound" in text
     assert "V_min sample looks bimodal" in text
     assert "alpha_max sample looks bimodal" not in text  # one normal sample
-    assert warnings[0].startswith("Excluded runs: 3 of 60 runs (1 error, 2 ground impact)")
+    # ground impacts are risk events of the joint and empirical risks; an error has no outcome
+    assert warnings[0].startswith("Losses of control without extremes: 2 of 60 runs (2 ground "
+                                  "impact) are counted as risk events")
+    assert warnings[1] == ("Runs without a flight outcome: 1 of 60 runs (1 error) are left out "
+                           "of every risk.")
 
 
 def test_copula_bounds_follow_the_family_ranges():
@@ -191,7 +195,9 @@ def test_the_answer_comes_first_with_its_warnings(study):
     sections = _sections(md)
     assert sections[0] == "Answer" and sections[-1].startswith("Provenance")
     answer = md.split("## ")[1]
-    warnings = answer.index("> **Warning:** Excluded runs: 1 of 41 runs (1 ground impact)")
+    # this analysis was made without the excluded run, so the report states it itself
+    warnings = answer.index("> **Warning:** Losses of control without extremes: 1 of 41 runs "
+                            "(1 ground impact)")
     assert warnings < answer.index("> **Warning:** Tail extrapolation: no run crossed a limit "
                                    "(0/40")
     assert answer.index("> **Warning:**") < answer.index("| risk | estimate p")
@@ -298,3 +304,16 @@ def test_window_section_says_what_the_maps_show(study):
     assert ("window-case1: the green area covers 0 % to 50 % of a panel; mean green share by "
             "eta: eta = 0: 50 %; eta = 0.3: 0 %.") in section
     assert "| speed command V_cmd (m/s) = 100, eta = 0.3 | 2 | 0 | 50 | 0 | 50 |" in section
+
+
+def test_a_warning_the_statistics_give_is_shown_once():
+    from icerisk.study.report import _covered
+
+    codes = {"excluded_runs", "marginal_gof_fail"}
+    assert _covered("Losses of control without extremes: 2 of 60 runs ...", codes)
+    assert _covered("The selected gev marginal of V_min fails its test at 0.05: ...", codes)
+    # not stated by these statistics: kept
+    assert not _covered("The selected gaussian copula (rotation 0 deg) fails its chi-square "
+                        "test: p = 3e-08.", codes)
+    assert not _covered("Model and data disagree: ...", codes)
+    assert not _covered("Losses of control without extremes: 2 of 60 runs ...", set())

@@ -127,12 +127,18 @@ def claim_warnings(analysis: Mapping | None, counts: Mapping[str, int]) -> list[
     """
     out: list[str] = []
     total = sum(counts.values())
-    excluded = {s: n for s, n in counts.items() if s != "ok" and n}
-    if excluded:
-        listed = ", ".join(f"{n} {s.replace('_', ' ')}" for s, n in sorted(excluded.items()))
-        out.append(f"Excluded runs: {sum(excluded.values())} of {total} runs ({listed}) are left "
-                   "out of the statistics; if they are losses of control the risk below is "
-                   "too low.")
+    lost = {s: n for s, n in counts.items() if s in LOSS_OF_CONTROL and n}
+    unflown = {s: n for s, n in counts.items() if s != "ok" and s not in lost and n}
+    if lost:
+        listed = ", ".join(f"{n} {s.replace('_', ' ')}" for s, n in sorted(lost.items()))
+        out.append(f"Losses of control without extremes: {sum(lost.values())} of {total} runs "
+                   f"({listed}) are counted as risk events in the joint and empirical risks; "
+                   "the one-parameter risks (V_min, alpha_max) are fitted to the ok runs only "
+                   "and leave them out.")
+    if unflown:
+        listed = ", ".join(f"{n} {s.replace('_', ' ')}" for s, n in sorted(unflown.items()))
+        out.append(f"Runs without a flight outcome: {sum(unflown.values())} of {total} runs "
+                   f"({listed}) are left out of every risk.")
     if not analysis or not analysis.get("risk"):
         return out
     risk = analysis["risk"]
@@ -198,6 +204,26 @@ def claim_warnings(analysis: Mapping | None, counts: Mapping[str, int]) -> list[
                 out.append(f"The {label} sample looks bimodal or mixed (bimodality coefficient "
                            f"{b:.2f} > 5/9): one family fitted to it mixes two behaviours.")
     return out
+
+
+#: Statuses of runs that ended in a loss of control (counted as risk events by the statistics).
+LOSS_OF_CONTROL = ("ground_impact", "non_finite")
+#: The report's own warnings (by their opening words and a word they contain) that a code of
+#: the statistics' ``warnings`` also states: where the statistics give that code, it is shown
+#: once, from the statistics.
+COVERED_BY_STATISTICS = {
+    "excluded_runs": ("Losses of control without extremes", ""),
+    "marginal_gof_fail": ("The selected", "marginal of"),
+    "copula_gof_fail": ("The selected", "copula (rotation"),
+    "fit_at_bound": ("The selected", "parameter bound"),
+    "mixed_sample": ("The ", "sample looks bimodal"),
+}
+
+
+def _covered(warning: str, codes: set[str]) -> bool:
+    """Whether a report warning repeats one of the statistics' warning ``codes``."""
+    return any(warning.startswith(start) and word in warning
+               for code, (start, word) in COVERED_BY_STATISTICS.items() if code in codes)
 
 
 def statistics_warnings(analysis: Mapping | None) -> list[str]:
@@ -321,7 +347,10 @@ def risk_matrix_rows(marks: Mapping[str, list[str]]) -> list[list[str]]:
 def _answer_sections(outcome: StudyOutcome, scenario: Scenario, options: StudyOptions,
                      written: datetime.datetime) -> list[Section]:
     """The first screen: warnings, the risks with their levels; then the risk matrix."""
-    warnings = claim_warnings(outcome.analysis, outcome.counts)
+    codes = {w.get("code") for w in (outcome.analysis or {}).get("warnings") or []
+             if isinstance(w, Mapping)}
+    warnings = [w for w in claim_warnings(outcome.analysis, outcome.counts)
+                if not _covered(w, codes)]  # each warning once
     warnings += [f"Statistics: {w}" for w in statistics_warnings(outcome.analysis)]
     facts = (f"Scenario {scenario_line(scenario, options)}. Root seed {options.seed}; report "
              f"written {written:%Y-%m-%d %H:%M} UTC.")
