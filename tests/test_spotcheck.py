@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 import sqlite3
 
 import pytest
@@ -46,7 +47,9 @@ def test_native_runs_agree_with_jsbsim_on_the_same_draws(native_campaign):
 
 @pytest.mark.slow
 def test_a_native_record_off_by_a_metre_per_second_is_reported(native_campaign, tmp_path):
-    folder, scenario = native_campaign
+    shared, scenario = native_campaign
+    folder = tmp_path / "campaign"  # a copy: the other tests read the shared campaign
+    shutil.copytree(shared, folder)
     index = spotcheck.sample_indices(12, 4, 3)[0]
     db = sqlite3.connect(folder / "results.sqlite")
     db.execute("UPDATE runs SET v_min_mps = v_min_mps + 1.0 WHERE run_index = ?", (index,))
