@@ -302,8 +302,10 @@ def test_replay_page_plays_and_pauses_in_a_browser(tmp_path):
             assert page.input_value("#t") == "0"
             page.select_option("#speed", "50")  # 2 s of flight per frame: 40 ms per frame
             page.click("#play")
-            page.wait_for_function("document.getElementById('t').value === '10'", timeout=5000)
-            assert page.text_content("#play") == "play"  # stopped by itself at the last frame
+            # stopped by itself at the last frame (the button flips in the tick after the frame)
+            page.wait_for_function("document.getElementById('t').value === '10' && "
+                                   "document.getElementById('play').textContent === 'play'",
+                                   timeout=5000)
             assert page.text_content("#label") == "20.0"
             page.select_option("#speed", "1")  # 2 s per frame: a pause is seen at once
             page.click("#play")  # from the end: restarts at the first frame
