@@ -153,7 +153,7 @@ def write(result: dict, out_dir: Path) -> list[Path]:
             ax.barh(y_pos + 0.18, total, 0.36, xerr=np.abs(terr), color="tab:orange",
                     label="total order")
         ax.axvline(0.0, color="black", lw=0.8)
-        ax.legend(loc="lower right", fontsize=8)
+        ax.legend(loc="best", fontsize=8)
     axes[0].set_yticks(y_pos, names, fontsize=8)
     fig.suptitle(f"Sensitivity of the outputs to the random inputs ({result['method']}, "
                  f"{result['n_runs']} runs): {result['source']}", fontsize=10)
