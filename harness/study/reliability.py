@@ -185,16 +185,13 @@ class FlightStore:
 
 
 def margin(row: dict) -> float:
-    """The flight's margin g from its stored extremes (:func:`rel.limit_state`)."""
-    def value(name):
-        v = row.get(name)
-        return math.nan if v is None else float(v)
+    """The flight's margin g, from its stored column ``limit_state_g``.
 
-    status = row["status"]
-    if status != "ok":
-        return float(rel.limit_state(1.0, 1.0, 1.0, 1.0, status, no_outcome=-1.0))
-    return float(rel.limit_state(value("v_min_mps"), value("v_c_mps"), value("alpha_max_deg"),
-                                 value("alpha_c_deg"), "ok"))
+    A flight without one (no flight outcome, or no stall limits) counts as failed (-1, the
+    conservative reading): a flight that could not be flown is never read as a success.
+    """
+    g = row.get("limit_state_g")
+    return float(g) if g is not None and math.isfinite(g) else rel.FAILED_FLIGHT_MARGIN
 
 
 def run_reliability(scenario_name: str, overrides, options: ReliabilityOptions, out_dir: Path,
