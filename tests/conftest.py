@@ -40,3 +40,16 @@ def _session_left_as_found():
         session.handle(name).set(values.get(name, fresh) if session is before else fresh)
     if session is before:
         session._ic = initial
+
+
+@pytest.fixture()
+def toy_file(tmp_path):
+    """A scenario file for the toy 'flight' of tests/test_campaign.py (v_min = 100 - 100 eta,
+    V_c 75 m/s; alpha_max = 10 + 20 tau, alpha_c 15 deg) with eta ~ N(0.2, 0.02) and
+    tau ~ N(0.2, 0.01): its risk event eta > 0.25 or tau > 0.25 has p = 6.2099e-3 exactly."""
+    path = tmp_path / "toy.toml"
+    path.write_text(
+        '[scenario]\nname = "toy"\nduration_s = 10.0\n[icing]\neta_final = 0.2\n'
+        '[distributions]\n"icing.eta_final" = { dist = "normal", mean = 0.2, std = 0.02 }\n'
+        '"pilot.tau_s" = { dist = "normal", mean = 0.2, std = 0.01 }\n')
+    return str(path)

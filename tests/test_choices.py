@@ -4,25 +4,12 @@ from __future__ import annotations
 
 import io
 
-import pytest
 from scipy import stats as sps
 
 from icerisk.campaign.runner import SerialExecutor
 from icerisk.study import choices as ch
 
 TOY = "test_campaign:ToyBackend"
-
-
-@pytest.fixture()
-def toy_file(tmp_path):
-    """The toy 'flight' of tests/test_campaign.py (v_min = 100 - 100 eta, V_c 75 m/s; alpha_max
-    = 10 + 20 tau, alpha_c 15 deg) with eta ~ N(0.2, 0.02) and tau ~ N(0.2, 0.01)."""
-    path = tmp_path / "toy.toml"
-    path.write_text(
-        '[scenario]\nname = "toy"\nduration_s = 10.0\n[icing]\neta_final = 0.2\n'
-        '[distributions]\n"icing.eta_final" = { dist = "normal", mean = 0.2, std = 0.02 }\n'
-        '"pilot.tau_s" = { dist = "normal", mean = 0.2, std = 0.01 }\n')
-    return str(path)
 
 
 def test_each_choice_is_flown_with_the_same_draws_and_counted(toy_file, tmp_path):

@@ -22,16 +22,6 @@ TOY = "test_campaign:ToyBackend"
 EXACT_P = 1.0 - sps.norm.cdf(2.5) * sps.norm.cdf(5.0)
 
 
-@pytest.fixture()
-def toy_file(tmp_path):
-    path = tmp_path / "toy.toml"
-    path.write_text(
-        '[scenario]\nname = "toy"\nduration_s = 10.0\n[icing]\neta_final = 0.2\n'
-        '[distributions]\n"icing.eta_final" = { dist = "normal", mean = 0.2, std = 0.02 }\n'
-        '"pilot.tau_s" = { dist = "normal", mean = 0.2, std = 0.01 }\n')
-    return str(path)
-
-
 def _run(toy_file, out, **kw):
     options = drv.ReliabilityOptions(**{"method": "subset", "runs_per_level": 200, "p0": 0.1,
                                         "max_runs": 2000, "seed": 4, **kw})
