@@ -14,7 +14,9 @@ import sqlite3
 import pytest
 from scipy import stats as sps
 
+from icerisk import scenario
 from icerisk.campaign.runner import SerialExecutor
+from icerisk.campaign.spotcheck import SPOTCHECK, spot_check_stored
 from icerisk.study import reliability as drv
 from icerisk.study import sensitivity as sensitivity_drv
 
@@ -22,11 +24,11 @@ TOY = "test_campaign:ToyBackend"
 EXACT_P = 1.0 - sps.norm.cdf(2.5) * sps.norm.cdf(5.0)
 
 
-def _run(toy_file, out, **kw):
+def _run(toy_file, out, spot_check=0, **kw):
     options = drv.ReliabilityOptions(**{"method": "subset", "runs_per_level": 200, "p0": 0.1,
                                         "max_runs": 2000, "seed": 4, **kw})
     return drv.run_reliability(toy_file, [], options, out, SerialExecutor(TOY), TOY,
-                               stream=open("/dev/null", "w"))
+                               spot_check=spot_check, stream=open("/dev/null", "w"))
 
 
 def test_subset_simulation_on_the_driver_finds_the_exact_risk(toy_file, tmp_path):
@@ -103,3 +105,34 @@ def test_every_stored_run_carries_its_limit_state_margin(toy_file, tmp_path):
     from icerisk.flight.backend import RunRecord
 
     assert RunRecord(0, 0, {}, "ground_impact").to_row()["limit_state_g"] == -1.0
+
+
+def test_the_spot_check_of_a_run_re_flies_its_stored_draws(toy_file, tmp_path, monkeypatch):
+    """The reference flies the toy again: re-flown from the stored draws and seeds, every
+    checked flight is equal to the stored one (differences exactly 0); a stored record moved by
+    1 m/s is reported."""
+    # the spot-check's reference is the toy itself (JSBSim cannot fly its toy scenario)
+    monkeypatch.setattr(SerialExecutor, "with_backend", lambda self, backend: SerialExecutor(TOY))
+    summary = _run(toy_file, tmp_path / "r", spot_check=5)
+    check = summary["spot_check"]
+    assert check["n_checked"] == 5 and check["status_agree"] and check["within_tolerance"]
+    assert check["max_abs_diff"] == {"v_min_mps": 0.0, "alpha_max_deg": 0.0}
+    indices = [r["run_index"] for r in check["runs"]]
+    assert len(set(indices)) == 5 and max(indices) < summary["n_flights"]
+    db = sqlite3.connect(tmp_path / "r" / "results.sqlite")
+    db.execute("UPDATE runs SET v_min_mps = v_min_mps + 1.0 WHERE run_index = ?", (indices[0],))
+    db.commit()
+    db.close()
+    again = spot_check_stored(tmp_path / "r", scenario.load(toy_file, []),
+                              summary["inputs"], 4, SerialExecutor(TOY), k=5)
+    assert again["max_abs_diff"]["v_min_mps"] == pytest.approx(1.0, abs=1e-9)
+    assert not again["within_tolerance"]
+
+
+def test_a_saltelli_design_on_a_fast_backend_is_spot_checked(toy_file, tmp_path, monkeypatch):
+    monkeypatch.setattr(SerialExecutor, "with_backend", lambda self, backend: SerialExecutor(TOY))
+    result = sensitivity_drv.from_design(toy_file, [], 16, 2, tmp_path / "s", SerialExecutor(TOY),
+                                         TOY, spot_check=3, stream=open("/dev/null", "w"))
+    assert result["spot_check"]["n_checked"] == 3
+    assert result["spot_check"]["max_abs_diff"] == {"v_min_mps": 0.0, "alpha_max_deg": 0.0}
+    assert (tmp_path / "s" / "campaign" / SPOTCHECK).is_file()

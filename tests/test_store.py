@@ -4,6 +4,7 @@ import csv
 import math
 import sqlite3
 
+import numpy as np
 import pytest
 
 from icerisk.campaign.store import ResultStore, export_csv, export_parquet
@@ -151,6 +152,29 @@ def test_read_ok_extremes_reads_ok_runs_in_order(tmp_path):
     assert data["alpha_max_deg"] == [12.5, 12.5 - 1 / 3, 12.5 - 1.0, 12.5 - 4 / 3]
     assert [math.isnan(v) for v in data["v_c_mps"]] == [True, True, False, True]
     assert data["v_c_mps"][2] == 80.0 and set(data) == {"v_min_mps", "alpha_max_deg", "v_c_mps"}
+
+
+def test_read_columns_reads_every_run_in_order_with_its_types(tmp_path):
+    from icerisk.campaign.store import DATABASE, read_columns
+
+    with ResultStore(tmp_path / DATABASE, KEYS) as store:
+        for i in (3, 0):
+            store.add(record(i))
+        store.add(record(1, "ground_impact"))
+    cols = read_columns(tmp_path)
+    assert cols["run_index"].tolist() == [0, 1, 3] and cols["run_index"].dtype == np.int64
+    assert cols["seed"].tolist() == [1000, 1001, 1003]
+    assert cols["status"].tolist() == ["ok", "ground_impact", "ok"]
+    assert cols["reason"].tolist() == ["", "why", ""]
+    assert cols["draw.icing.eta_final"].tolist() == [0.1, 0.11, 0.13]
+    # the ground impact has no extremes: NULL read as NaN, the others as stored
+    v = cols["v_min_mps"]
+    assert v[0] == 90.0 and math.isnan(v[1]) and v[2] == 90.0 + 3 / 7
+    # flags are 0/1 integers (0 for a run without extremes)
+    assert cols["stall_exceeded"].tolist() == [1, 0, 0]
+    assert cols["stall_exceeded"].dtype == np.int64
+    with pytest.raises(ValueError, match="no results.sqlite"):
+        read_columns(tmp_path / "empty")
 
 
 def test_missing_databases_and_columns_are_named(tmp_path):

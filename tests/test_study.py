@@ -38,8 +38,8 @@ def _set_args():
 def study(tmp_path_factory):
     out = tmp_path_factory.mktemp("study") / "paper-case"
     _icerisk("study", "paper-case", "--runs", "30", "--factor-runs", "30", "--window-grid", "3",
-             "--compare-runs", "30", "--boot", "19", "--workers", "2", *_set_args(),
-             "--out", str(out))
+             "--compare-runs", "30", "--reliability-runs", "100", "--boot", "19", "--workers",
+             "2", *_set_args(), "--out", str(out))
     return out
 
 
@@ -49,7 +49,8 @@ def test_study_writes_every_stage(study):
                  "campaign/manifest.json", "analysis/analysis.json", "fig6/flight.png",
                  "hud/hud.html", "factors/factors.json", "factors/factors.png",
                  "window-case1/window.csv", "window-case2/window.png", "compare/compare.json",
-                 "compare/qq.png", "report.html", "report.md"):
+                 "compare/qq.png", "reliability/reliability.json",
+                 "reliability/convergence.png", "report.html", "report.md"):
         assert (study / path).exists(), path
     analysis = json.loads((study / "analysis" / "analysis.json").read_text())
     assert analysis["n"] == 30
@@ -76,6 +77,17 @@ def test_report_numbers_equal_the_json(study):
         assert row[2:5] == [format_cell(r["p"]), format_cell(r["ci_low"]),
                             format_cell(r["ci_high"])], key
         assert row[6] == r["level"]
+    # the direct estimate (subset simulation on the simulator) in the headline, its agreement
+    # with the joint model risk stated by interval overlap
+    direct = json.loads((study / "reliability" / "reliability.json").read_text())
+    row = _md_row(report, "either limit, direct estimate on the simulator")
+    assert row[1:3] == [format_cell(direct["p"]),
+                        f"{format_cell(direct['ci_low'])} .. {format_cell(direct['ci_high'])}"]
+    assert row[5] == f"subset simulation, {direct['n_flights']} flights"
+    joint = analysis["risk"]["joint"]
+    overlap = direct["ci_low"] <= joint["ci_high"] and joint["ci_low"] <= direct["ci_high"]
+    assert ("agrees with the joint model risk" in report) == overlap
+    assert ("Model and direct estimate disagree" in report) == (not overlap)
     factors = json.loads((study / "factors" / "factors.json").read_text())
     joint_rows = [line for line in report.splitlines() if re.match(r"\| icing only \| joint", line)]
     icing = next(c for c in factors["combinations"] if c["name"] == "icing")
@@ -97,8 +109,9 @@ def test_report_loads_in_a_browser_with_every_section(study):
 def test_rerun_resumes_and_other_seed_is_refused(study):
     before = (study / "analysis" / "analysis.json").read_text()
     again = _icerisk("study", "paper-case", "--runs", "30", "--factor-runs", "30",
-                     "--window-grid", "3", "--compare-runs", "30", "--boot", "19", "--workers",
-                     "2", *_set_args(), "--out", str(study), "--json")
+                     "--window-grid", "3", "--compare-runs", "30", "--reliability-runs", "100",
+                     "--boot", "19", "--workers", "2", *_set_args(), "--out", str(study),
+                     "--json")
     assert (study / "analysis" / "analysis.json").read_text() == before
     summary = json.loads(again.stdout)  # --json: one JSON document on stdout
     analysis = json.loads(before)
@@ -106,6 +119,9 @@ def test_rerun_resumes_and_other_seed_is_refused(study):
     assert summary["risk"]["joint"]["p"] == analysis["risk"]["joint"]["p"]
     assert summary["excluded_from_fits"] == analysis["excluded_from_fits"]
     assert summary["report"]["html"].endswith("report.html")
+    direct = json.loads((study / "reliability" / "reliability.json").read_text())
+    assert direct["flown_now"] == 0  # every flight of the direct estimate replayed from its store
+    assert summary["direct"]["p"] == direct["p"]
     refused = _icerisk("study", "paper-case", "--runs", "30", "--seed", "7", *_set_args(),
                        "--out", str(study), check=False)
     assert refused.returncode == 2 and "seed" in refused.stderr
@@ -127,9 +143,16 @@ def test_bad_options_fail_before_any_flight(tmp_path):
 @pytest.mark.slow
 def test_study_on_the_native_backend(tmp_path):
     out = tmp_path / "native"
-    _icerisk("study", "paper-case", "--backend", "native", "--runs", "30", "--window", "none",
-             "--boot", "19", "--workers", "2", *_set_args(), "--out", str(out))
+    done = _icerisk("study", "paper-case", "--backend", "native", "--runs", "30", "--window",
+                    "none", "--boot", "19", "--workers", "2", "--spot-check", "2",
+                    *_set_args(), "--out", str(out))
     analysis = json.loads((out / "analysis" / "analysis.json").read_text())
     manifest = json.loads((out / "campaign" / "manifest.json").read_text())
     assert analysis["n"] == 30 and manifest["backend"] == "native"
-    assert "Flight risk" in (out / "report.md").read_text()
+    report = (out / "report.md").read_text()
+    assert "Flight risk" in report
+    # the JSBSim spot-check of the campaign, stated on the terminal and in the report
+    check = json.loads((out / "campaign" / "spotcheck.json").read_text())
+    assert check["n_checked"] == 2 and check["within_tolerance"]
+    assert "JSBSim spot-check of 2 runs" in done.stdout
+    assert "JSBSim spot-check of the native backend: 2 runs" in report

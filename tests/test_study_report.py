@@ -317,3 +317,44 @@ def test_a_warning_the_statistics_give_is_shown_once():
                         "test: p = 3e-08.", codes)
     assert not _covered("Model and data disagree: ...", codes)
     assert not _covered("Losses of control without extremes: 2 of 60 runs ...", set())
+
+
+def _direct(p, lo, hi, converged=True):
+    return {"method": "subset", "p": p, "ci_low": lo, "ci_high": hi, "n_flights": 1900,
+            "converged": converged}
+
+
+def test_the_direct_estimate_agrees_when_the_intervals_overlap_and_is_warned_otherwise():
+    from icerisk.study.report import direct_estimate_check
+
+    joint = {"joint": {"p": 0.02, "ci_low": 0.01, "ci_high": 0.04, "model": "gev x gev"}}
+    # overlapping at one end only (0.035 < 0.04): agreement, no warning
+    paragraphs, warnings = direct_estimate_check(joint, _direct(0.05, 0.035, 0.07))
+    assert warnings == [] and len(paragraphs) == 1
+    assert "agrees with the joint model risk 0.02" in paragraphs[0]
+    # the model's tail says 2 % and the flights say 1e-4: a warning, no agreement sentence
+    paragraphs, warnings = direct_estimate_check(joint, _direct(1e-4, 5e-5, 2e-4))
+    assert paragraphs == [] and len(warnings) == 1
+    assert warnings[0].startswith("Model and direct estimate disagree")
+    # disjoint on the other side too (direct above the model's interval)
+    assert direct_estimate_check(joint, _direct(0.2, 0.1, 0.3))[1]
+    # an estimator that did not converge is warned whatever the overlap
+    _, warnings = direct_estimate_check(joint, _direct(0.02, 0.01, 0.04, converged=False))
+    assert len(warnings) == 1 and "did not converge" in warnings[0]
+    assert direct_estimate_check(joint, None) == ([], [])
+
+
+def test_a_spot_check_outside_its_tolerance_is_a_warning():
+    from icerisk.study.report import spot_check_text
+
+    check = {"n_checked": 10, "max_abs_diff": {"v_min_mps": 0.02, "alpha_max_deg": 0.004},
+             "status_agree": True, "within_tolerance": True,
+             "tolerance": {"v_min_mps": 0.5, "alpha_max_deg": 0.1}}
+    paragraphs, warnings = spot_check_text(check)
+    assert warnings == [] and "agrees with the reference" in paragraphs[0]
+    assert "0.02 m/s" in paragraphs[0] and "0.004 deg" in paragraphs[0]
+    bad = {**check, "max_abs_diff": {"v_min_mps": 1.3, "alpha_max_deg": 0.004},
+           "within_tolerance": False}
+    paragraphs, warnings = spot_check_text(bad)
+    assert paragraphs == [] and "not confirmed by JSBSim" in warnings[0]
+    assert spot_check_text(None) == ([], [])

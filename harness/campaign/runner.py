@@ -159,6 +159,10 @@ class SerialExecutor:
     def __init__(self, backend: str):
         self.backend = backend
 
+    def with_backend(self, backend: str) -> SerialExecutor:
+        """The same executor flying ``backend`` (e.g. a JSBSim spot-check of a native run)."""
+        return SerialExecutor(backend)
+
     def run(self, scenarios: Sequence[ResolvedScenario]) -> Iterator[RunRecord]:
         """Yield the record of each scenario."""
         for batch in _chunks(scenarios, batch_size_of(self.backend)):
@@ -182,6 +186,10 @@ class PoolExecutor:
         self.backend = backend
         self.workers = workers
         self._context = get_context("fork" if sys.platform.startswith("linux") else "spawn")
+
+    def with_backend(self, backend: str) -> PoolExecutor:
+        """The same pool size flying ``backend`` (e.g. a JSBSim spot-check of a native run)."""
+        return PoolExecutor(backend, self.workers)
 
     def _pool(self) -> ProcessPoolExecutor:
         return ProcessPoolExecutor(max_workers=self.workers, mp_context=self._context,
@@ -287,6 +295,10 @@ class DaskExecutor:
         self.address = address
         self.connect_timeout_s = connect_timeout_s
         self.worker_timeout_s = worker_timeout_s
+
+    def with_backend(self, backend: str) -> DaskExecutor:
+        """The same cluster flying ``backend`` (e.g. a JSBSim spot-check of a native run)."""
+        return DaskExecutor(backend, self.address, self.connect_timeout_s, self.worker_timeout_s)
 
     def run(self, scenarios: Sequence[ResolvedScenario]) -> Iterator[RunRecord]:
         """Yield the record of each scenario as its batch completes."""

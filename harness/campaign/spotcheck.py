@@ -3,7 +3,8 @@
 JSBSim stays the reference: whenever a campaign runs on ``native`` or ``native-compiled``, a
 seeded random sample of its runs is flown again on JSBSim with the same draws and the per-draw
 differences of V_min and alpha_max (and of the status) are written to ``spotcheck.json`` in the
-campaign folder and printed, so that a user of the fast path sees that it still agrees.
+campaign folder and printed, so that a user of the fast path sees that it still agrees. The same
+check runs on the flights of ``icerisk study``, ``reliability`` and ``sensitivity``.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import numpy as np
 
 from icerisk.campaign import sampling
 from icerisk.campaign.store import DATABASE
-from icerisk.scenario import Scenario
+from icerisk.scenario import ResolvedScenario, Scenario
 
 SPOTCHECK = "spotcheck.json"
 #: Agreement the native model reaches on the paper case (docs/native-model.md: at most 0.16 m/s
@@ -44,7 +45,7 @@ def _stored(folder: Path, indices: list[int]) -> dict[int, dict]:
 
 def spot_check(folder: Path, scenario: Scenario, n_runs: int, root_seed: int, executor, *,
                k: int = 10) -> dict:
-    """Fly ``k`` of the campaign's runs on JSBSim and compare them with the stored records.
+    """Fly ``k`` of a campaign's runs on JSBSim and compare them with the stored records.
 
     Parameters
     ----------
@@ -66,11 +67,60 @@ def spot_check(folder: Path, scenario: Scenario, n_runs: int, root_seed: int, ex
         ``max_abs_diff`` per quantity, ``status_agree`` and ``within_tolerance``, as written to
         ``spotcheck.json``.
     """
-    folder = Path(folder)
     indices = sample_indices(n_runs, k, root_seed)
-    runs = sampling.resolved_runs(scenario, root_seed, n_runs)
-    chosen = [runs[i] for i in indices]
-    reference = {r.run_index: r for r in executor.run(chosen)}
+    return compare_stored(Path(folder), sampling.resolved_runs(scenario, root_seed, n_runs,
+                                                               indices), executor)
+
+
+def spot_check_stored(folder: Path, scenario: Scenario, inputs: list[str], root_seed: int,
+                      executor, *, k: int = 10) -> dict:
+    """Like :func:`spot_check`, for flights whose draws an estimator or a design chose.
+
+    The reliability and sensitivity drivers store each flight's inputs in its ``draw.<field>``
+    columns and seed it with ``run_seed(root_seed, run_index)``; ``k`` of the stored flights
+    (drawn from the root seed) are rebuilt from those columns and flown again on JSBSim.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        The folder of ``results.sqlite``.
+    scenario : icerisk.scenario.Scenario
+        The scenario the flights were resolved from (with its overrides).
+    inputs : list of str
+        The random fields (the ``draw.`` columns).
+    root_seed : int
+        The run's root seed.
+    executor
+        A campaign executor on the ``jsbsim`` backend.
+    k : int, optional
+        Flights to check.
+
+    Returns
+    -------
+    dict
+        As :func:`spot_check`.
+    """
+    folder = Path(folder)
+    columns = ", ".join(f'"draw.{key}"' for key in inputs)
+    db = sqlite3.connect(f"file:{folder / DATABASE}?mode=ro", uri=True)
+    try:
+        rows = db.execute(f"SELECT run_index{', ' + columns if inputs else ''} FROM runs "
+                          "ORDER BY run_index").fetchall()
+    finally:
+        db.close()
+    chosen = [rows[i] for i in sample_indices(len(rows), k, root_seed)]
+    runs = [scenario.resolve(dict(zip(inputs, row[1:], strict=True)), run_index=row[0],
+                             seed=sampling.run_seed(root_seed, row[0])) for row in chosen]
+    return compare_stored(folder, runs, executor)
+
+
+def compare_stored(folder: Path, runs: list[ResolvedScenario], executor) -> dict:
+    """Fly ``runs`` on ``executor`` (JSBSim) and compare them with the folder's stored records.
+
+    Writes and returns the comparison (see :func:`spot_check`).
+    """
+    indices = [r.run_index for r in runs]
+    reference = {r.run_index: r for r in executor.run(runs)}
     stored = _stored(folder, indices)
     rows, worst = [], dict.fromkeys(TOLERANCE, 0.0)
     for i in indices:

@@ -16,6 +16,8 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from icerisk.flight.backend import EXTREME_FIELDS, FLAG_FIELDS, RunRecord
 
 #: File name of a campaign's results database inside its folder.
@@ -292,6 +294,49 @@ def read_ok_run_indices(folder: Path) -> list[int]:
         raise _damaged(db_path, error) from None
     finally:
         db.close()
+
+
+def read_columns(folder: Path) -> dict[str, np.ndarray]:
+    """Every column of a campaign folder's ``runs`` table, in run order.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        Campaign folder holding :data:`DATABASE`.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        One array per column (``run_index``, ``seed``, ``draw.<field>``, ``status``, the
+        extremes, ...): text columns as object arrays of str, integer columns without NULL as
+        int64, the others as float with NULL read as NaN.
+
+    Raises
+    ------
+    StoreError
+        If the folder holds no readable results database.
+    """
+    db_path = Path(folder) / DATABASE
+    if not db_path.is_file():
+        raise StoreError(f"{folder}: no {DATABASE} (not a campaign folder)")
+    db, names = open_existing(db_path)
+    try:
+        kinds = [row[2].upper() for row in db.execute("PRAGMA table_info(runs)")]
+        rows = db.execute("SELECT * FROM runs ORDER BY run_index").fetchall()
+    except sqlite3.DatabaseError as error:
+        raise _damaged(db_path, error) from None
+    finally:
+        db.close()
+    out = {}
+    for j, (name, kind) in enumerate(zip(names, kinds, strict=True)):
+        values = [r[j] for r in rows]
+        if kind.startswith("TEXT"):
+            out[name] = np.array(values, dtype=object)
+        elif kind.startswith("INTEGER") and None not in values:
+            out[name] = np.array(values, dtype=np.int64)
+        else:
+            out[name] = np.array([math.nan if v is None else v for v in values], dtype=float)
+    return out
 
 
 def read_ok_extremes(folder: Path) -> dict[str, list[float]]:

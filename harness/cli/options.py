@@ -105,6 +105,13 @@ def add_execution(parser: argparse.ArgumentParser) -> None:
                        help="Dask distributed scheduler address instead of a local pool")
 
 
+def add_spot_check(parser: argparse.ArgumentParser) -> None:
+    """Add ``--spot-check K``: with a native backend, re-fly K seeded runs on JSBSim."""
+    parser.add_argument("--spot-check", type=bounded_int(0, 1000), default=10, metavar="K",
+                        help="with a native backend, re-fly K seeded runs on JSBSim and state "
+                             "the largest differences (0..1000, default 10; 0: off)")
+
+
 def add_seed(parser: argparse.ArgumentParser, default: int = 0) -> None:
     """Add ``--seed S``, the root seed of every random stream."""
     parser.add_argument("--seed", type=bounded_int(0), default=default, metavar="S",

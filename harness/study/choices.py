@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import json
 import math
-import sqlite3
 import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -27,7 +26,7 @@ import numpy as np
 
 from icerisk import scenario as scenario_mod
 from icerisk.campaign import runner as campaign
-from icerisk.campaign.store import DATABASE
+from icerisk.campaign.store import read_columns
 from icerisk.results import analyze_campaign
 from icerisk.stats import risk as risk_mod
 from icerisk.stats.describe import SampleError
@@ -62,26 +61,9 @@ CHOICES: tuple[Choice, ...] = (
 )
 
 
-def _runs(folder: Path) -> dict[str, np.ndarray]:
-    """Status and extremes of every run of a campaign, in run order."""
-    db = sqlite3.connect(f"file:{folder / DATABASE}?mode=ro", uri=True)
-    try:
-        rows = db.execute("SELECT status, v_min_mps, v_c_mps, alpha_max_deg, alpha_c_deg, "
-                          "altitude_loss_m, nz_min_g FROM runs ORDER BY run_index").fetchall()
-    finally:
-        db.close()
-    names = ("status", "v_min_mps", "v_c_mps", "alpha_max_deg", "alpha_c_deg",
-             "altitude_loss_m", "nz_min_g")
-    columns = list(zip(*rows, strict=True)) if rows else [()] * len(names)
-    out = {"status": np.array(columns[0], dtype=object)}
-    for name, values in zip(names[1:], columns[1:], strict=True):
-        out[name] = np.array([math.nan if v is None else v for v in values], dtype=float)
-    return out
-
-
 def summarize(folder: Path) -> dict:
     """Empirical risk (failed flights count as events) and hazard figures of one campaign."""
-    runs = _runs(folder)
+    runs = read_columns(folder)
     ok = runs["status"] == "ok"
     failed = np.isin(runs["status"], FAILED_FLIGHT)
     flown = ok | failed

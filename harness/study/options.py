@@ -43,6 +43,11 @@ class StudyOptions:
         Runs per modelling choice of the modelling-choices table (0: none).
     compare_runs : int
         Runs of the JSBSim-vs-native comparison (0: none).
+    reliability_runs : int
+        Flights per level of a subset simulation of the risk on the simulator, the direct
+        estimate shown next to the model risk (0: none; else >= 100, a multiple of 10).
+    spot_check : int
+        With a native backend, campaign runs re-flown on JSBSim and compared (0: none).
     n_boot_gof, n_boot_risk : int
         Bootstrap sizes of the goodness-of-fit p-values and of the risk intervals.
     """
@@ -59,6 +64,8 @@ class StudyOptions:
     factor_runs: int = 0
     compare_runs: int = 0
     choice_runs: int = 0
+    reliability_runs: int = 0
+    spot_check: int = 10
     n_boot_gof: int = 199
     n_boot_risk: int = 200
 
@@ -75,6 +82,8 @@ class StudyOutcome:
     windows: dict[str, dict] = field(default_factory=dict)
     compare: dict | None = None
     choices: dict | None = None
+    reliability: dict | None = None
+    spot_check: dict | None = None
     fig6: dict | None = None
     hud: dict | None = None
     stage_wall_s: dict[str, float] = field(default_factory=dict)

@@ -42,6 +42,9 @@ from icerisk.window import run as window_run
 STUDY_MARKER = ".icerisk-study"
 STUDY_MANIFEST = "study.json"
 #: Study-manifest fields that must match for a study folder to be resumed.
+#: Flights at most of the direct estimate, in units of its flights per level: room for eleven
+#: subset levels with p0 = 0.1, down to a risk of about 1e-11.
+RELIABILITY_LEVELS = 10
 STUDY_MUST_MATCH = ("scenario", "overrides", "seed", "backend")
 
 
@@ -69,6 +72,12 @@ def check_options(options: StudyOptions) -> scenario_mod.Scenario:
     if options.choice_runs and options.choice_runs < 30:
         raise ValueError(f"--choice-runs must be 0 (no modelling-choices table) or >= 30, "
                          f"got {options.choice_runs}")
+    if options.reliability_runs and (options.reliability_runs < 100
+                                     or options.reliability_runs % 10):
+        raise ValueError(f"--reliability-runs must be 0 (no direct estimate) or a multiple of "
+                         f"10 >= 100, got {options.reliability_runs}")
+    if not 0 <= options.spot_check <= 1000:
+        raise ValueError(f"--spot-check must be in 0..1000, got {options.spot_check}")
     if options.compare_runs and options.compare_runs < 30:
         raise ValueError(f"--compare-runs must be 0 (no comparison) or >= 30, "
                          f"got {options.compare_runs}")
@@ -78,7 +87,12 @@ def check_options(options: StudyOptions) -> scenario_mod.Scenario:
     window_folders(options.windows)  # every spec loads, and every folder is inside the study
     if options.window_grid is not None:
         window_run.check_grid(options.window_grid, "--window-grid")
-    return scenario_mod.load(options.scenario, list(options.overrides))
+    scenario = scenario_mod.load(options.scenario, list(options.overrides))
+    if options.reliability_runs:
+        from icerisk.study.reliability import marginals
+
+        marginals(scenario)  # continuous random inputs, or a ReliabilityError (a ValueError)
+    return scenario
 
 
 def window_folder(spec: window_run.WindowSpec) -> str:
@@ -174,6 +188,14 @@ def run_study(options: StudyOptions, out_dir: Path, stream: TextIO | None = None
                                         out_dir / "campaign", executor, options.backend,
                                         stream=stream)
         outcome.counts = dict(summary.counts)
+    if options.backend != "jsbsim" and options.spot_check:
+        from icerisk.campaign import spotcheck
+
+        with _timed(outcome, "JSBSim spot-check", stream):
+            outcome.spot_check = spotcheck.spot_check(
+                out_dir / "campaign", scenario, options.runs, options.seed,
+                executor.with_backend("jsbsim"), k=options.spot_check)
+            print(f"[study] {spotcheck.summary_line(outcome.spot_check)}", file=stream)
     with _timed(outcome, "statistics", stream):
         try:
             outcome.analysis = analyze_campaign(out_dir / "campaign", out_dir / "analysis",
@@ -202,6 +224,17 @@ def run_study(options: StudyOptions, out_dir: Path, stream: TextIO | None = None
                 options.scenario, options.choice_runs, options.seed, out_dir / "choices",
                 executor, options.backend, overrides=options.overrides,
                 n_boot_gof=options.n_boot_gof, n_boot_risk=options.n_boot_risk, stream=stream)
+    if options.reliability_runs:
+        from icerisk.study.reliability import ReliabilityOptions, run_reliability
+
+        n = options.reliability_runs
+        with _timed(outcome, "direct risk estimate", stream):
+            outcome.reliability = run_reliability(
+                options.scenario, options.overrides,
+                ReliabilityOptions(method="subset", runs_per_level=n, max_runs=RELIABILITY_LEVELS
+                                   * n, seed=options.seed),
+                out_dir / "reliability", executor, options.backend,
+                spot_check=options.spot_check, stream=stream)
     for name, folder in window_folders(options.windows).items():
         with _timed(outcome, name, stream):
             outcome.windows[name] = _window(name, out_dir / folder, options, stream)
@@ -248,6 +281,14 @@ def summary_lines(outcome: StudyOutcome) -> Sequence[str]:
                          f"{r['ci_high']:.4g}] MIL-STD-882 level {r['level']}")
     elif outcome.analysis_error:
         lines.append(f"statistics not computed: {outcome.analysis_error}")
+    if outcome.reliability:
+        r = outcome.reliability
+        lines.append(f"risk direct    p = {r['p']:.4g} [{r['ci_low']:.4g}, {r['ci_high']:.4g}] "
+                     f"({r['method']}, {r['n_flights']} flights)")
+    if outcome.spot_check:
+        from icerisk.campaign.spotcheck import summary_line
+
+        lines.append(summary_line(outcome.spot_check))
     if outcome.report:
         lines.append(f"report {outcome.report['html']}")
     return lines

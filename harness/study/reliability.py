@@ -26,7 +26,7 @@ import numpy as np
 from scipy import stats as sps
 
 from icerisk import scenario as scenario_mod
-from icerisk.campaign import manifest
+from icerisk.campaign import manifest, spotcheck
 from icerisk.campaign.sampling import run_seed
 from icerisk.campaign.store import DATABASE, ResultStore
 from icerisk.stats import reliability as rel
@@ -195,7 +195,8 @@ def margin(row: dict) -> float:
 
 
 def run_reliability(scenario_name: str, overrides, options: ReliabilityOptions, out_dir: Path,
-                    executor, backend: str, *, stream: TextIO | None = None) -> dict:
+                    executor, backend: str, *, spot_check: int = 10,
+                    stream: TextIO | None = None) -> dict:
     """Estimate the scenario's risk with the chosen estimator; write ``reliability.json``.
 
     Parameters
@@ -212,6 +213,10 @@ def run_reliability(scenario_name: str, overrides, options: ReliabilityOptions, 
         Campaign executor (:func:`icerisk.campaign.runner.make_executor`).
     backend : str
         Backend spec of the executor.
+    spot_check : int, optional
+        With a native backend, flights re-flown on JSBSim and compared
+        (:func:`icerisk.campaign.spotcheck.spot_check_stored`; 0: none). The comparison is
+        ``spot_check`` in ``reliability.json``.
     stream : file, optional
         Progress lines (default standard error).
 
@@ -274,7 +279,13 @@ def run_reliability(scenario_name: str, overrides, options: ReliabilityOptions, 
             break
     result = sam.result()
     store.close()
+    check = None
+    if backend != "jsbsim" and spot_check:
+        check = spotcheck.spot_check_stored(out_dir, loaded, keys, options.seed,
+                                            executor.with_backend("jsbsim"), k=spot_check)
+        print(f"[reliability] {spotcheck.summary_line(check)}", file=stream, flush=True)
     summary = {**result.to_dict(), "n_flights": result.n_evaluations, "flown_now": flown[0],
+               "spot_check": check,
                "scenario": scenario_name, "overrides": list(overrides), "inputs": keys,
                "options": {k: getattr(options, k) for k in ReliabilityOptions.__dataclass_fields__},
                "limit_state": "g = min(1 - V_c/V_min, 1 - alpha_max/alpha_c); -1 for "

@@ -264,6 +264,7 @@ HEADLINE = (
     ("alpha_max", "stall: alpha_max above alpha_c (fitted marginal)"),
     ("joint", "either limit (joint, copula)"),
     ("empirical", "either limit, observed fraction k/n"),
+    ("direct", "either limit, direct estimate on the simulator"),
 )
 #: Table captions of the analysis tables, by their name in :func:`icerisk.stats.analysis.tables`.
 ANALYSIS_CAPTIONS = {
@@ -344,6 +345,77 @@ def risk_matrix_rows(marks: Mapping[str, list[str]]) -> list[list[str]]:
     return rows
 
 
+def direct_estimate_record(reliability: Mapping) -> dict:
+    """The direct estimate of ``reliability.json`` as a headline risk record (with its levels)."""
+    return {"p": reliability["p"], "ci_low": reliability["ci_low"],
+            "ci_high": reliability["ci_high"], "level": risk_level(float(reliability["p"])),
+            "level_upper": risk_level(float(reliability["ci_high"])),
+            "model": f"{RELIABILITY_METHODS.get(reliability['method'], reliability['method'])}, "
+                     f"{reliability['n_flights']} flights"}
+
+
+def direct_estimate_check(risk: Mapping | None, reliability: Mapping | None
+                          ) -> tuple[list[str], list[str]]:
+    """Whether the direct estimate on the simulator agrees with the paper's model risk.
+
+    Parameters
+    ----------
+    risk : mapping or None
+        ``analysis.json``'s ``risk`` (its ``joint`` record is the model risk).
+    reliability : mapping or None
+        The content of ``reliability/reliability.json`` (None: no direct estimate).
+
+    Returns
+    -------
+    (paragraphs, warnings) : (list of str, list of str)
+        The agreement stated as a paragraph when the two 95 % intervals overlap, as a warning
+        when they do not; a warning too when the estimator did not converge.
+    """
+    if not reliability:
+        return [], []
+    direct = direct_estimate_record(reliability)
+    text = (f"Direct estimate on the simulator ({direct['model']}): p = "
+            f"{format_cell(direct['p'])}, 95 % interval {_interval(direct)}")
+    warnings = []
+    if not reliability.get("converged", True):
+        warnings.append(f"{text}: the estimator did not converge (reliability.json); the "
+                        "direct estimate is not settled.")
+    model = (risk or {}).get("joint")
+    if model is None:
+        return [text + "; no model risk to compare it with."], warnings
+    overlap = direct["ci_low"] <= model["ci_high"] and model["ci_low"] <= direct["ci_high"]
+    versus = (f"the joint model risk {format_cell(model['p'])} ({_interval(model)}, "
+              f"{model.get('model', 'copula')})")
+    if overlap:
+        return [f"{text}. It agrees with {versus}: the two 95 % intervals overlap."], warnings
+    warnings.append(f"Model and direct estimate disagree: {text}, while {versus}; the two "
+                    "95 % intervals do not overlap, so the fitted tails and copula do not "
+                    "represent the flights.")
+    return [], warnings
+
+
+def spot_check_text(check: Mapping | None) -> tuple[list[str], list[str]]:
+    """The JSBSim spot-check of a native run as ``(paragraphs, warnings)`` (empty: none)."""
+    if not check:
+        return [], []
+    worst = check["max_abs_diff"]
+    text = (f"JSBSim spot-check of the native backend: {check['n_checked']} runs re-flown on "
+            f"JSBSim with the same draws; largest |dV_min| {worst['v_min_mps']:.3g} m/s, "
+            f"largest |dalpha_max| {worst['alpha_max_deg']:.3g} deg, statuses "
+            f"{'equal' if check['status_agree'] else 'differ'} (campaign/spotcheck.json)")
+    if check["within_tolerance"]:
+        return [text + ": the native backend agrees with the reference."], []
+    tol = check["tolerance"]
+    return [], [text + f": outside the tolerance ({tol['v_min_mps']:g} m/s, "
+                f"{tol['alpha_max_deg']:g} deg) or with other statuses; the native results "
+                "are not confirmed by JSBSim."]
+
+
+#: Names of the direct estimators in the headline.
+RELIABILITY_METHODS = {"subset": "subset simulation", "is": "importance sampling",
+                       "mc": "Monte-Carlo"}
+
+
 def _answer_sections(outcome: StudyOutcome, scenario: Scenario, options: StudyOptions,
                      written: datetime.datetime) -> list[Section]:
     """The first screen: warnings, the risks with their levels; then the risk matrix."""
@@ -352,6 +424,10 @@ def _answer_sections(outcome: StudyOutcome, scenario: Scenario, options: StudyOp
     warnings = [w for w in claim_warnings(outcome.analysis, outcome.counts)
                 if not _covered(w, codes)]  # each warning once
     warnings += [f"Statistics: {w}" for w in statistics_warnings(outcome.analysis)]
+    risk_or_none = (outcome.analysis or {}).get("risk")
+    direct_paragraphs, direct_warnings = direct_estimate_check(risk_or_none, outcome.reliability)
+    check_paragraphs, check_warnings = spot_check_text(outcome.spot_check)
+    warnings += direct_warnings + check_warnings
     facts = (f"Scenario {scenario_line(scenario, options)}. Root seed {options.seed}; report "
              f"written {written:%Y-%m-%d %H:%M} UTC.")
     conditional = (
@@ -362,16 +438,20 @@ def _answer_sections(outcome: StudyOutcome, scenario: Scenario, options: StudyOp
     if outcome.analysis is None or not outcome.analysis.get("risk"):
         reason = outcome.analysis_error or "the statistics gave no risk"
         return [Section("Answer", "answer", warnings=warnings,
-                        paragraphs=[facts, f"No risk computed: {reason}."])]
-    risk = outcome.analysis["risk"]
+                        paragraphs=[facts, f"No risk computed: {reason}.", *direct_paragraphs,
+                                    *check_paragraphs])]
+    risk = dict(outcome.analysis["risk"])
+    if outcome.reliability:
+        risk["direct"] = direct_estimate_record(outcome.reliability)
     answer = Section(
-        "Answer", "answer", warnings=warnings, paragraphs=[facts, conditional],
+        "Answer", "answer", warnings=warnings,
+        paragraphs=[facts, conditional, *direct_paragraphs, *check_paragraphs],
         tables=[Table("Flight risk of the scenario with its 95 % interval and the MIL-STD-882 "
                       "probability level of the estimate and of the interval's upper bound",
                       ["risk", "estimate p", "95 % interval", "level of the estimate",
                        "level of the upper bound", "from"], _headline_rows(risk))])
     marks: dict[str, list[str]] = {}
-    for key in ("joint", "empirical"):
+    for key in ("joint", "empirical", "direct"):
         if key in risk:
             marks.setdefault(risk[key]["level"], []).append(f"{key} estimate")
             marks.setdefault(_level_upper(risk[key]), []).append(f"{key} upper bound")
@@ -387,7 +467,8 @@ def _answer_sections(outcome: StudyOutcome, scenario: Scenario, options: StudyOp
             f"{SEVERITY[0]}, risk {cell_upper}."],
         tables=[Table("MIL-STD-882E risk assessment matrix (Table III): risk level by "
                       "probability level and severity category; the arrows mark where the "
-                      "joint and the empirical risk fall for a catastrophic hazard",
+                      "joint, the empirical (and the direct) risk fall for a catastrophic "
+                      "hazard",
                       ["probability level", *SEVERITY_COLUMNS], risk_matrix_rows(marks))])
     return [answer, matrix]
 

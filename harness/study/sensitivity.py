@@ -17,8 +17,6 @@ outcome (trim failure, error) are left out of the given-data indices and refuse 
 from __future__ import annotations
 
 import json
-import math
-import sqlite3
 import sys
 from pathlib import Path
 from typing import TextIO
@@ -26,8 +24,9 @@ from typing import TextIO
 import numpy as np
 
 from icerisk import scenario as scenario_mod
+from icerisk.campaign import spotcheck
 from icerisk.campaign.sampling import run_seed
-from icerisk.campaign.store import DATABASE, ResultStore
+from icerisk.campaign.store import DATABASE, ResultStore, read_columns
 from icerisk.stats import reliability as rel
 from icerisk.stats import sensitivity as sens
 from icerisk.study.reliability import marginals
@@ -38,14 +37,8 @@ OUTPUTS = (("v_min_mps", "V_min (m/s)"), ("alpha_max_deg", "alpha_max (deg)"),
 
 def _table(folder: Path) -> tuple[list[str], dict[str, np.ndarray]]:
     """Draw names and columns (draws, status, extremes) of a campaign database."""
-    db = sqlite3.connect(f"file:{Path(folder) / DATABASE}?mode=ro", uri=True)
-    try:
-        names = [r[1] for r in db.execute("PRAGMA table_info(runs)")]
-        rows = db.execute("SELECT * FROM runs ORDER BY run_index").fetchall()
-    finally:
-        db.close()
-    columns = {n: np.array([r[j] for r in rows], dtype=object) for j, n in enumerate(names)}
-    return [n[len("draw."):] for n in names if n.startswith("draw.")], columns
+    columns = read_columns(folder)
+    return [n[len("draw."):] for n in columns if n.startswith("draw.")], columns
 
 
 def _outputs(columns: dict[str, np.ndarray]) -> tuple[np.ndarray, dict[str, np.ndarray]]:
@@ -54,7 +47,7 @@ def _outputs(columns: dict[str, np.ndarray]) -> tuple[np.ndarray, dict[str, np.n
     keep = ~np.isin(status, rel.NO_OUTCOME_STATUSES)
 
     def col(name):
-        return np.array([math.nan if v is None else float(v) for v in columns[name][keep]])
+        return columns[name][keep]
 
     ok = status[keep] == "ok"
     v_min, v_c, a_max, a_c = (col(n) for n in ("v_min_mps", "v_c_mps", "alpha_max_deg",
@@ -82,8 +75,14 @@ def from_campaign(folder: Path, *, seed: int = 0) -> dict:
 
 
 def from_design(scenario_name: str, overrides, n_base: int, seed: int, out_dir: Path,
-                executor, backend: str, *, stream: TextIO | None = None) -> dict:
-    """Fly a Saltelli design of the scenario's random inputs; first- and total-order indices."""
+                executor, backend: str, *, spot_check: int = 10,
+                stream: TextIO | None = None) -> dict:
+    """Fly a Saltelli design of the scenario's random inputs; first- and total-order indices.
+
+    With a native backend, ``spot_check`` of the design's flights are re-flown on JSBSim
+    (:func:`icerisk.campaign.spotcheck.spot_check_stored`; 0: none); the comparison is
+    ``spot_check`` in the result.
+    """
     stream = sys.stderr if stream is None else stream
     loaded = scenario_mod.load(scenario_name, list(overrides))
     keys, margins_ = marginals(loaded)
@@ -106,8 +105,13 @@ def from_design(scenario_name: str, overrides, n_base: int, seed: int, out_dir: 
         raise ValueError(f"{folder}: {bad} design flights have no outcome (trim failure or "
                          "error): the Saltelli estimators need every point")
     _, outputs = _outputs(columns)
+    check = None
+    if backend != "jsbsim" and spot_check:
+        check = spotcheck.spot_check_stored(folder, loaded, keys, seed,
+                                            executor.with_backend("jsbsim"), k=spot_check)
+        print(f"[sensitivity] {spotcheck.summary_line(check)}", file=stream, flush=True)
     result = {"source": scenario_name, "method": "saltelli", "inputs": keys,
-              "n_runs": len(design.x), "n_base": n_base, "indices": {}}
+              "n_runs": len(design.x), "n_base": n_base, "spot_check": check, "indices": {}}
     for name, _ in OUTPUTS:
         y = outputs[name]
         if not np.isfinite(y).all():  # ground impacts have no V_min / alpha_max: g only

@@ -38,8 +38,7 @@ def run(args: argparse.Namespace) -> int:
         from icerisk.campaign import spotcheck
 
         check = spotcheck.spot_check(Path(args.out), scenario, args.runs, args.seed,
-                                     make_executor("jsbsim", args.workers, args.scheduler),
-                                     k=args.spot_check)
+                                     executor.with_backend("jsbsim"), k=args.spot_check)
         lines.append(spotcheck.summary_line(check))
     options.emit(args, lines, {
         "command": "campaign", "out": str(args.out), "runs": args.runs, "seed": args.seed,
@@ -60,8 +59,6 @@ def register(subparsers) -> None:
     options.add_seed(parser)
     options.add_execution(parser)
     options.add_out(parser, "campaign folder")
-    parser.add_argument("--spot-check", type=options.bounded_int(0, 1000), default=10,
-                        metavar="K", help="with a native backend, re-fly K seeded runs on "
-                        "JSBSim and state the largest differences (0..1000, default 10; 0: off)")
+    options.add_spot_check(parser)
     options.add_json(parser)
     parser.set_defaults(handler=run)

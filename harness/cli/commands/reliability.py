@@ -38,6 +38,7 @@ def register(subparsers) -> None:
                         help=f"flights at most, >= N (default {d.max_runs})")
     options.add_seed(parser)
     options.add_execution(parser)
+    options.add_spot_check(parser)
     options.add_out(parser, "reliability folder (resumable)")
     parser.add_argument("--json", action="store_true", help="print reliability.json on stdout")
     parser.set_defaults(handler=run)
@@ -56,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
         opts.check()
         executor = make_executor(args.backend, args.workers, args.scheduler)
         summary = run_reliability(args.scenario, args.set, opts, args.out, executor,
-                                  args.backend)
+                                  args.backend, spot_check=args.spot_check)
     except (ValueError, ScenarioError) as error:
         print(f"icerisk reliability: {error}", file=sys.stderr)
         return 2
@@ -67,5 +68,9 @@ def run(args: argparse.Namespace) -> int:
           f"{summary['ci_high']:.4g}], CoV {summary['cov']:.3g}, beta {summary['beta']:.3g}, "
           f"{summary['n_flights']} flights ({summary['flown_now']} flown now)"
           + ("" if summary["converged"] else "; NOT converged (see reliability.json)"))
+    if summary["spot_check"]:
+        from icerisk.campaign.spotcheck import summary_line
+
+        print(summary_line(summary["spot_check"]))
     print(f"written to {args.out}")
     return 0

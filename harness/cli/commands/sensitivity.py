@@ -27,6 +27,7 @@ def register(subparsers) -> None:
                              "(default 64)")
     options.add_seed(parser)
     options.add_execution(parser)
+    options.add_spot_check(parser)
     options.add_out(parser)
     parser.add_argument("--json", action="store_true", help="print sensitivity.json on stdout")
     parser.set_defaults(handler=run)
@@ -48,7 +49,8 @@ def run(args: argparse.Namespace) -> int:
 
             executor = make_executor(args.backend, args.workers, args.scheduler)
             result = sensitivity.from_design(args.source, args.set, args.runs, args.seed,
-                                             args.out, executor, args.backend)
+                                             args.out, executor, args.backend,
+                                             spot_check=args.spot_check)
         written = sensitivity.write(result, args.out)
     except (ValueError, ScenarioError) as error:
         print(f"icerisk sensitivity: {error}", file=sys.stderr)
@@ -62,5 +64,9 @@ def run(args: argparse.Namespace) -> int:
             continue
         ranked = sorted(zip(result["inputs"], idx["first"], strict=True), key=lambda t: -t[1])
         print(f"{name}: " + ", ".join(f"{k} {s:.2f}" for k, s in ranked))
+    if result.get("spot_check"):
+        from icerisk.campaign.spotcheck import summary_line
+
+        print(summary_line(result["spot_check"]))
     print(f"written to {', '.join(map(str, written))}")
     return 0

@@ -36,6 +36,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--compare-runs", type=int, default=0, metavar="K",
                         help="runs of the JSBSim-vs-native comparison: 0 (default: none) or "
                              ">= 30")
+    parser.add_argument("--reliability-runs", type=int, default=0, metavar="R",
+                        help="flights per level of a subset simulation of the risk on the "
+                             "simulator, the direct estimate shown next to the model risk: 0 "
+                             "(default: none) or a multiple of 10 >= 100")
+    options.add_spot_check(parser)
     parser.add_argument("--window", action="append", metavar="SPEC",
                         help=f"safety window spec to draw (repeatable; default "
                              f"{', '.join(DEFAULT_WINDOWS)}); --window none draws none")
@@ -63,7 +68,8 @@ def run(args: argparse.Namespace) -> int:
         backend=args.backend, workers=args.workers, scheduler=args.scheduler,
         windows=windows_option(args.window), window_grid=args.window_grid,
         factor_runs=args.factor_runs, compare_runs=args.compare_runs,
-        choice_runs=args.choice_runs, n_boot_gof=args.boot)
+        choice_runs=args.choice_runs, reliability_runs=args.reliability_runs,
+        spot_check=args.spot_check, n_boot_gof=args.boot)
     try:
         outcome = run_study(study, args.out)
     except (ValueError, ScenarioError, WindowSpecError, StudyFolderError,
@@ -77,6 +83,9 @@ def run(args: argparse.Namespace) -> int:
         "excluded_from_fits": analysis.get("excluded_from_fits"),
         "risk": {k: {f: risk[k][f] for f in ("p", "ci_low", "ci_high", "level", "level_upper")}
                  for k in ("v_min", "alpha_max", "joint", "empirical") if k in risk},
+        "direct": None if outcome.reliability is None else {
+            f: outcome.reliability[f] for f in ("method", "p", "ci_low", "ci_high", "n_flights")},
+        "spot_check": outcome.spot_check,
         "analysis_error": outcome.analysis_error or None, "report": outcome.report,
         "stage_wall_s": outcome.stage_wall_s})
     return 0
