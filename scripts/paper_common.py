@@ -15,7 +15,7 @@ from pathlib import Path
 os.environ.setdefault("JSBSIM_DEBUG", "0")
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-from icerisk import scenario  # noqa: E402
+from icerisk import results, scenario  # noqa: E402
 from icerisk.campaign import runner as campaign  # noqa: E402
 from icerisk.campaign import store  # noqa: E402
 from icerisk.stats import analysis  # noqa: E402
@@ -48,15 +48,19 @@ def campaign_folder(args: argparse.Namespace, backend: str | None = None) -> Pat
 
 
 def analysis_result(args: argparse.Namespace, compare_backend: str | None = None):
-    """Return the statistics of the campaign (with a second backend's sample to compare)."""
-    data = store.read_ok_extremes(campaign_folder(args))
+    """Return the statistics of the campaign (with a second backend's sample to compare).
+
+    As ``icerisk analyze`` and the study: the ``ok`` runs are fitted, and the ground impacts
+    and non-finite runs count as risk events (``icerisk.results.analyze_sample``).
+    """
+    data, excluded = results.read_campaign(campaign_folder(args))
     compare = None
     if compare_backend is not None:
         other = store.read_ok_extremes(campaign_folder(args, compare_backend))
         compare = {k: other[k] for k in ("v_min_mps", "alpha_max_deg")}
-    return analysis.analyze(data["v_min_mps"], data["alpha_max_deg"], data.get("v_c_mps"),
-                            data.get("alpha_c_deg"), n_boot_gof=args.boot, seed=args.seed,
-                            compare=compare, source=str(args.out / "campaign"))
+    return results.analyze_sample(data, excluded, data.get("v_c_mps"), data.get("alpha_c_deg"),
+                                  n_boot_gof=args.boot, seed=args.seed, compare=compare,
+                                  source=str(args.out / "campaign"))
 
 
 def write_table(args: argparse.Namespace, name: str) -> list[Path]:

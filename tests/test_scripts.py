@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import csv
+import sqlite3
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
+from scipy import stats as sps
 
 SCRIPTS = Path(__file__).resolve().parent.parent / "scripts"
 #: Shortened paper case (icing to 20 s, faults at 20 s, 40 s flights), 30 runs.
@@ -41,11 +45,51 @@ def out(tmp_path_factory):
 @pytest.mark.slow
 @pytest.mark.parametrize(("script", "extra", "files"), CASES, ids=[c[0] for c in CASES])
 def test_script_writes_its_outputs(out, script, extra, files):
+    _run_script(out, script, *extra)
+    for name in files:
+        assert (out / name).is_file() and (out / name).stat().st_size > 0, name
+
+
+def _run_script(out, script, *extra):
     done = subprocess.run([sys.executable, str(SCRIPTS / script), str(out), *TINY, *extra],
                           capture_output=True, text=True, timeout=900)
     assert done.returncode == 0, f"{script} failed:\n{done.stdout}\n{done.stderr}"
-    for name in files:
-        assert (out / name).is_file() and (out / name).stat().st_size > 0, name
+
+
+@pytest.mark.slow
+def test_table1_holds_the_moments_of_the_campaigns_ok_runs(out):
+    """Table 1 against the campaign database read here: the ok runs' V_min and alpha_max, with
+    numpy's median and variance (ddof 1) and scipy's bias-corrected skewness and Pearson
+    kurtosis. The CSV holds 6 significant digits, hence rel 1e-5."""
+    _run_script(out, "table1_describe.py")
+    db = sqlite3.connect(out / "campaign" / "results.sqlite")
+    ok = np.array(db.execute("SELECT v_min_mps, alpha_max_deg FROM runs WHERE status = 'ok' "
+                             "ORDER BY run_index").fetchall(), dtype=float)
+    db.close()
+    with (out / "table1_describe.csv").open() as fh:
+        rows = {r["variable"]: r for r in csv.DictReader(fh)}
+    assert set(rows) == {"v_min_mps", "alpha_max_deg"}
+    for j, name in enumerate(("v_min_mps", "alpha_max_deg")):
+        x, row = ok[:, j], rows[name]
+        assert int(row["n"]) == x.size
+        assert float(row["median"]) == pytest.approx(np.median(x), rel=1e-5)
+        assert float(row["variance"]) == pytest.approx(np.var(x, ddof=1), rel=1e-5)
+        assert float(row["skewness"]) == pytest.approx(sps.skew(x, bias=False), rel=1e-5)
+        assert float(row["kurtosis (Pearson)"]) == pytest.approx(
+            sps.kurtosis(x, fisher=False, bias=False), rel=1e-5)
+
+
+@pytest.mark.slow
+def test_tables_2_to_5_hold_no_raw_missing_values(out):
+    for script in ("table2_parameters.py", "table3_gof_v_min.py", "table4_gof_alpha_max.py",
+                   "table5_copulas.py"):
+        _run_script(out, script)
+        name = script.removesuffix(".py")
+        text = (out / f"{name}.md").read_text()
+        cells = [c.strip() for line in text.splitlines()[2:] for c in line.strip("|").split("|")]
+        assert len(text.splitlines()) > 2, name  # a header and at least one row
+        # a value that could not be computed says why ("n/a (...)"); an empty note is fine
+        assert not {"None", "nan", "NaN", "inf"} & set(cells), name
 
 
 def test_table7_iced_envelope_is_tighter(tmp_path):
