@@ -63,6 +63,44 @@ def test_a_killed_run_resumes_to_the_same_answer(toy_file, tmp_path):
         assert resumed[key] == whole[key], key
 
 
+class _KilledAfter:
+    """The toy executor killed after ``n`` flights (the records it already returned stay)."""
+
+    def __init__(self, n):
+        self.left = n
+
+    def run(self, scenarios):
+        for record in SerialExecutor(TOY).run(scenarios):
+            if self.left == 0:
+                raise KeyboardInterrupt
+            self.left -= 1
+            yield record
+
+
+def test_a_run_killed_inside_a_batch_keeps_its_flights_and_resumes_to_the_same_runs(
+        toy_file, tmp_path):
+    whole = _run(toy_file, tmp_path / "whole")
+    options = drv.ReliabilityOptions(method="subset", runs_per_level=200, p0=0.1,
+                                     max_runs=2000, seed=4)
+    part = tmp_path / "part"
+    with pytest.raises(KeyboardInterrupt):  # killed 7 flights into the third batch (20 each)
+        drv.run_reliability(toy_file, [], options, part, _KilledAfter(247), TOY, spot_check=0,
+                            stream=open("/dev/null", "w"))
+    db = sqlite3.connect(part / "results.sqlite")
+    assert db.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == 247
+    db.close()
+    resumed = _run(toy_file, part)
+    assert resumed["flown_now"] == whole["n_flights"] - 247
+    for key in ("p", "cov", "ci_low", "ci_high", "n_flights"):
+        assert resumed[key] == whole[key], key
+    # every flight has the index, seed and draws it has in the uninterrupted run
+    query = "SELECT * FROM runs ORDER BY run_index"
+    a = [r[:2] + r[2:4] for r in sqlite3.connect(tmp_path / "whole" / "results.sqlite")
+         .execute(query)]
+    b = [r[:2] + r[2:4] for r in sqlite3.connect(part / "results.sqlite").execute(query)]
+    assert a == b
+
+
 def test_a_folder_of_another_run_is_refused_before_any_flight(toy_file, tmp_path):
     _run(toy_file, tmp_path / "r", max_runs=400)
     with pytest.raises(drv.ReliabilityError, match="seed = 4, this command has 5"):

@@ -152,11 +152,6 @@ class FlightStore:
         self.db.close()
         self.results.close()
 
-    def next_index(self) -> int:
-        """Run index of the next new flight."""
-        row = self.db.execute("SELECT MAX(run_index) FROM reliability_points").fetchone()
-        return 0 if row[0] is None else int(row[0]) + 1
-
     def stored(self, batch) -> tuple[np.ndarray, np.ndarray]:
         """``(run indices, stored rows)`` of the batch's points (-1 where not flown)."""
         indices = np.full(len(batch), -1, dtype=int)
@@ -250,25 +245,28 @@ def run_reliability(scenario_name: str, overrides, options: ReliabilityOptions, 
                 values[i] = margin(row)
         return values
 
-    def fly_missing(batch, values: np.ndarray) -> None:
-        """Fly the points of ``batch`` whose margin is NaN; store them; fill ``values``."""
-        missing = np.flatnonzero(np.isnan(values))
-        first = store.next_index()
-        runs = [loaded.resolve(dict(zip(keys, map(float, batch.x[i]), strict=True)),
-                               run_index=first + j, seed=run_seed(options.seed, first + j))
-                for j, i in enumerate(missing)]
-        by_index = {rec.run_index: rec for rec in executor.run(runs)}
-        for j, i in enumerate(missing):
-            store.add(by_index[first + j], batch, int(i))
-            values[i] = margin(store.row(first + j))
-        flown[0] += len(missing)
+    def fly_missing(batch, values: np.ndarray, offset: int) -> None:
+        """Fly the points of ``batch`` whose margin is NaN, storing each flight as it lands.
+
+        Point ``i`` of the batch is run ``offset + i`` (``offset``: the points of the earlier
+        batches), so a resumed run gives every flight the index and seed it had.
+        """
+        indices = offset + np.flatnonzero(np.isnan(values))
+        runs = [loaded.resolve(dict(zip(keys, map(float, batch.x[i - offset]), strict=True)),
+                               run_index=int(i), seed=run_seed(options.seed, int(i)))
+                for i in indices]
+        for record in executor.run(runs):
+            i = record.run_index - offset
+            store.add(record, batch, i)
+            values[i] = margin(store.row(record.run_index))
+        flown[0] += len(indices)
 
     sam = sampler(options, margins_)
     total = 0
     while (batch := sam.ask()) is not None:
         values = lookup(batch)
         if np.isnan(values).any():
-            fly_missing(batch, values)
+            fly_missing(batch, values, total)
         sam.tell(batch, values)
         total += len(batch)
         print(f"[reliability] {options.method} level {batch.level} step {batch.step}: "
