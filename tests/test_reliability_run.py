@@ -101,6 +101,20 @@ def test_a_run_killed_inside_a_batch_keeps_its_flights_and_resumes_to_the_same_r
     assert a == b
 
 
+def test_a_piped_run_prints_progress_inside_each_batch(toy_file, tmp_path):
+    import io
+
+    stream = io.StringIO()  # not a terminal: plain lines every tenth of a batch
+    options = drv.ReliabilityOptions(method="mc", runs_per_level=200, max_runs=400,
+                                     target_cov=0.01, seed=4)
+    drv.run_reliability(toy_file, [], options, tmp_path / "p", SerialExecutor(TOY), TOY,
+                        spot_check=0, stream=stream)
+    lines = stream.getvalue().splitlines()
+    inside = [ln for ln in lines if ln.startswith("[reliability] batch of level 0 step 1: ")]
+    assert len(inside) == 10 and inside[0].split(": ")[1].startswith("20/200 runs (10 %)")
+    assert lines[-1].startswith("[reliability] mc level 0 step 1: 400 flights, ")
+
+
 def test_a_folder_of_another_run_is_refused_before_any_flight(toy_file, tmp_path):
     _run(toy_file, tmp_path / "r", max_runs=400)
     with pytest.raises(drv.ReliabilityError, match="seed = 4, this command has 5"):

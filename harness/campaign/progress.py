@@ -26,11 +26,15 @@ class Progress:
         Off a terminal: a line at least this often (s) while runs finish.
     log_fraction : float
         Off a terminal: a line each time this fraction of the runs more is done.
+    label : str
+        Opening word of the plain lines (``campaign``, ``reliability``, ...).
     """
 
     def __init__(self, total: int, done: int, stream: TextIO, min_interval_s: float = 0.2,
-                 log_interval_s: float = 30.0, log_fraction: float = 0.1):
+                 log_interval_s: float = 30.0, log_fraction: float = 0.1,
+                 label: str = "campaign"):
         self.total = total
+        self.label = label
         self.done = done
         self.failed = 0
         self._start_done = done
@@ -72,7 +76,7 @@ class Progress:
             self._last = now
             while self._next_log <= self.done:
                 self._next_log += self._log_step
-            self._stream.write(f"campaign: {self.line_plain()}\n")
+            self._stream.write(f"{self.label}: {self.line_plain()}\n")
             self._stream.flush()
 
     def line_plain(self) -> str:

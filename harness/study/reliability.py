@@ -27,6 +27,7 @@ from scipy import stats as sps
 
 from icerisk import scenario as scenario_mod
 from icerisk.campaign import manifest, spotcheck
+from icerisk.campaign.progress import Progress
 from icerisk.campaign.sampling import run_seed
 from icerisk.campaign.store import DATABASE, ResultStore
 from icerisk.stats import reliability as rel
@@ -255,10 +256,14 @@ def run_reliability(scenario_name: str, overrides, options: ReliabilityOptions, 
         runs = [loaded.resolve(dict(zip(keys, map(float, batch.x[i - offset]), strict=True)),
                                run_index=int(i), seed=run_seed(options.seed, int(i)))
                 for i in indices]
+        progress = Progress(total=len(runs), done=0, stream=stream,
+                            label=f"[reliability] batch of level {batch.level} step {batch.step}")
         for record in executor.run(runs):
             i = record.run_index - offset
             store.add(record, batch, i)
             values[i] = margin(store.row(record.run_index))
+            progress.update(record.status)
+        progress.close()
         flown[0] += len(indices)
 
     sam = sampler(options, margins_)
