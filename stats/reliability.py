@@ -653,20 +653,26 @@ class SubsetSimulation(_Sampler):
 
 # ---------------------------------------------------------------------- importance sampling
 class ImportanceSampling(_Sampler):
-    """Cross-entropy importance sampling with a shifted standard normal density.
+    """Cross-entropy importance sampling with a defensive mixture of shifted unit Gaussians.
 
-    Step ``t`` draws ``n_per_step`` points from ``h_t = N(mu_t, I)`` in standard normal space
-    (``mu_0 = 0``), takes the threshold ``gamma_t = max(0, rho-quantile of g)`` and sets
-    ``mu_{t+1}`` to the mean of the points with ``g <= gamma_t`` weighted by ``phi(u) / h_t(u)``:
-    the cross-entropy optimum of the family, the conditional mean of ``u`` given failure, a point
-    just beyond the design point for a smooth limit state. Once ``gamma_t = 0`` (or after
-    ``max_steps``), a fresh sample of ``n_final`` points from ``N(mu, I)`` gives
+    Step ``t`` draws ``n_per_step`` points in standard normal space from
+
+        h_t(u) = a phi(u) + (1 - a) sum_k pi_k phi(u - mu_k),
+
+    a mixture of the nominal density ``phi = N(0, I)`` with weight ``a = defensive``
+    (Hesterberg 1995: the weight ``phi / h`` never exceeds ``1 / a``) and ``K`` unit Gaussians
+    ``N(mu_k, I)`` (``h_0 = phi``). It takes the threshold ``gamma_t = max(0, rho-quantile of
+    g)`` and fits the means and proportions of the next mixture to the elite points
+    ``g <= gamma_t`` weighted by ``phi / h_t``: the cross-entropy update of the family
+    (Kurtz & Song 2013; Geyer, Papaioannou & Straub 2019), by weighted EM from a weighted
+    k-means++ start, for ``K = 1 .. max_components``, keeping the ``K`` of least Bayesian
+    information criterion (the weighted log-likelihood scaled to the effective sample size of
+    the weights). A failure domain around one design point gets one component, the two of a
+    series system one each, a curved domain several along it. Once ``gamma_t = 0`` (or after
+    ``max_steps``), a fresh sample of ``n_final`` points from the last mixture gives
     ``p = mean(1{g <= 0} phi / h)``, its CoV from the sample variance of the weighted
-    indicators, and a normal interval clipped to [0, 1]. The covariance is kept at the identity:
-    a fitted covariance collapses in ten dimensions with a thousand points per step (the weights
-    degenerate), while the weight variance of a pure shift depends only on ``|mu|``. One shifted
-    density suits a failure domain around one design point (or neighbouring ones); for separate
-    failure regions prefer :class:`SubsetSimulation`.
+    indicators and a normal interval clipped to [0, 1]. The covariances stay at the identity: a
+    fitted covariance collapses in ten dimensions with a thousand points per step.
 
     Parameters
     ----------
@@ -682,43 +688,78 @@ class ImportanceSampling(_Sampler):
         Points per batch of the final sample (all ``n_final`` by default).
     max_steps : int, optional
         Cross-entropy steps at most.
+    max_components : int, optional
+        Largest number of shifted components tried at each step.
+    defensive : float, optional
+        Weight of the nominal density in the mixture, in (0, 1).
     seed : int, SeedSequence or None
         Root seed.
     confidence : float, optional
         Level of the interval.
+
+    References
+    ----------
+    T. Hesterberg, Weighted average importance sampling and defensive mixture distributions,
+    Technometrics 37 (1995) 185-194. N. Kurtz, J. Song, Cross-entropy-based adaptive importance
+    sampling using Gaussian mixture, Structural Safety 42 (2013) 35-44. S. Geyer,
+    I. Papaioannou, D. Straub, Cross entropy-based importance sampling using Gaussian densities
+    revisited, Structural Safety 76 (2019) 15-27.
     """
 
     method = "is"
 
     def __init__(self, marginals, *, n_per_step: int = 1000, rho: float = 0.1,
-                 n_final: int = 1000, batch_size: int | None = None, max_steps: int = 20,
-                 seed=None, confidence: float = 0.95):
+                 n_final: int = 3000, batch_size: int | None = None, max_steps: int = 20,
+                 max_components: int = 4, defensive: float = 0.05, seed=None,
+                 confidence: float = 0.95):
         super().__init__(marginals, seed, confidence)
         self.n_step = _check_int("n_per_step", n_per_step, 2)
         if not 0.0 < rho <= 0.5:
             raise ValueError(f"rho must be in (0, 0.5], got {rho!r}")
         if rho * self.n_step < 1:
             raise ValueError(f"rho * n_per_step ({rho * self.n_step:g}) must be at least 1")
+        if not 0.0 < defensive < 1.0:
+            raise ValueError(f"defensive must be in (0, 1), got {defensive!r}")
         self.rho = float(rho)
         self.n_final = _check_int("n_final", n_final, 2)
         self.batch_size = (self.n_final if batch_size is None
                            else _check_int("batch_size", batch_size, 1))
         self.max_steps = _check_int("max_steps", max_steps, 1)
-        self.mu = np.zeros(self.d)
+        self.max_components = _check_int("max_components", max_components, 1)
+        self.defensive = float(defensive)
+        self.means = np.zeros((1, self.d))
+        self.scales = np.ones(1)
+        self.proportions = np.ones(1)
         self.step = 0
         self.final = False
         self._final_step = 0
         self._levels: list[Level] = []
         self._history: list[HistoryPoint] = []
         self._weights: list[np.ndarray] = []
+        self._components: list[int] = []
         self._adapted = False
 
+    def _mixture(self):
+        """Means (K + 1, d), scales and weights (K + 1) of ``h``, the nominal density first."""
+        if self.step == 0:
+            return self.means, self.scales, self.proportions
+        return (np.vstack([np.zeros((1, self.d)), self.means]),
+                np.concatenate([[1.0], self.scales]),
+                np.concatenate([[self.defensive], (1.0 - self.defensive) * self.proportions]))
+
     def _draw(self, m):
-        return self.mu + self._rng.standard_normal((m, self.d))
+        means, scales, weights = self._mixture()
+        k = self._rng.choice(len(weights), size=m, p=weights)
+        return means[k] + scales[k, None] * self._rng.standard_normal((m, self.d))
 
     def _log_ratio(self, u):
-        """``ln phi(u) - ln h(u) = mu^2 / 2 - u . mu`` for ``h = N(mu, I)``."""
-        return 0.5 * self.mu @ self.mu - u @ self.mu
+        """``ln phi(u) - ln h(u)``."""
+        means, scales, weights = self._mixture()
+        sq = ((u[:, None, :] - means[None]) ** 2).sum(axis=2)
+        with np.errstate(divide="ignore"):
+            terms = (np.log(weights) - self.d * np.log(scales) - 0.5 * sq / scales ** 2
+                     + 0.5 * (u * u).sum(axis=1)[:, None])
+        return -_logsumexp(terms)
 
     def _next_batch(self):
         if not self.final:
@@ -744,7 +785,9 @@ class ImportanceSampling(_Sampler):
         self._history.append(HistoryPoint(self.n_evaluations, threshold, p_t,
                                           float("nan"), float("nan")))
         if we.sum() > 0:
-            self.mu = we @ batch.u / we.sum()
+            self.means, self.scales, self.proportions = fit_mixture(
+                batch.u[elite], we[elite], self.max_components, self._rng)
+        self._components.append(len(self.proportions))
         self.step += 1
         self._adapted = threshold == 0.0
         self.final = self._adapted or self.step >= self.max_steps
@@ -759,9 +802,10 @@ class ImportanceSampling(_Sampler):
         self._levels.append(Level(0.0, p, wf.size, wf.size))
         pos = wf[wf > 0]
         ess = float(pos.sum() ** 2 / (pos ** 2).sum()) if pos.size else 0.0
-        details = {"mean_u": self.mu.tolist(),
-                   "n_failures_final": int(pos.size), "ess_failures": ess,
-                   "adapted": self._adapted}
+        details = {"means": self.means.tolist(), "proportions": self.proportions.tolist(),
+                   "components_per_step": list(self._components),
+                   "defensive": self.defensive, "n_failures_final": int(pos.size),
+                   "ess_failures": ess, "adapted": self._adapted}
         return self._result(p, cov, ci, self._levels, self._history,
                             self._adapted and pos.size > 1, details)
 
@@ -772,6 +816,90 @@ class ImportanceSampling(_Sampler):
             return p, float("nan"), (0.0, float("nan"))
         se = float(wf.std(ddof=1) / np.sqrt(n))
         return p, se / p, (max(0.0, p - self.z * se), min(1.0, p + self.z * se))
+
+
+def _logsumexp(terms):
+    """``ln sum_k exp(terms[:, k])``, row by row, without overflow."""
+    top = terms.max(axis=1)
+    return top + np.log(np.exp(terms - top[:, None]).sum(axis=1))
+
+
+def fit_mixture(u, w, max_components: int, rng, *, iterations: int = 200,
+                tol: float = 1e-8):
+    """Weighted maximum-likelihood mixture of unit-covariance Gaussians, ``K`` by BIC.
+
+    For each ``K = 1 .. max_components``, the means start from a weighted k-means++ draw
+    (each next mean a point drawn with probability ``w D^2``, ``D`` its distance to the nearest
+    mean so far) and weighted EM updates proportions and means with the covariances held at the
+    identity. The criterion is ``BIC = -2 n_e l + (K (d + 1) - 1) ln n_e`` with ``l`` the
+    weighted mean log-likelihood and ``n_e = (sum w)^2 / sum w^2`` the effective sample size
+    of the weights; a ``K`` whose ``K (d + 1)`` parameters exceed ``n_e`` is not tried.
+
+    Parameters
+    ----------
+    u : numpy.ndarray, shape (n, d)
+        The points.
+    w : numpy.ndarray, shape (n,)
+        Their non-negative weights, not all zero.
+    max_components : int
+        Largest ``K`` tried.
+    rng : numpy.random.Generator
+        Draws the k-means++ starts.
+    iterations : int, optional
+        EM iterations at most per ``K``.
+    tol : float, optional
+        EM stops once the mean log-likelihood gains less than this.
+
+    Returns
+    -------
+    means : numpy.ndarray, shape (K, d)
+    proportions : numpy.ndarray, shape (K,)
+    """
+    u = np.asarray(u, dtype=float)
+    wn = np.asarray(w, dtype=float) / np.sum(w)
+    n, d = u.shape
+    n_e = 1.0 / float((wn * wn).sum())
+    best = None
+    for k in range(1, max_components + 1):
+        if k > 1 and k * (d + 1) > n_e:
+            break
+        means = _kmeanspp(u, wn, k, rng)
+        scales = np.ones(len(means))
+        props = np.full(len(means), 1.0 / len(means))
+        ll_old = -np.inf
+        for _ in range(iterations):
+            sq = ((u[:, None, :] - means[None]) ** 2).sum(axis=2)
+            with np.errstate(divide="ignore"):
+                logp = np.log(props) - d * np.log(scales) - 0.5 * sq / scales ** 2
+            lse = _logsumexp(logp)
+            ll = float(wn @ lse) - 0.5 * d * np.log(2.0 * np.pi)
+            resp = wn[:, None] * np.exp(logp - lse[:, None])
+            props = resp.sum(axis=0)
+            keep = props > 0.0
+            resp, props = resp[:, keep], props[keep]
+            means = (resp.T @ u) / props[:, None]
+            sq = ((u[:, None, :] - means[None]) ** 2).sum(axis=2)
+            scales = np.maximum(1.0, np.sqrt((resp * sq).sum(axis=0) / (d * props)))
+            props = props / props.sum()
+            if ll - ll_old < tol:
+                break
+            ll_old = ll
+        bic = -2.0 * n_e * ll + (len(props) * (d + 2) - 1) * np.log(n_e)
+        if best is None or bic < best[0]:
+            best = (bic, means, scales, props)
+    return best[1:]
+
+
+def _kmeanspp(u, wn, k, rng):
+    """``k`` starting means among the points: weighted k-means++ seeding."""
+    centres = [u[rng.choice(len(u), p=wn)]]
+    for _ in range(1, k):
+        d2 = np.min([((u - c) ** 2).sum(axis=1) for c in centres], axis=0)
+        q = wn * d2
+        if q.sum() <= 0.0:
+            break
+        centres.append(u[rng.choice(len(u), p=q / q.sum())])
+    return np.array(centres)
 
 
 # ---------------------------------------------------------------------------------- driver
