@@ -19,8 +19,10 @@ indices can rebuild the sampler with the same seed after a kill and replay the s
 * :class:`SubsetSimulation`: Au & Beck (2001) with adaptive conditional sampling in standard
   normal space (Papaioannou et al. 2015); the coefficient of variation accounts for the
   correlation of the states of a Markov chain (Au & Beck's gamma factor, Eq. 29 of the paper).
-* :class:`ImportanceSampling`: cross-entropy adaptation of the mean of a unit Gaussian density in
-  standard normal space (Rubinstein & Kroese 2004), then a fresh importance sample.
+* :class:`ImportanceSampling`: cross-entropy adaptation (Rubinstein & Kroese 2004) of a Gaussian
+  mixture in standard normal space (Kurtz & Song 2013; Geyer et al. 2019), covariances no
+  narrower than the nominal density and a defensive nominal component (Hesterberg 1995), then a
+  fresh importance sample.
 
 :func:`limit_state` computes the margin of a flight from its stored extremes.
 
@@ -28,7 +30,11 @@ References: S.-K. Au, J. L. Beck, Estimation of small failure probabilities in h
 subset simulation, Probabilistic Engineering Mechanics 16 (2001) 263-277. I. Papaioannou,
 W. Betz, K. Zwirglmaier, D. Straub, MCMC algorithms for subset simulation, Probabilistic
 Engineering Mechanics 41 (2015) 89-103. R. Y. Rubinstein, D. P. Kroese, The Cross-Entropy
-Method, Springer (2004).
+Method, Springer (2004). N. Kurtz, J. Song, Cross-entropy-based adaptive importance sampling using
+Gaussian mixture, Structural Safety 42 (2013) 35-44. S. Geyer, I. Papaioannou, D. Straub, Cross
+entropy-based importance sampling using Gaussian densities revisited, Structural Safety 76
+(2019) 15-27. T. Hesterberg, Weighted average importance sampling and defensive mixture
+distributions, Technometrics 37 (1995) 185-194.
 """
 
 from __future__ import annotations
@@ -653,26 +659,28 @@ class SubsetSimulation(_Sampler):
 
 # ---------------------------------------------------------------------- importance sampling
 class ImportanceSampling(_Sampler):
-    """Cross-entropy importance sampling with a defensive mixture of shifted unit Gaussians.
+    """Cross-entropy importance sampling with a defensive Gaussian mixture.
 
     Step ``t`` draws ``n_per_step`` points in standard normal space from
 
-        h_t(u) = a phi(u) + (1 - a) sum_k pi_k phi(u - mu_k),
+        h_t(u) = a phi(u) + (1 - a) sum_k pi_k N(u; mu_k, S_k),
 
     a mixture of the nominal density ``phi = N(0, I)`` with weight ``a = defensive``
-    (Hesterberg 1995: the weight ``phi / h`` never exceeds ``1 / a``) and ``K`` unit Gaussians
-    ``N(mu_k, I)`` (``h_0 = phi``). It takes the threshold ``gamma_t = max(0, rho-quantile of
-    g)`` and fits the means and proportions of the next mixture to the elite points
-    ``g <= gamma_t`` weighted by ``phi / h_t``: the cross-entropy update of the family
-    (Kurtz & Song 2013; Geyer, Papaioannou & Straub 2019), by weighted EM from a weighted
-    k-means++ start, for ``K = 1 .. max_components``, keeping the ``K`` of least Bayesian
-    information criterion (the weighted log-likelihood scaled to the effective sample size of
-    the weights). A failure domain around one design point gets one component, the two of a
-    series system one each, a curved domain several along it. Once ``gamma_t = 0`` (or after
+    (Hesterberg 1995: the weight ``phi / h`` never exceeds ``1 / a``) and ``K`` Gaussians
+    (``h_0 = phi``). It takes the threshold ``gamma_t = max(0, rho-quantile of g)`` and fits the
+    proportions, means and covariances of the next mixture to the elite points ``g <= gamma_t``
+    weighted by ``phi / h_t``: the cross-entropy update of the family (Kurtz & Song 2013; Geyer,
+    Papaioannou & Straub 2019), by weighted EM (:func:`fit_mixture`) for
+    ``K = 1 .. max_components``, keeping the ``K`` of least Bayesian information criterion. A
+    failure domain around one design point gets one component, the two design points of a
+    series system one each. Each covariance has its eigenvalues floored at 1 (``S_k - I``
+    positive semi-definite): a component is never narrower than the nominal density in any
+    direction, so it cannot collapse onto the few elite points of a ten-dimensional step, and
+    it widens along a curved failure domain (the parabola's, the sum of exponentials') where a
+    unit covariance leaves heavy weights in the tails. Once ``gamma_t = 0`` (or after
     ``max_steps``), a fresh sample of ``n_final`` points from the last mixture gives
     ``p = mean(1{g <= 0} phi / h)``, its CoV from the sample variance of the weighted
-    indicators and a normal interval clipped to [0, 1]. The covariances stay at the identity: a
-    fitted covariance collapses in ten dimensions with a thousand points per step.
+    indicators and a normal interval clipped to [0, 1].
 
     Parameters
     ----------
@@ -728,7 +736,7 @@ class ImportanceSampling(_Sampler):
         self.max_components = _check_int("max_components", max_components, 1)
         self.defensive = float(defensive)
         self.means = np.zeros((1, self.d))
-        self.scales = np.ones(1)
+        self.chols = np.eye(self.d)[None]
         self.proportions = np.ones(1)
         self.step = 0
         self.final = False
@@ -740,24 +748,25 @@ class ImportanceSampling(_Sampler):
         self._adapted = False
 
     def _mixture(self):
-        """Means (K + 1, d), scales and weights (K + 1) of ``h``, the nominal density first."""
+        """Means (K + 1, d), Cholesky factors of the covariances (K + 1, d, d) and weights
+        (K + 1) of ``h``, the nominal density first (alone at step 0)."""
         if self.step == 0:
-            return self.means, self.scales, self.proportions
+            return self.means, self.chols, self.proportions
         return (np.vstack([np.zeros((1, self.d)), self.means]),
-                np.concatenate([[1.0], self.scales]),
+                np.concatenate([np.eye(self.d)[None], self.chols]),
                 np.concatenate([[self.defensive], (1.0 - self.defensive) * self.proportions]))
 
     def _draw(self, m):
-        means, scales, weights = self._mixture()
+        means, chols, weights = self._mixture()
         k = self._rng.choice(len(weights), size=m, p=weights)
-        return means[k] + scales[k, None] * self._rng.standard_normal((m, self.d))
+        z = self._rng.standard_normal((m, self.d))
+        return means[k] + np.einsum("nij,nj->ni", chols[k], z)
 
     def _log_ratio(self, u):
         """``ln phi(u) - ln h(u)``."""
-        means, scales, weights = self._mixture()
-        sq = ((u[:, None, :] - means[None]) ** 2).sum(axis=2)
+        means, chols, weights = self._mixture()
         with np.errstate(divide="ignore"):
-            terms = (np.log(weights) - self.d * np.log(scales) - 0.5 * sq / scales ** 2
+            terms = (np.log(weights) + _gauss_log(u, means, chols)
                      + 0.5 * (u * u).sum(axis=1)[:, None])
         return -_logsumexp(terms)
 
@@ -785,7 +794,7 @@ class ImportanceSampling(_Sampler):
         self._history.append(HistoryPoint(self.n_evaluations, threshold, p_t,
                                           float("nan"), float("nan")))
         if we.sum() > 0:
-            self.means, self.scales, self.proportions = fit_mixture(
+            self.means, self.chols, self.proportions = fit_mixture(
                 batch.u[elite], we[elite], self.max_components, self._rng)
         self._components.append(len(self.proportions))
         self.step += 1
@@ -802,7 +811,9 @@ class ImportanceSampling(_Sampler):
         self._levels.append(Level(0.0, p, wf.size, wf.size))
         pos = wf[wf > 0]
         ess = float(pos.sum() ** 2 / (pos ** 2).sum()) if pos.size else 0.0
-        details = {"means": self.means.tolist(), "proportions": self.proportions.tolist(),
+        covariances = np.einsum("kij,klj->kil", self.chols, self.chols)
+        details = {"means": self.means.tolist(), "covariances": covariances.tolist(),
+                   "proportions": self.proportions.tolist(),
                    "components_per_step": list(self._components),
                    "defensive": self.defensive, "n_failures_final": int(pos.size),
                    "ess_failures": ess, "adapted": self._adapted}
@@ -824,16 +835,20 @@ def _logsumexp(terms):
     return top + np.log(np.exp(terms - top[:, None]).sum(axis=1))
 
 
-def fit_mixture(u, w, max_components: int, rng, *, iterations: int = 200,
-                tol: float = 1e-8):
-    """Weighted maximum-likelihood mixture of unit-covariance Gaussians, ``K`` by BIC.
+def fit_mixture(u, w, max_components: int, rng, *, iterations: int = 100,
+                tol: float = 1e-5):
+    """Weighted maximum-likelihood Gaussian mixture with covariances ``S_k >= I``, ``K`` by BIC.
 
-    For each ``K = 1 .. max_components``, the means start from a weighted k-means++ draw
-    (each next mean a point drawn with probability ``w D^2``, ``D`` its distance to the nearest
-    mean so far) and weighted EM updates proportions and means with the covariances held at the
-    identity. The criterion is ``BIC = -2 n_e l + (K (d + 1) - 1) ln n_e`` with ``l`` the
-    weighted mean log-likelihood and ``n_e = (sum w)^2 / sum w^2`` the effective sample size
-    of the weights; a ``K`` whose ``K (d + 1)`` parameters exceed ``n_e`` is not tried.
+    For each ``K = 1 .. max_components``, the means start from a weighted k-means++ draw (each
+    next mean a point drawn with probability ``w D^2``, ``D`` its distance to the nearest mean
+    so far) with identity covariances, and weighted EM updates proportions, means and
+    covariances. The covariance update is the maximum-likelihood one under the constraint that
+    ``S_k - I`` be positive semi-definite: the weighted scatter matrix with its eigenvalues
+    below 1 raised to 1 (the likelihood still rises at every iteration). The criterion is
+    ``BIC = -2 n_e l + (K q - 1) ln n_e`` with ``l`` the weighted mean log-likelihood,
+    ``q = 1 + d + d (d + 1) / 2`` the parameters of a component and
+    ``n_e = (sum w)^2 / sum w^2`` the effective sample size of the weights; a ``K > 1`` whose
+    ``K q`` parameters exceed ``n_e`` is not tried.
 
     Parameters
     ----------
@@ -848,29 +863,31 @@ def fit_mixture(u, w, max_components: int, rng, *, iterations: int = 200,
     iterations : int, optional
         EM iterations at most per ``K``.
     tol : float, optional
-        EM stops once the mean log-likelihood gains less than this.
+        EM stops once the weighted mean log-likelihood gains less than this.
 
     Returns
     -------
     means : numpy.ndarray, shape (K, d)
+    chols : numpy.ndarray, shape (K, d, d)
+        Lower Cholesky factors of the covariances.
     proportions : numpy.ndarray, shape (K,)
     """
     u = np.asarray(u, dtype=float)
     wn = np.asarray(w, dtype=float) / np.sum(w)
-    n, d = u.shape
+    d = u.shape[1]
+    q = 1 + d + d * (d + 1) // 2
     n_e = 1.0 / float((wn * wn).sum())
     best = None
     for k in range(1, max_components + 1):
-        if k > 1 and k * (d + 1) > n_e:
+        if k > 1 and k * q > n_e:
             break
         means = _kmeanspp(u, wn, k, rng)
-        scales = np.ones(len(means))
+        chols = np.repeat(np.eye(d)[None], len(means), axis=0)
         props = np.full(len(means), 1.0 / len(means))
         ll_old = -np.inf
         for _ in range(iterations):
-            sq = ((u[:, None, :] - means[None]) ** 2).sum(axis=2)
             with np.errstate(divide="ignore"):
-                logp = np.log(props) - d * np.log(scales) - 0.5 * sq / scales ** 2
+                logp = np.log(props) + _gauss_log(u, means, chols)
             lse = _logsumexp(logp)
             ll = float(wn @ lse) - 0.5 * d * np.log(2.0 * np.pi)
             resp = wn[:, None] * np.exp(logp - lse[:, None])
@@ -878,16 +895,33 @@ def fit_mixture(u, w, max_components: int, rng, *, iterations: int = 200,
             keep = props > 0.0
             resp, props = resp[:, keep], props[keep]
             means = (resp.T @ u) / props[:, None]
-            sq = ((u[:, None, :] - means[None]) ** 2).sum(axis=2)
-            scales = np.maximum(1.0, np.sqrt((resp * sq).sum(axis=0) / (d * props)))
+            chols = np.array([_floored_chol(u - m, r / p) for m, r, p in
+                              zip(means, resp.T, props, strict=True)])
             props = props / props.sum()
             if ll - ll_old < tol:
                 break
             ll_old = ll
-        bic = -2.0 * n_e * ll + (len(props) * (d + 2) - 1) * np.log(n_e)
+        bic = -2.0 * n_e * ll + (len(props) * q - 1) * np.log(n_e)
         if best is None or bic < best[0]:
-            best = (bic, means, scales, props)
+            best = (bic, means, chols, props)
     return best[1:]
+
+
+def _gauss_log(u, means, chols):
+    """``ln N(u; m_k, L_k L_k^T) + d ln(2 pi) / 2`` for each point (rows) and component."""
+    out = np.empty((len(u), len(means)))
+    for k, (m, c) in enumerate(zip(means, chols, strict=True)):
+        z = np.linalg.solve(c, (u - m).T)
+        out[:, k] = -0.5 * (z * z).sum(axis=0) - np.log(np.diag(c)).sum()
+    return out
+
+
+def _floored_chol(du, w):
+    """Cholesky factor of the scatter ``sum_i w_i du_i du_i^T`` (``w`` summing to 1) with its
+    eigenvalues floored at 1."""
+    cov = (w[:, None] * du).T @ du
+    val, vec = np.linalg.eigh(cov)
+    return np.linalg.cholesky((vec * np.maximum(val, 1.0)) @ vec.T)
 
 
 def _kmeanspp(u, wn, k, rng):
