@@ -152,7 +152,8 @@ def test_monte_carlo_is_the_binomial_fraction_of_its_seeded_normals():
 @pytest.mark.parametrize("method, case", [
     ("subset", "linear-1e-3"), ("subset", "linear-1e-6"), ("subset", "series-6e-5"),
     ("subset", "expsum-1e-6"), ("subset", "parabola"),
-    ("is", "linear-1e-3"), ("is", "linear-1e-6"), ("is", "parabola"),
+    ("is", "linear-1e-3"), ("is", "linear-1e-6"), ("is", "series-6e-5"),
+    ("is", "expsum-1e-6"), ("is", "parabola"),
 ])
 def test_one_seeded_run_is_within_three_stated_sigmas(method, case):
     # The slow tier measures the stated CoV against the spread; a 3-sigma band (on the log
@@ -269,6 +270,28 @@ def test_bad_arguments_are_named():
         sampler.result()
 
 
+def test_mixture_fit_finds_separate_clusters_and_floors_covariances():
+    rng = np.random.default_rng(4)
+    # Two unit clusters at (-4, 0) and (4, 0), 300 points each, the right one weighted twice.
+    u = np.vstack([rng.standard_normal((300, 2)) + [-4, 0], rng.standard_normal((300, 2)) + [4, 0]])
+    w = np.repeat([1.0, 2.0], 300)
+    means, chols, props = rel.fit_mixture(u, w, 4, np.random.default_rng(0))
+    order = np.argsort(means[:, 0])
+    # BIC picks K = 2; each mean has sd 1 / sqrt(300) = 0.06 per coordinate (0.25 is 4 sd), the
+    # weighted proportion 2/3 is exact up to the few points the other component claims.
+    assert len(props) == 2
+    np.testing.assert_allclose(means[order], [[-4, 0], [4, 0]], atol=0.25)
+    np.testing.assert_allclose(props[order], [1 / 3, 2 / 3], atol=0.01)
+    cov = np.einsum("kij,klj->kil", chols, chols)
+    assert np.linalg.eigvalsh(cov).min() >= 1 - 1e-12
+    # One cluster narrower than the nominal density: one component, covariance floored to I.
+    means, chols, props = rel.fit_mixture(0.5 * rng.standard_normal((500, 3)) + 3.0,
+                                          np.ones(500), 4, np.random.default_rng(0))
+    assert len(props) == 1
+    np.testing.assert_allclose(chols[0] @ chols[0].T, np.eye(3), atol=1e-12)
+    np.testing.assert_allclose(means[0], [3, 3, 3], atol=0.1)  # sd 0.5 / sqrt(500) = 0.02
+
+
 def test_transform_keeps_the_far_upper_tail():
     # u = 9: P(U > u) = 1.1e-19; through the cdf it would round to 1 and give inf.
     x = rel.StandardNormalTransform([sps.expon()]).to_physical(np.array([[9.0], [-9.0]]))
@@ -278,9 +301,9 @@ def test_transform_keeps_the_far_upper_tail():
 
 # ---------------------------------------------------------------------------- slow tier
 SLOW = [("subset", "linear-1e-5", 200), ("subset", "series-6e-5", 150),
-        ("subset", "expsum-1e-6", 100), ("is", "linear-1e-5", 200)]
-# Not here: importance sampling on the parabola covers 0.895 with a CoV stated 17 % low (heavy
-# weights of a curved domain under a shifted unit density; docs/reliability.md).
+        ("subset", "expsum-1e-6", 100),
+        ("is", "linear-1e-3", 100), ("is", "linear-1e-5", 200), ("is", "linear-1e-6", 100),
+        ("is", "series-6e-5", 100), ("is", "expsum-1e-6", 100), ("is", "parabola", 100)]
 
 
 @pytest.mark.slow
@@ -291,8 +314,10 @@ def test_stated_interval_and_cov_over_repeated_runs(method, case, runs):
     Monte-Carlo error of the check: with a true coverage of 0.93-0.95 the measured fraction
     over R runs has sd sqrt(c (1 - c) / R) = 0.015-0.026 (R = 200-100), so 0.90 lies 1.2-3
     sd below it (the seeds are fixed, so the check does not flicker). The relative sd of
-    a sample CoV over R runs is about 0.05-0.1 here, so the 0.75-1.33 band on
-    spread / stated is 3-5 sd wide. The mean is checked within 3 standard errors.
+    a sample standard deviation over R runs is about 1 / sqrt(2 R) = 0.05-0.07 for normal
+    estimates, up to about 0.1 with the excess kurtosis of these ones, so the 0.75-1.33 band
+    on spread / stated is 3-5 sd wide; a CoV stated 25 % low or 33 % high fails it. The mean
+    is checked within 3 standard errors.
     """
     g, marg, p_true = CASES[case]()
     ss = np.random.SeedSequence(20260101)
