@@ -6,8 +6,13 @@ for a CoV of 0.3 are ``n * (cov / 0.3)^2`` (CoV falls as ``1 / sqrt(n)`` at a fi
 levels), with ``cov`` the spread of the estimates over the seeds, and plain Monte-Carlo needs
 ``(1 - p) / (p 0.3^2)`` (binomial). The ratio is the figure. ``--coverage`` also prints the
 coverage of the stated 95 % interval and stated-vs-spread CoV on every test case of
-tests/test_stats_reliability.py, including those left out of its slow tier. Prints figures; no
-timing, no assertion.
+tests/test_stats_reliability.py. Prints figures; no timing, no assertion.
+
+The ``n(CoV 0.3)`` scaling assumes the CoV falls as ``1 / sqrt(n)`` over the whole run, which
+holds for subset simulation (a fixed number of levels) but not below the fixed cost of the
+cross-entropy steps of importance sampling. The row ``is-200`` therefore runs importance sampling
+with 200 points per step and 200 final points, and the last column divides Monte-Carlo's
+``n(CoV 0.3)`` by the evaluations actually made, printed where the spread is at most 0.3.
 
     python scripts/bench_reliability.py [--runs R] [--dim D] [--seed S] [--coverage]
 """
@@ -31,13 +36,18 @@ def linear(beta: float, d: int):
     return (lambda x: beta - x @ a), [sps.norm()] * d, float(sps.norm.sf(beta))
 
 
+#: Estimator of each method label: the defaults, and importance sampling with small samples.
+METHODS = {
+    "subset": rel.subset_simulation,
+    "is": rel.importance_sampling,
+    "is-200": lambda g, m, seed: rel.importance_sampling(g, m, seed=seed, n_per_step=200,
+                                                         n_final=200),
+}
+
+
 def repeat(method, g, marginals, p_true, runs, seed):
-    res = []
-    for child in np.random.SeedSequence(seed).spawn(runs):
-        if method == "subset":
-            res.append(rel.subset_simulation(g, marginals, seed=child))
-        else:
-            res.append(rel.importance_sampling(g, marginals, seed=child))
+    res = [METHODS[method](g, marginals, seed=child)
+           for child in np.random.SeedSequence(seed).spawn(runs)]
     p = np.array([r.p for r in res])
     return {"n": float(np.mean([r.n_evaluations for r in res])),
             "spread": float(p.std(ddof=1) / p_true), "stated": float(np.mean([r.cov for r in res])),
@@ -48,16 +58,17 @@ def repeat(method, g, marginals, p_true, runs, seed):
 def efficiency(runs: int, d: int, seed: int) -> None:
     print(f"Evaluations for CoV {TARGET_COV} on g = beta - a.u, d = {d}, {runs} seeded runs each")
     print(f"{'p':>8} {'method':>7} {'n/run':>8} {'CoV':>6} {'n(CoV 0.3)':>11} "
-          f"{'MC n(CoV 0.3)':>14} {'MC / method':>12}")
+          f"{'MC n(CoV 0.3)':>14} {'MC / method':>12} {'MC / n/run':>11}")
     for p in (1e-4, 1e-6):
         beta = float(sps.norm.isf(p))
         g, marg, p_true = linear(beta, d)
         n_mc = (1 - p_true) / (p_true * TARGET_COV ** 2)
-        for method in ("subset", "is"):
+        for method in METHODS:
             r = repeat(method, g, marg, p_true, runs, seed)
             n_needed = r["n"] * (r["spread"] / TARGET_COV) ** 2
+            direct = f"{n_mc / r['n']:11.0f}" if r["spread"] <= TARGET_COV else f"{'-':>11}"
             print(f"{p_true:8.1e} {method:>7} {r['n']:8.0f} {r['spread']:6.3f} {n_needed:11.0f} "
-                  f"{n_mc:14.3g} {n_mc / n_needed:12.0f}")
+                  f"{n_mc:14.3g} {n_mc / n_needed:12.0f} {direct}")
 
 
 def coverage(runs: int, seed: int) -> None:
