@@ -169,6 +169,21 @@ def test_one_seeded_run_is_within_three_stated_sigmas(method, case):
     assert res.cov < 0.35 and res.n_evaluations <= 20000
 
 
+def test_importance_sampling_puts_a_component_on_each_design_point_of_the_series_system():
+    # The cross-entropy optimum of a component on the half-space u_i > 4 is the conditional mean
+    # E[u | u_i > 4] = phi(4) / Phi(-4) e_i = 4.226 e_i, each carrying half of p. A mean fitted
+    # to the n_e >~ 50 weighted elite failures has sd ~0.15 per coordinate (0.5 is > 3 sd), a
+    # proportion sd ~0.07 (0.15 is 2 sd). Seeded: BIC keeps one wide component for some seeds.
+    g, marg, _ = series_case()
+    res = rel.importance_sampling(g, marg, seed=2024)
+    means = np.array(sorted(res.details["means"], key=lambda m: -m[0]))
+    target = 4.226 * np.eye(5)[:2]
+    np.testing.assert_allclose(means, target, atol=0.5)
+    np.testing.assert_allclose(res.details["proportions"], [0.5, 0.5], atol=0.15)
+    cov = np.array(res.details["covariances"])
+    assert np.linalg.eigvalsh(cov).min() >= 1 - 1e-9  # never narrower than the nominal density
+
+
 def test_subset_levels_and_batches_follow_the_algorithm():
     g, marg, p_true = linear_case(4.0128, d=4)  # p = 3e-5
     batches = []
