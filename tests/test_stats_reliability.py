@@ -51,6 +51,7 @@ CASES = {
     "linear-1e-5": lambda: linear_case(4.2649),
     "linear-1e-6": lambda: linear_case(4.7534),
     "series-6e-5": series_case,
+    "series10-6e-5": lambda: series_case(d=10),
     "expsum-1e-6": expsum_case,
     "parabola": parabola_case,
 }
@@ -318,7 +319,8 @@ def test_transform_keeps_the_far_upper_tail():
 SLOW = [("subset", "linear-1e-5", 200), ("subset", "series-6e-5", 150),
         ("subset", "expsum-1e-6", 100),
         ("is", "linear-1e-3", 100), ("is", "linear-1e-5", 200), ("is", "linear-1e-6", 100),
-        ("is", "series-6e-5", 100), ("is", "expsum-1e-6", 100), ("is", "parabola", 100)]
+        ("is", "series-6e-5", 100), ("is", "series10-6e-5", 100), ("is", "expsum-1e-6", 100),
+        ("is", "parabola", 100)]
 
 
 @pytest.mark.slow
