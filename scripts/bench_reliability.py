@@ -76,13 +76,13 @@ def coverage(runs: int, seed: int) -> None:
     from test_stats_reliability import CASES  # the reference cases of the tests
 
     print(f"\nCoverage of the stated 95 % interval over {runs} seeded runs")
-    print(f"{'case':>12} {'method':>7} {'p':>9} {'n/run':>7} {'cover':>6} {'spread':>7} "
+    print(f"{'case':>13} {'method':>7} {'p':>9} {'n/run':>7} {'cover':>6} {'spread':>7} "
           f"{'stated':>7} {'bias':>7}")
     for case, make in CASES.items():
         g, marg, p_true = make()
         for method in ("subset", "is"):
             r = repeat(method, g, marg, p_true, runs, seed)
-            print(f"{case:>12} {method:>7} {p_true:9.2e} {r['n']:7.0f} {r['cover']:6.3f} "
+            print(f"{case:>13} {method:>7} {p_true:9.2e} {r['n']:7.0f} {r['cover']:6.3f} "
                   f"{r['spread']:7.3f} {r['stated']:7.3f} {r['bias']:+7.3f}")
 
 

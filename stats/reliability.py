@@ -665,22 +665,27 @@ class ImportanceSampling(_Sampler):
 
         h_t(u) = a phi(u) + (1 - a) sum_k pi_k N(u; mu_k, S_k),
 
-    a mixture of the nominal density ``phi = N(0, I)`` with weight ``a = defensive``
-    (Hesterberg 1995: the weight ``phi / h`` never exceeds ``1 / a``) and ``K`` Gaussians
-    (``h_0 = phi``). It takes the threshold ``gamma_t = max(0, rho-quantile of g)`` and fits the
-    proportions, means and covariances of the next mixture to the elite points ``g <= gamma_t``
-    weighted by ``phi / h_t``: the cross-entropy update of the family (Kurtz & Song 2013; Geyer,
-    Papaioannou & Straub 2019), by weighted EM (:func:`fit_mixture`) for
-    ``K = 1 .. max_components``, keeping the ``K`` of least Bayesian information criterion. A
-    failure domain around one design point gets one component, the two design points of a
-    series system one each. Each covariance has its eigenvalues floored at 1 (``S_k - I``
-    positive semi-definite): a component is never narrower than the nominal density in any
-    direction, so it cannot collapse onto the few elite points of a ten-dimensional step, and
-    it widens along a curved failure domain (the parabola's, the sum of exponentials') where a
-    unit covariance leaves heavy weights in the tails. Once ``gamma_t = 0`` (or after
-    ``max_steps``), a fresh sample of ``n_final`` points from the last mixture gives
-    ``p = mean(1{g <= 0} phi / h)``, its CoV from the sample variance of the weighted
-    indicators and a normal interval clipped to [0, 1].
+    a mixture of the nominal density ``phi = N(0, I)`` with weight ``a = defensive`` (Hesterberg
+    1995: the weight ``phi / h`` never exceeds ``1 / a``) and ``K`` Gaussians (``h_0 = phi``).
+    It takes the threshold ``gamma_t = max(0, rho-quantile of g)`` and fits the proportions,
+    means and covariances of the next mixture to the elite points ``g <= gamma_t`` weighted by
+    ``phi / h_t``: the cross-entropy update of the family (Kurtz & Song 2013; Geyer, Papaioannou
+    & Straub 2019), by weighted EM (:func:`fit_mixture`) for ``K = 1 .. max_components``,
+    keeping the ``K`` of least Bayesian information criterion. A failure domain around one
+    design point gets one component, the two design points of a series system one each in most
+    runs (where ``K`` components' parameters do not outnumber the effective sample size of the
+    elite points' weights, see :func:`fit_mixture`). Each covariance has its eigenvalues floored
+    at 1 (``S_k - I`` positive semi-definite): a component is never narrower than the nominal
+    density in any direction, so it cannot collapse onto the few elite points of a
+    ten-dimensional step, and it widens along a curved failure domain (the parabola's, the sum
+    of exponentials') where a unit covariance leaves heavy weights in the tails. Once the
+    threshold is 0 (or after ``max_steps``), a fresh sample of ``n_final`` points from the last
+    mixture gives ``p = mean(1{g <= 0} phi / h)``, its CoV from the sample variance of the
+    weighted indicators and a normal interval clipped to [0, 1]. The result's ``details`` hold
+    the ``means``, ``covariances`` and ``proportions`` of the last mixture's components (the
+    nominal one left out), ``components_per_step``, ``defensive``, ``n_failures_final``,
+    ``ess_failures`` (effective sample size of the final failures' weights) and ``adapted``
+    (whether the threshold reached 0).
 
     Parameters
     ----------
@@ -697,7 +702,7 @@ class ImportanceSampling(_Sampler):
     max_steps : int, optional
         Cross-entropy steps at most.
     max_components : int, optional
-        Largest number of shifted components tried at each step.
+        Largest number of Gaussian components (besides the nominal one) tried at each step.
     defensive : float, optional
         Weight of the nominal density in the mixture, in (0, 1).
     seed : int, SeedSequence or None
