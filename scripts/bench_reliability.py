@@ -58,7 +58,7 @@ def repeat(method, g, marginals, p_true, runs, seed):
 def efficiency(runs: int, d: int, seed: int) -> None:
     print(f"Evaluations for CoV {TARGET_COV} on g = beta - a.u, d = {d}, {runs} seeded runs each")
     print(f"{'p':>8} {'method':>7} {'n/run':>8} {'CoV':>6} {'n(CoV 0.3)':>11} "
-          f"{'MC n(CoV 0.3)':>14} {'MC / method':>12} {'MC / n/run':>11}")
+          f"{'MC n(CoV 0.3)':>14} {'MC / method':>12} {'MC / n/run':>11} {'cover':>6}")
     for p in (1e-4, 1e-6):
         beta = float(sps.norm.isf(p))
         g, marg, p_true = linear(beta, d)
@@ -68,7 +68,7 @@ def efficiency(runs: int, d: int, seed: int) -> None:
             n_needed = r["n"] * (r["spread"] / TARGET_COV) ** 2
             direct = f"{n_mc / r['n']:11.0f}" if r["spread"] <= TARGET_COV else f"{'-':>11}"
             print(f"{p_true:8.1e} {method:>7} {r['n']:8.0f} {r['spread']:6.3f} {n_needed:11.0f} "
-                  f"{n_mc:14.3g} {n_mc / n_needed:12.0f} {direct}")
+                  f"{n_mc:14.3g} {n_mc / n_needed:12.0f} {direct} {r['cover']:6.3f}")
 
 
 def coverage(runs: int, seed: int) -> None:
