@@ -19,8 +19,10 @@ indices can rebuild the sampler with the same seed after a kill and replay the s
 * :class:`SubsetSimulation`: Au & Beck (2001) with adaptive conditional sampling in standard
   normal space (Papaioannou et al. 2015); the coefficient of variation accounts for the
   correlation of the states of a Markov chain (Au & Beck's gamma factor, Eq. 29 of the paper).
-* :class:`ImportanceSampling`: cross-entropy adaptation of the mean of a unit Gaussian density in
-  standard normal space (Rubinstein & Kroese 2004), then a fresh importance sample.
+* :class:`ImportanceSampling`: cross-entropy adaptation (Rubinstein & Kroese 2004) of a Gaussian
+  mixture in standard normal space (Kurtz & Song 2013; Geyer et al. 2019), covariances no
+  narrower than the nominal density and a defensive nominal component (Hesterberg 1995), then a
+  fresh importance sample.
 
 :func:`limit_state` computes the margin of a flight from its stored extremes.
 
@@ -28,7 +30,11 @@ References: S.-K. Au, J. L. Beck, Estimation of small failure probabilities in h
 subset simulation, Probabilistic Engineering Mechanics 16 (2001) 263-277. I. Papaioannou,
 W. Betz, K. Zwirglmaier, D. Straub, MCMC algorithms for subset simulation, Probabilistic
 Engineering Mechanics 41 (2015) 89-103. R. Y. Rubinstein, D. P. Kroese, The Cross-Entropy
-Method, Springer (2004).
+Method, Springer (2004). N. Kurtz, J. Song, Cross-entropy-based adaptive importance sampling using
+Gaussian mixture, Structural Safety 42 (2013) 35-44. S. Geyer, I. Papaioannou, D. Straub, Cross
+entropy-based importance sampling using Gaussian densities revisited, Structural Safety 76
+(2019) 15-27. T. Hesterberg, Weighted average importance sampling and defensive mixture
+distributions, Technometrics 37 (1995) 185-194.
 """
 
 from __future__ import annotations
@@ -653,20 +659,33 @@ class SubsetSimulation(_Sampler):
 
 # ---------------------------------------------------------------------- importance sampling
 class ImportanceSampling(_Sampler):
-    """Cross-entropy importance sampling with a shifted standard normal density.
+    """Cross-entropy importance sampling with a defensive Gaussian mixture.
 
-    Step ``t`` draws ``n_per_step`` points from ``h_t = N(mu_t, I)`` in standard normal space
-    (``mu_0 = 0``), takes the threshold ``gamma_t = max(0, rho-quantile of g)`` and sets
-    ``mu_{t+1}`` to the mean of the points with ``g <= gamma_t`` weighted by ``phi(u) / h_t(u)``:
-    the cross-entropy optimum of the family, the conditional mean of ``u`` given failure, a point
-    just beyond the design point for a smooth limit state. Once ``gamma_t = 0`` (or after
-    ``max_steps``), a fresh sample of ``n_final`` points from ``N(mu, I)`` gives
-    ``p = mean(1{g <= 0} phi / h)``, its CoV from the sample variance of the weighted
-    indicators, and a normal interval clipped to [0, 1]. The covariance is kept at the identity:
-    a fitted covariance collapses in ten dimensions with a thousand points per step (the weights
-    degenerate), while the weight variance of a pure shift depends only on ``|mu|``. One shifted
-    density suits a failure domain around one design point (or neighbouring ones); for separate
-    failure regions prefer :class:`SubsetSimulation`.
+    Step ``t`` draws ``n_per_step`` points in standard normal space from
+
+        h_t(u) = a phi(u) + (1 - a) sum_k pi_k N(u; mu_k, S_k),
+
+    a mixture of the nominal density ``phi = N(0, I)`` with weight ``a = defensive`` (Hesterberg
+    1995: the weight ``phi / h`` never exceeds ``1 / a``) and ``K`` Gaussians (``h_0 = phi``).
+    It takes the threshold ``gamma_t = max(0, rho-quantile of g)`` and fits the proportions,
+    means and covariances of the next mixture to the elite points ``g <= gamma_t`` weighted by
+    ``phi / h_t``: the cross-entropy update of the family (Kurtz & Song 2013; Geyer, Papaioannou
+    & Straub 2019), by weighted EM (:func:`fit_mixture`) for ``K = 1 .. max_components``,
+    keeping the ``K`` of least Bayesian information criterion. A failure domain around one
+    design point gets one component, the two design points of a series system one each in most
+    runs (where ``K`` components' parameters do not outnumber the effective sample size of the
+    elite points' weights, see :func:`fit_mixture`). Each covariance has its eigenvalues floored
+    at 1 (``S_k - I`` positive semi-definite): a component is never narrower than the nominal
+    density in any direction, so it cannot collapse onto the few elite points of a
+    ten-dimensional step, and it widens along a curved failure domain (the parabola's, the sum
+    of exponentials') where a unit covariance leaves heavy weights in the tails. Once the
+    threshold is 0 (or after ``max_steps``), a fresh sample of ``n_final`` points from the last
+    mixture gives ``p = mean(1{g <= 0} phi / h)``, its CoV from the sample variance of the
+    weighted indicators and a normal interval clipped to [0, 1]. The result's ``details`` hold
+    the ``means``, ``covariances`` and ``proportions`` of the last mixture's components (the
+    nominal one left out), ``components_per_step``, ``defensive``, ``n_failures_final``,
+    ``ess_failures`` (effective sample size of the final failures' weights) and ``adapted``
+    (whether the threshold reached 0).
 
     Parameters
     ----------
@@ -682,43 +701,79 @@ class ImportanceSampling(_Sampler):
         Points per batch of the final sample (all ``n_final`` by default).
     max_steps : int, optional
         Cross-entropy steps at most.
+    max_components : int, optional
+        Largest number of Gaussian components (besides the nominal one) tried at each step.
+    defensive : float, optional
+        Weight of the nominal density in the mixture, in (0, 1).
     seed : int, SeedSequence or None
         Root seed.
     confidence : float, optional
         Level of the interval.
+
+    References
+    ----------
+    T. Hesterberg, Weighted average importance sampling and defensive mixture distributions,
+    Technometrics 37 (1995) 185-194. N. Kurtz, J. Song, Cross-entropy-based adaptive importance
+    sampling using Gaussian mixture, Structural Safety 42 (2013) 35-44. S. Geyer,
+    I. Papaioannou, D. Straub, Cross entropy-based importance sampling using Gaussian densities
+    revisited, Structural Safety 76 (2019) 15-27.
     """
 
     method = "is"
 
     def __init__(self, marginals, *, n_per_step: int = 1000, rho: float = 0.1,
-                 n_final: int = 1000, batch_size: int | None = None, max_steps: int = 20,
-                 seed=None, confidence: float = 0.95):
+                 n_final: int = 3000, batch_size: int | None = None, max_steps: int = 20,
+                 max_components: int = 4, defensive: float = 0.05, seed=None,
+                 confidence: float = 0.95):
         super().__init__(marginals, seed, confidence)
         self.n_step = _check_int("n_per_step", n_per_step, 2)
         if not 0.0 < rho <= 0.5:
             raise ValueError(f"rho must be in (0, 0.5], got {rho!r}")
         if rho * self.n_step < 1:
             raise ValueError(f"rho * n_per_step ({rho * self.n_step:g}) must be at least 1")
+        if not 0.0 < defensive < 1.0:
+            raise ValueError(f"defensive must be in (0, 1), got {defensive!r}")
         self.rho = float(rho)
         self.n_final = _check_int("n_final", n_final, 2)
         self.batch_size = (self.n_final if batch_size is None
                            else _check_int("batch_size", batch_size, 1))
         self.max_steps = _check_int("max_steps", max_steps, 1)
-        self.mu = np.zeros(self.d)
+        self.max_components = _check_int("max_components", max_components, 1)
+        self.defensive = float(defensive)
+        self.means = np.zeros((1, self.d))
+        self.chols = np.eye(self.d)[None]
+        self.proportions = np.ones(1)
         self.step = 0
         self.final = False
         self._final_step = 0
         self._levels: list[Level] = []
         self._history: list[HistoryPoint] = []
         self._weights: list[np.ndarray] = []
+        self._components: list[int] = []
         self._adapted = False
 
+    def _mixture(self):
+        """Means (K + 1, d), Cholesky factors of the covariances (K + 1, d, d) and weights
+        (K + 1) of ``h``, the nominal density first (alone at step 0)."""
+        if self.step == 0:
+            return self.means, self.chols, self.proportions
+        return (np.vstack([np.zeros((1, self.d)), self.means]),
+                np.concatenate([np.eye(self.d)[None], self.chols]),
+                np.concatenate([[self.defensive], (1.0 - self.defensive) * self.proportions]))
+
     def _draw(self, m):
-        return self.mu + self._rng.standard_normal((m, self.d))
+        means, chols, weights = self._mixture()
+        k = self._rng.choice(len(weights), size=m, p=weights)
+        z = self._rng.standard_normal((m, self.d))
+        return means[k] + np.einsum("nij,nj->ni", chols[k], z)
 
     def _log_ratio(self, u):
-        """``ln phi(u) - ln h(u) = mu^2 / 2 - u . mu`` for ``h = N(mu, I)``."""
-        return 0.5 * self.mu @ self.mu - u @ self.mu
+        """``ln phi(u) - ln h(u)``."""
+        means, chols, weights = self._mixture()
+        with np.errstate(divide="ignore"):
+            terms = (np.log(weights) + _gauss_log(u, means, chols)
+                     + 0.5 * (u * u).sum(axis=1)[:, None])
+        return -_logsumexp(terms)
 
     def _next_batch(self):
         if not self.final:
@@ -744,7 +799,9 @@ class ImportanceSampling(_Sampler):
         self._history.append(HistoryPoint(self.n_evaluations, threshold, p_t,
                                           float("nan"), float("nan")))
         if we.sum() > 0:
-            self.mu = we @ batch.u / we.sum()
+            self.means, self.chols, self.proportions = fit_mixture(
+                batch.u[elite], we[elite], self.max_components, self._rng)
+        self._components.append(len(self.proportions))
         self.step += 1
         self._adapted = threshold == 0.0
         self.final = self._adapted or self.step >= self.max_steps
@@ -759,9 +816,12 @@ class ImportanceSampling(_Sampler):
         self._levels.append(Level(0.0, p, wf.size, wf.size))
         pos = wf[wf > 0]
         ess = float(pos.sum() ** 2 / (pos ** 2).sum()) if pos.size else 0.0
-        details = {"mean_u": self.mu.tolist(),
-                   "n_failures_final": int(pos.size), "ess_failures": ess,
-                   "adapted": self._adapted}
+        covariances = np.einsum("kij,klj->kil", self.chols, self.chols)
+        details = {"means": self.means.tolist(), "covariances": covariances.tolist(),
+                   "proportions": self.proportions.tolist(),
+                   "components_per_step": list(self._components),
+                   "defensive": self.defensive, "n_failures_final": int(pos.size),
+                   "ess_failures": ess, "adapted": self._adapted}
         return self._result(p, cov, ci, self._levels, self._history,
                             self._adapted and pos.size > 1, details)
 
@@ -772,6 +832,113 @@ class ImportanceSampling(_Sampler):
             return p, float("nan"), (0.0, float("nan"))
         se = float(wf.std(ddof=1) / np.sqrt(n))
         return p, se / p, (max(0.0, p - self.z * se), min(1.0, p + self.z * se))
+
+
+def _logsumexp(terms):
+    """``ln sum_k exp(terms[:, k])``, row by row, without overflow."""
+    top = terms.max(axis=1)
+    return top + np.log(np.exp(terms - top[:, None]).sum(axis=1))
+
+
+def fit_mixture(u, w, max_components: int, rng, *, iterations: int = 100,
+                tol: float = 1e-5):
+    """Weighted maximum-likelihood Gaussian mixture with covariances ``S_k >= I``, ``K`` by BIC.
+
+    For each ``K = 1 .. max_components``, the means start from a weighted k-means++ draw (each
+    next mean a point drawn with probability ``w D^2``, ``D`` its distance to the nearest mean
+    so far) with identity covariances, and weighted EM updates proportions, means and
+    covariances. The covariance update is the maximum-likelihood one under the constraint that
+    ``S_k - I`` be positive semi-definite: the weighted scatter matrix with its eigenvalues
+    below 1 raised to 1 (the likelihood still rises at every iteration). The criterion is
+    ``BIC = -2 n_e l + (K q - 1) ln n_e`` with ``l`` the weighted mean log-likelihood,
+    ``q = 1 + d + d (d + 1) / 2`` the parameters of a component and
+    ``n_e = (sum w)^2 / sum w^2`` the effective sample size of the weights; a ``K > 1`` whose
+    ``K q`` parameters exceed ``n_e`` is not tried.
+
+    Parameters
+    ----------
+    u : numpy.ndarray, shape (n, d)
+        The points.
+    w : numpy.ndarray, shape (n,)
+        Their non-negative weights, not all zero.
+    max_components : int
+        Largest ``K`` tried.
+    rng : numpy.random.Generator
+        Draws the k-means++ starts.
+    iterations : int, optional
+        EM iterations at most per ``K``.
+    tol : float, optional
+        EM stops once the weighted mean log-likelihood gains less than this.
+
+    Returns
+    -------
+    means : numpy.ndarray, shape (K, d)
+    chols : numpy.ndarray, shape (K, d, d)
+        Lower Cholesky factors of the covariances.
+    proportions : numpy.ndarray, shape (K,)
+    """
+    u = np.asarray(u, dtype=float)
+    wn = np.asarray(w, dtype=float) / np.sum(w)
+    d = u.shape[1]
+    q = 1 + d + d * (d + 1) // 2
+    n_e = 1.0 / float((wn * wn).sum())
+    best = None
+    for k in range(1, max_components + 1):
+        if k > 1 and k * q > n_e:
+            break
+        means = _kmeanspp(u, wn, k, rng)
+        chols = np.repeat(np.eye(d)[None], len(means), axis=0)
+        props = np.full(len(means), 1.0 / len(means))
+        ll_old = -np.inf
+        for _ in range(iterations):
+            with np.errstate(divide="ignore"):
+                logp = np.log(props) + _gauss_log(u, means, chols)
+            lse = _logsumexp(logp)
+            ll = float(wn @ lse) - 0.5 * d * np.log(2.0 * np.pi)
+            resp = wn[:, None] * np.exp(logp - lse[:, None])
+            props = resp.sum(axis=0)
+            keep = props > 0.0
+            resp, props = resp[:, keep], props[keep]
+            means = (resp.T @ u) / props[:, None]
+            chols = np.array([_floored_chol(u - m, r / p) for m, r, p in
+                              zip(means, resp.T, props, strict=True)])
+            props = props / props.sum()
+            if ll - ll_old < tol:
+                break
+            ll_old = ll
+        bic = -2.0 * n_e * ll + (len(props) * q - 1) * np.log(n_e)
+        if best is None or bic < best[0]:
+            best = (bic, means, chols, props)
+    return best[1:]
+
+
+def _gauss_log(u, means, chols):
+    """``ln N(u; m_k, L_k L_k^T) + d ln(2 pi) / 2`` for each point (rows) and component."""
+    out = np.empty((len(u), len(means)))
+    for k, (m, c) in enumerate(zip(means, chols, strict=True)):
+        z = np.linalg.solve(c, (u - m).T)
+        out[:, k] = -0.5 * (z * z).sum(axis=0) - np.log(np.diag(c)).sum()
+    return out
+
+
+def _floored_chol(du, w):
+    """Cholesky factor of the scatter ``sum_i w_i du_i du_i^T`` (``w`` summing to 1) with its
+    eigenvalues floored at 1."""
+    cov = (w[:, None] * du).T @ du
+    val, vec = np.linalg.eigh(cov)
+    return np.linalg.cholesky((vec * np.maximum(val, 1.0)) @ vec.T)
+
+
+def _kmeanspp(u, wn, k, rng):
+    """``k`` starting means among the points: weighted k-means++ seeding."""
+    centres = [u[rng.choice(len(u), p=wn)]]
+    for _ in range(1, k):
+        d2 = np.min([((u - c) ** 2).sum(axis=1) for c in centres], axis=0)
+        q = wn * d2
+        if q.sum() <= 0.0:
+            break
+        centres.append(u[rng.choice(len(u), p=q / q.sum())])
+    return np.array(centres)
 
 
 # ---------------------------------------------------------------------------------- driver
