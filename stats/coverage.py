@@ -78,10 +78,13 @@ def coverage_study(n: int, n_rep: int, n_boot_risk: int, seed: int = 0,
     dict
         ``n``, ``n_rep``, ``n_boot_risk``, ``exact`` and per risk ``covered`` (count),
         ``coverage`` (fraction), ``mc_se`` (its binomial standard error
-        ``sqrt(c (1 - c) / n_rep)``), ``below`` and ``above`` (truth below the interval / above).
+        ``sqrt(c (1 - c) / n_rep)``), ``below`` and ``above`` (truth below the interval / above)
+        and ``median_width`` (median of ``ci_high - ci_low`` over the replicates, to compare
+        interval methods by length as well as coverage).
     """
     exact = exact_risks()
     counts = {k: {"covered": 0, "below": 0, "above": 0} for k in RISKS}
+    widths = {k: [] for k in RISKS}
     for rep, child in enumerate(np.random.SeedSequence(seed).spawn(n_rep)):
         sample_ss, analysis_ss = child.spawn(2)
         v, a = known_sample(n, np.random.default_rng(sample_ss))
@@ -95,12 +98,14 @@ def coverage_study(n: int, n_rep: int, n_boot_risk: int, seed: int = 0,
             outcome[k] = ("below" if exact[k] < r["ci_low"] else
                           "above" if exact[k] > r["ci_high"] else "covered")
             counts[k][outcome[k]] += 1
+            widths[k].append(r["ci_high"] - r["ci_low"])
         if progress is not None:
             progress(rep, outcome)
     out = {"n": n, "n_rep": n_rep, "n_boot_risk": n_boot_risk, "exact": exact}
     for k in RISKS:
         c = counts[k]["covered"] / n_rep
-        out[k] = {**counts[k], "coverage": c, "mc_se": math.sqrt(c * (1.0 - c) / n_rep)}
+        out[k] = {**counts[k], "coverage": c, "mc_se": math.sqrt(c * (1.0 - c) / n_rep),
+                  "median_width": float(np.median(widths[k]))}
     return out
 
 
@@ -115,8 +120,8 @@ def main(argv=None) -> int:
                    help="candidates of the risk model (default: every applicable family)")
     args = p.parse_args(argv)
     print("| n | replicates | resamples | risk | exact | coverage | MC s.e. | truth below | "
-          "truth above |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "truth above | median width |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for n in args.n:
         def report(rep, outcome, n=n):
             print(f"n = {n}, replicate {rep}: "
@@ -128,7 +133,7 @@ def main(argv=None) -> int:
             r = res[k]
             print(f"| {n} | {args.reps} | {args.boot} | {k} | {res['exact'][k]:.4f} | "
                   f"{100 * r['coverage']:.1f} % | {100 * r['mc_se']:.1f} % | {r['below']} | "
-                  f"{r['above']} |", flush=True)
+                  f"{r['above']} | {r['median_width']:.4f} |", flush=True)
     return 0
 
 

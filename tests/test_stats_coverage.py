@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from icerisk.stats import copulas, coverage, marginals
+from icerisk.stats import analysis, copulas, coverage, marginals
 
 
 def test_exact_risks_agree_with_the_package_implementations():
@@ -15,6 +15,36 @@ def test_exact_risks_agree_with_the_package_implementations():
     assert abs(exact["v_min"] - (1 - f_v)) < 1e-12 and abs(exact["alpha_max"] - (1 - f_a)) < 1e-12
     assert abs(exact["joint"] - joint) < 1e-12
     assert 0.01 < exact["alpha_max"] < exact["v_min"] < exact["joint"] < 0.1  # level B
+
+
+@pytest.mark.slow
+def test_coverage_study_counts_and_widths_are_those_of_the_replicate_analyses():
+    """The bookkeeping of a tiny study (3 replicates of 100 runs, 20 resamples) against the same
+    analyses run one by one with the seeds the study documents: outcome counts and median
+    interval width are equal exactly, and the progress callback sees the same outcomes.
+    About 17 s on this machine under load (the marginal and copula fits of each analysis)."""
+    n, n_rep, n_boot, seed = 100, 3, 20, 5
+    seen = []
+    res = coverage.coverage_study(n, n_rep, n_boot, seed, lambda r, o: seen.append(o))
+    exact = coverage.exact_risks()
+    widths, outcomes = {k: [] for k in coverage.RISKS}, []
+    for child in np.random.SeedSequence(seed).spawn(n_rep):
+        sample_ss, analysis_ss = child.spawn(2)
+        v, a = coverage.known_sample(n, np.random.default_rng(sample_ss))
+        rec = analysis.analyze(v, a, coverage.V_C_MPS, coverage.ALPHA_C_DEG, n_boot_gof=1,
+                               n_boot_risk=n_boot,
+                               seed=int(analysis_ss.generate_state(1)[0])).summary["risk"]
+        outcomes.append({k: "below" if exact[k] < rec[k]["ci_low"] else
+                         "above" if exact[k] > rec[k]["ci_high"] else "covered"
+                         for k in coverage.RISKS})
+        for k in coverage.RISKS:
+            widths[k].append(rec[k]["ci_high"] - rec[k]["ci_low"])
+    assert seen == outcomes
+    for k in coverage.RISKS:
+        assert res[k]["median_width"] == np.median(widths[k])
+        for w in ("covered", "below", "above"):
+            assert res[k][w] == sum(o[k] == w for o in outcomes)
+        assert res[k]["coverage"] == res[k]["covered"] / n_rep
 
 
 #: Measured with ``python -m icerisk.stats.coverage`` (same seeds, these replicates first): at
