@@ -49,10 +49,14 @@ def test_coverage_study_counts_and_widths_are_those_of_the_replicate_analyses():
 
 #: Measured with ``python -m icerisk.stats.coverage`` (same seeds, these replicates first): at
 #: n = 300 the first 60 replicates hold the truth 55 (speed), 54 (angle) and 56 (joint) times, below
-#: 92 %; the test stays as a strict expected failure until the intervals improve.
+#: 92 %, and all 200 replicates 91.5 / 89.5 / 92.5 % (MC s.e. about 2 %), mostly missing on the
+#: unsafe side. BC, BCa, basic and normal-theory intervals on the same resamples did no better
+#: (docs/statistics.md, "Coverage of the intervals"); the test stays as a strict expected failure
+#: until the intervals improve.
 N300_UNDERCOVERS = pytest.mark.xfail(
     strict=True, reason="n = 300: measured 91.7 / 90.0 / 93.3 % of 60 (v_min / alpha_max / "
-                        "joint); the percentile interval itself undercovers at this size")
+                        "joint), 91.5 / 89.5 / 92.5 % of 200; the percentile interval itself "
+                        "undercovers at this size")
 
 
 @pytest.mark.slow
