@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from icerisk.stats import caveats, copulas, gof, plots, risk, selection, twosample
+from icerisk.stats import caveats, copulas, gof, plots, profile, risk, selection, twosample
 from icerisk.stats.describe import SampleError, describe, validate_extremes, validate_sample
 
 VARIABLES = ("v_min_mps", "alpha_max_deg")
@@ -309,10 +309,14 @@ def _risks(oriented, summary, fits, n_boot, ss, confidence, n_fail, risk_familie
                 "on the oriented variables",
         p_fitted_runs=p_fitted, n_excluded=int(n_fail), n_fitted=int(n_ok))
     return {
-        "v_min": risk.model_risk_record(p_v, boot_v, confidence, model=model_v[0],
-                                        event="v_min_mps < v_c_mps (fitted runs)"),
-        "alpha_max": risk.model_risk_record(p_a, boot_a, confidence, model=model_a[0],
-                                            event="alpha_max_deg > alpha_c_deg (fitted runs)"),
+        "v_min": risk.with_profile_interval(
+            risk.model_risk_record(p_v, boot_v, confidence, model=model_v[0],
+                                   event="v_min_mps < v_c_mps (fitted runs)"),
+            profile.gev_exceedance_interval(y_v, 1.0, confidence)),
+        "alpha_max": risk.with_profile_interval(
+            risk.model_risk_record(p_a, boot_a, confidence, model=model_a[0],
+                                   event="alpha_max_deg > alpha_c_deg (fitted runs)"),
+            profile.gev_exceedance_interval(y_a, 1.0, confidence)),
         "joint": joint,
         "empirical": empirical,
         "bootstrap": "runs resampled with replacement; on each resample the marginal families "

@@ -174,6 +174,46 @@ def model_risk_record(p: float, boot, confidence: float = 0.95, **extra) -> dict
     return rec
 
 
+def with_profile_interval(record: dict, profile: tuple[float, float, float] | None) -> dict:
+    """Widen a one-parameter risk record to the hull of its bootstrap and GEV profile intervals.
+
+    The percentile bootstrap of a small tail probability undercovers at a few hundred runs
+    (89.5-91.5 % for nominal 95 % at n = 300, docs/statistics.md) even with the family
+    re-selected in every resample; the profile-likelihood interval of the GEV, which nests the
+    candidate tails, covers 93.5-94.5 % there. The record keeps the point estimate of the
+    selected family and takes ``[min(lows), max(highs)]``; both intervals stay in the record
+    (``ci_low_bootstrap`` ... ``ci_high_profile``). Without a profile interval (``None``: the
+    GEV puts the probability at 0 or 1, or a bound could not be located) the record keeps the
+    bootstrap interval and says so in ``interval``.
+
+    Parameters
+    ----------
+    record : dict
+        A record of :func:`model_risk_record`.
+    profile : tuple of float or None
+        ``(p_gev, low, high)`` of :func:`icerisk.stats.profile.gev_exceedance_interval`.
+
+    Returns
+    -------
+    dict
+        The record, with ``ci_low``, ``ci_high``, ``interval`` and the upper level updated.
+    """
+    rec = dict(record, ci_low_bootstrap=record["ci_low"], ci_high_bootstrap=record["ci_high"])
+    if profile is None:
+        rec.update(ci_low_profile=None, ci_high_profile=None, p_gev=None,
+                   interval="bootstrap-percentile (GEV profile likelihood not available)")
+        return rec
+    p_gev, low, high = profile
+    rec.update(ci_low_profile=float(low), ci_high_profile=float(high), p_gev=float(p_gev),
+               interval="hull of the bootstrap-percentile and GEV profile-likelihood intervals")
+    lo_b, hi_b = record["ci_low"], record["ci_high"]  # NaN when every resample failed
+    rec["ci_low"] = float(min(low, lo_b) if np.isfinite(lo_b) else low)
+    rec["ci_high"] = float(max(high, hi_b) if np.isfinite(hi_b) else high)
+    upper = risk_level(rec["ci_high"])
+    rec.update(level_upper=upper, level_upper_name=level_name(upper))
+    return rec
+
+
 def bootstrap_risks(y_v, y_a, refit_v: Callable, refit_a: Callable, refit_copula: Callable,
                     n_boot: int, rng: np.random.Generator):
     """Recompute the three model risks on ``n_boot`` resamples of the runs (whole fit pipeline).

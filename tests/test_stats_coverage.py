@@ -47,32 +47,23 @@ def test_coverage_study_counts_and_widths_are_those_of_the_replicate_analyses():
         assert res[k]["coverage"] == res[k]["covered"] / n_rep
 
 
-#: Measured with ``python -m icerisk.stats.coverage`` (same seeds, these replicates first): at
-#: n = 300 the first 60 replicates hold the truth 55 (speed), 54 (angle) and 56 (joint) times, below
-#: 92 %, and all 200 replicates 91.5 / 89.5 / 92.5 % (MC s.e. about 2 %), mostly missing on the
-#: unsafe side. BC, BCa, basic and normal-theory intervals on the same resamples did no better
-#: (docs/statistics.md, "Coverage of the intervals"); the test stays as a strict expected failure
-#: until the intervals improve.
-N300_UNDERCOVERS = pytest.mark.xfail(
-    strict=True, reason="n = 300: measured 91.7 / 90.0 / 93.3 % of 60 (v_min / alpha_max / "
-                        "joint), 91.5 / 89.5 / 92.5 % of 200; the percentile interval itself "
-                        "undercovers at this size")
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize("n,n_rep,n_boot,seed", [
-    pytest.param(300, 60, 200, 0, marks=N300_UNDERCOVERS), (3000, 30, 100, 1)])
+    (300, 100, 200, 0), (3000, 30, 100, 1)])
 def test_risk_intervals_cover_the_truth(n, n_rep, n_boot, seed):
     """At least 92 % of nominal 95 % intervals hold the exact risk, for each risk.
 
-    Cost on one core: about 1.3 s per replicate at n = 300 with 200 resamples and 2.5 s at
-    n = 3000 with 100, so about 80 + 75 s. The price is precision: the Monte-Carlo standard
-    error of a 95 % coverage is sqrt(0.95 * 0.05 / R) = 2.8 % for R = 60 and 4.0 % for R = 30,
-    so the test catches an undercoverage like the old fixed-family bootstrap (79-90 %) but
-    cannot tell 93 % from 95 %; the table in docs/statistics.md (R = 200 and 100, the same
-    seeds, these replicates first) is the measurement. 100 resamples put the percentile
-    bounds on the 3rd and 98th order statistics, which widens the interval's own noise but not
-    its nominal level.
+    The one-parameter intervals are the hull of the bootstrap percentile and the GEV profile
+    likelihood (icerisk.stats.risk.with_profile_interval); the joint one is the percentile.
+    Cost on one core: about 2 s per replicate at n = 300 with 200 resamples and 3 s at
+    n = 3000 with 100, so about 200 + 90 s. The price is precision: the Monte-Carlo standard
+    error of a 95 % coverage is sqrt(0.95 * 0.05 / R) = 2.2 % for R = 100 and 4.0 % for
+    R = 30, so the test catches an undercoverage like the percentile interval's alone at
+    n = 300 (the first 100 replicates: 93 / 91 / 94 covered, alpha_max below 92 %) or the old
+    fixed-family bootstrap (79-90 %), but cannot tell 93 % from 95 %; the table in
+    docs/statistics.md (R = 200 and 100, the same seeds, these replicates first) is the
+    measurement. 100 resamples put the percentile bounds on the 3rd and 98th order
+    statistics, which widens the interval's own noise but not its nominal level.
     """
     res = coverage.coverage_study(n, n_rep, n_boot, seed)
     for k in coverage.RISKS:
