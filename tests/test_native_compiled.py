@@ -114,9 +114,6 @@ def test_faulted_flights_equal_the_numpy_oracle(compiled, oracle):
     _assert_same_flights(compiled.fly(runs, timeseries=True), oracle.fly(runs, timeseries=True))
 
 
-@pytest.mark.xfail(strict=True, reason="the compiled kernels still end a flight when the CG "
-                   "reaches the ground; the numpy model and JSBSim end it at the first contact "
-                   "point (icerisk.flight.contacts), which the kernels do not evaluate yet")
 def test_ground_impact_ends_both_flights_at_the_same_frame(compiled, oracle):
     """An abnormal ending: from 300 m with the left elevator jammed at +15 deg at 1 s and no
     pilot, the aircraft flies into the ground (at 40 s and 74 s); both models stop at the same

@@ -18,6 +18,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from icerisk import xmlfunc
+from icerisk.flight import contacts as ground
 from icerisk.flight.backend import FlightResult
 from icerisk.flight.run_properties import engage_properties, run_properties
 from icerisk.native import NativeBackend
@@ -52,7 +53,7 @@ class CompiledSimulator(NativeSimulator):
         start = time.perf_counter()
         names = sorted(system.defaults) + sorted(system.outputs)
         self.source, self.layout = codegen.generate(
-            self.airframe, system, self.aero_controls, self.auxiliary_inputs, names
+            self.airframe, system, self.aero_controls, self.auxiliary_inputs, names, self.contacts
         )
         xml = [self.airframe.source, *self.system_files,
                *(e.turbine.source for e in self.airframe.engines)]  # fmt: skip
@@ -74,8 +75,8 @@ class CompiledSimulator(NativeSimulator):
             self.kernels.fly(
                 np.zeros(self.kernels.N_P), np.zeros(0, dtype=np.int64), np.zeros(0), 10000.0,
                 400.0, 0.02, 2, 1.0e4, np.eye(3) * 1e6, np.eye(3) * 1e-6, np.zeros(3),
-                np.zeros((engines, 3)), np.zeros((engines, 3)), math.nan, np.ones(7),
-                np.zeros(2), True, record, np.zeros(8),
+                np.zeros((engines, 3)), np.zeros((engines, 3)), math.nan, np.zeros(3), True,
+                np.ones(7), np.zeros(2), record, np.zeros(self.kernels.REPORT_SIZE),
             )  # fmt: skip
         except ValueError:  # a placeholder property out of a logical operator's range
             pass
@@ -124,11 +125,15 @@ class CompiledSimulator(NativeSimulator):
         t_arm = np.array([airframe.body_arm_ft(e.location_in) for e in airframe.engines],
                          dtype=float)  # fmt: skip
         g_const = math.nan if self.gravity_fps2 is None else float(self.gravity_fps2)
+        cg_in = np.asarray(airframe.cg_in, dtype=float)
+        gear_down = bool(first.initial.gear_down)
         n_frames = int(round(first.duration_s / first.dt_s)) + 1
         names = CHANNELS + (DETAILS if timeseries else ())
-        data = {name: np.full((n_frames, n), np.nan, dtype=np.float32) for name in names}
-        record = np.empty((n_frames, len(CHANNELS) + len(DETAILS)), dtype=np.float32)
-        report = np.empty(8)
+        # one (frames, channels) block per draw, written by the kernel (NaN where not flown);
+        # data[name] is the (frames, draws) view of one channel, as the numpy model's
+        store = np.empty((n, n_frames, len(names)), dtype=np.float32)
+        data = {name: store[:, :, j].T for j, name in enumerate(names)}
+        report = np.empty(self.kernels.REPORT_SIZE)
         trim = {key: np.empty(n) for key in ("alpha_rad", "throttle", "pitch_trim_norm",
                                              "residual")}  # fmt: skip
         trim["converged"] = np.zeros(n, dtype=bool)
@@ -146,15 +151,12 @@ class CompiledSimulator(NativeSimulator):
                               scenario.pilot.theta_limit_deg])  # fmt: skip
             task = np.array([scenario.pilot.task != "none", scenario.pilot.task == "altitude"],
                             dtype=float)  # fmt: skip
-            record[:] = np.nan
             self.kernels.fly(
                 p0, over_slots, over_values, scenario.initial.altitude_m / M_PER_FT,
                 scenario.initial.airspeed_mps / M_PER_FT, first.dt_s, n_frames,
-                airframe.mass_slug, inertia, inertia_inv, arm, t_dir, t_arm, g_const, pilot,
-                task, bool(timeseries), record, report,
+                airframe.mass_slug, inertia, inertia_inv, arm, t_dir, t_arm, g_const, cg_in,
+                gear_down, pilot, task, store[i], report,
             )  # fmt: skip
-            for j, name in enumerate(names):
-                data[name][:, i] = record[:, j]
             trim["alpha_rad"][i], trim["throttle"][i] = report[0], report[1]
             trim["pitch_trim_norm"][i], trim["residual"][i] = report[2], report[3]
             trim["converged"][i] = report[4] != 0.0
@@ -164,7 +166,8 @@ class CompiledSimulator(NativeSimulator):
             if code == 1:
                 reasons[i] = f"non-finite state at t = {stop * first.dt_s:.2f} s"
             elif code == 2:
-                reasons[i] = f"ground impact at t = {stop * first.dt_s:.2f} s"
+                reasons[i] = ground.impact_reason(stop * first.dt_s, float(report[9]),
+                                                  self.contacts[int(report[8])].name)
             walls[i] = time.perf_counter() - start
         results = self._results(scenarios, data, status, reasons, last_frame, trim, timeseries,
                                 float(np.mean(walls)))  # fmt: skip

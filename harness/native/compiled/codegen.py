@@ -15,8 +15,10 @@ for one draw at a time and on flat property vectors:
     every control-system component in order on the property vector ``p`` with the dynamic
     states ``s`` (the semantics of :mod:`icerisk.native.fcs`, one draw);
 
-plus the slot numbers the flight kernel needs, and appends the model-independent flight kernel
-(:mod:`icerisk.native.compiled.kernel_template`). ``a`` holds the aerodynamic namespace (the
+plus the slot numbers the flight kernel needs and the contact points of the aircraft's
+``<ground_reactions>`` (:mod:`icerisk.flight.contacts`), and appends the model-independent
+flight kernel (:mod:`icerisk.native.compiled.kernel_template`). ``a`` holds the aerodynamic
+namespace (the
 flight condition of :data:`icerisk.native.dynamics.STATE_PROPERTIES` in slots 0..33, then the
 controls and the function values); ``p`` the control system's.
 """
@@ -307,7 +309,7 @@ def _component_body(component, gen: Generator, names: Namespace, states: _States
 def _control_system(system: fcs.ControlSystem, gen: Generator, names: Namespace
                     ) -> tuple[list[str], int]:  # fmt: skip
     states = _States()
-    lines = ["@njit(cache=True)", "def fcs_run(p, s, dt, first):"]
+    lines = ["@kernel", "def fcs_run(p, s, dt, first):"]
     for component in system.components:
         body = [f"# {component.kind} {component.name}"]
         gen.new_function()  # components may write the keys of later tables: no sharing
@@ -373,10 +375,10 @@ def _aero(airframe, gen: Generator, names: Namespace) -> list[str]:
             frame += [f"    {line}" for line in gen.take_pending()]
             gen._brackets = brackets
             frame.append(f"    a[{names.slot(name)}] = {text}")
-    lines = ["@njit(cache=True)", "def aero_frame(a):", *frame, "    return None", "", "",
-             "@njit(cache=True)", "def aero_stage(a):", *stage, "    return None", "", "",
-             "@njit(cache=True)", "def aero_eval(a):", "    aero_frame(a)", "    aero_stage(a)",
-             "    return None", "", "", "@njit(cache=True)", "def aero_axes(a):"]  # fmt: skip
+    lines = ["@kernel", "def aero_frame(a):", *frame, "    return None", "", "",
+             "@kernel", "def aero_stage(a):", *stage, "    return None", "", "",
+             "@kernel", "def aero_eval(a):", "    aero_frame(a)", "    aero_stage(a)",
+             "    return None", "", "", "@kernel", "def aero_axes(a):"]  # fmt: skip
     sums = []
     for axis in ("DRAG", "SIDE", "LIFT", "ROLL", "PITCH", "YAW"):
         members = airframe.aero.axes.get(axis)
@@ -388,7 +390,7 @@ def _aero(airframe, gen: Generator, names: Namespace) -> list[str]:
 
 
 def _engines(airframe, gen: Generator, names: Namespace) -> list[str]:
-    lines = ["@njit(cache=True)", "def engine_functions(a, i):"]
+    lines = ["@kernel", "def engine_functions(a, i):"]
     for i, engine in enumerate(airframe.engines):
         t = engine.turbine
         gen.new_function()
@@ -404,8 +406,22 @@ def _int_array(values) -> str:
     return f"np.array([{', '.join(str(int(v)) for v in values)}], dtype=np.int64)"
 
 
+#: The flight condition's Euler angles (the kernel computes them only if a function reads one).
+_EULER = ("attitude/phi-rad", "attitude/theta-rad", "attitude/psi-rad")
+
+
+def _reads_euler(airframe) -> bool:
+    """Whether an aerodynamic or engine function of the aircraft reads an Euler angle."""
+    elements = [f.element for f in airframe.aero.functions.values()]
+    for engine in airframe.engines:
+        t = engine.turbine
+        elements += [f.element for f in (t.idle_thrust, t.mil_thrust, t.n2_spool_up,
+                                         t.n2_spool_down)]  # fmt: skip
+    return any(_reads(element) & set(_EULER) for element in elements)
+
+
 def generate(airframe, system: fcs.ControlSystem, aero_controls, auxiliary_functions,
-             fcs_names: list[str]) -> tuple[str, dict]:  # fmt: skip
+             fcs_names: list[str], contacts) -> tuple[str, dict]:  # fmt: skip
     """Return the source of the kernel module and its layout.
 
     Parameters
@@ -420,6 +436,9 @@ def generate(airframe, system: fcs.ControlSystem, aero_controls, auxiliary_funct
         Aerodynamic function values the control system reads one frame late (``a`` -> ``p``).
     fcs_names : list of str
         Further properties to give a slot in ``p`` (run, engage and default properties).
+    contacts : sequence of icerisk.flight.contacts.ContactPoint
+        The ground contact points (file order); the kernel ends a flight when the lowest one
+        that can touch (all with the gear down, else the fixed ones) reaches the ground.
 
     Returns
     -------
@@ -461,6 +480,12 @@ def generate(airframe, system: fcs.ControlSystem, aero_controls, auxiliary_funct
         "P_AUX": [p.slot(n) for n in auxiliary_functions],
     }
     constants["A_ALPHA_STALL"] = a.slot("aero/alpha-stall-deg")
+    # the condition and aerodynamic values of a frame's first RK4 stage that fly() reads:
+    # true airspeed, Mach, alpha, beta, altitude (records, auxiliary values) and the functions
+    # the control system reads one frame late
+    first = {a.slot(name) for name in ("velocities/vt-fps", "velocities/mach", "aero/alpha-deg",
+                                       "aero/beta-deg", "position/h-sl-ft")}  # fmt: skip
+    arrays["A_FIRST"] = sorted(first | {constants["A_ALPHA_STALL"], *arrays["A_AUX"]})
     t = [e.turbine for e in airframe.engines]
     header = [
         '"""Compiled kernels of one aircraft and system version (generated by',
@@ -469,11 +494,11 @@ def generate(airframe, system: fcs.ControlSystem, aero_controls, auxiliary_funct
         "import math",
         "",
         "import numpy as np",
-        "from numba import njit",
         "",
         "from icerisk.native.compiled.scalar import (atmosphere, bracket, "
         "calibrated_airspeed_fps, interpolate2,",
-        "    interpolate3, maximum, minimum, quotient, solve3, sqrt_or_minus_inf, table1, truth)",
+        "    inlined_kernel, interpolate3, kernel, maximum, minimum, quotient, solve3,",
+        "    sqrt_or_minus_inf, table1, truth)",
         "",
         f"N_A = {len(a.slots)}",
         f"N_P = {len(p.slots)}",
@@ -483,6 +508,9 @@ def generate(airframe, system: fcs.ControlSystem, aero_controls, auxiliary_funct
         f"CHORD_FT = {number(airframe.chord_ft)}",
         f"WING_AREA_FT2 = {number(airframe.wing_area_ft2)}",
         f"STABILITY_MOMENTS = {bool(airframe.moments_in_stability_axes)}",
+        f"NEED_EULER = {_reads_euler(airframe)}",
+        f"CONTACT_IN = {gen.array(np.array([c.location_in for c in contacts], dtype=float))}",
+        f"CONTACT_RETRACTABLE = np.array({[bool(c.retractable) for c in contacts]})",
         f"G_EQUATOR_FPS2 = {number(float(dynamics.normal_gravity_fps2(0.0)))}",
         f"EARTH_RADIUS_FT = {number(dynamics.EARTH_RADIUS_FT)}",
         f"IDLE_N2 = {gen.array([x.idle_n2_pct for x in t])}",

@@ -2,9 +2,11 @@
 """Model-independent part of the compiled kernels: one draw's trim and flight.
 
 This file is not imported: :mod:`icerisk.native.compiled.codegen` appends its text to the
-generated module, which defines the names used here (``aero_eval``, ``aero_axes``,
-``engine_functions``, ``fcs_run``, the slot constants ``P_*``/``A_*``, ``N_*``). Each function
-is the one-draw form of the numpy model's, in the same order of operations:
+generated module, which defines the names used here (``kernel``, ``inlined_kernel``,
+``aero_eval``, ``aero_axes``, ``engine_functions``, ``fcs_run``, the slot constants
+``P_*``/``A_*``, ``N_*``). Each function
+is the one-draw form of the numpy model's, in the same order of operations (so the results
+are the numpy model's to round-off; fastmath stays off):
 :func:`condition` of :func:`icerisk.native.dynamics.flight_condition`, :func:`derivative` of
 :meth:`icerisk.native.model.NativeAircraft.derivative` with
 :func:`icerisk.native.eom.rigid_body_derivative`, :func:`step` of
@@ -19,9 +21,11 @@ G0_FPS2 = 9.80665 / M_PER_FT
 BIG = 1.7976931348623157e308
 #: status codes returned by :func:`fly`
 OK, NON_FINITE, GROUND_IMPACT = 0, 1, 2
+#: length of the ``report`` array of :func:`fly`
+REPORT_SIZE = 10
 
 
-@njit(cache=True)
+@inlined_kernel
 def euler(x):
     """3-2-1 Euler angles (rad) of the quaternion rows 6..9 of ``x``."""
     q0, q1, q2, q3 = x[6], x[7], x[8], x[9]
@@ -31,10 +35,11 @@ def euler(x):
     return phi, theta, psi
 
 
-@njit(cache=True)
+@inlined_kernel
 def condition(a, x, alphadot):
     """Write the flight condition of state ``x`` into ``a[0..33]`` (STATE_PROPERTIES order);
-    return the static pressure (lbf/ft^2)."""
+    return the static pressure (lbf/ft^2). The Euler angles (slots 29..31) are computed only
+    when a generated function reads them (``NEED_EULER``)."""
     u, v, w = x[3], x[4], x[5]
     altitude = -x[2]
     uw2 = u * u + w * w
@@ -42,7 +47,6 @@ def condition(a, x, alphadot):
     alpha = math.atan2(w, u)
     beta = math.atan2(v, math.sqrt(uw2))
     _, pressure, rho, sound, sigma = atmosphere(altitude)
-    phi, theta, psi = euler(x)
     half_over_v = 0.5 / max(vt, 1e-6)
     h_over_b = altitude / SPAN_FT
     a[0] = vt
@@ -68,13 +72,14 @@ def condition(a, x, alphadot):
     a[26] = WING_AREA_FT2
     a[27] = SPAN_FT
     a[28] = CHORD_FT
-    a[29], a[30], a[31] = phi, theta, psi
+    if NEED_EULER:
+        a[29], a[30], a[31] = euler(x)
     a[32] = h_over_b
     a[33] = h_over_b
     return pressure
 
 
-@njit(cache=True)
+@inlined_kernel
 def gravity(x, g_const):
     """Gravity (ft/s^2): ``g_const`` if finite, else normal gravity inverse-square in h."""
     if g_const == g_const:
@@ -83,11 +88,19 @@ def gravity(x, g_const):
     return G_EQUATOR_FPS2 * ratio * ratio
 
 
-@njit(cache=True)
+@inlined_kernel
 def derivative(x, a, alphadot, mass, inertia, inertia_inv, arm, t_force, t_moment, g_const, out):
     """State derivative into ``out`` (controls and ``aero_frame`` already in ``a``); return
     the aerodynamic body force along z (lbf)."""
     condition(a, x, alphadot)
+    return derivative_at_condition(x, a, mass, inertia, inertia_inv, arm, t_force, t_moment,
+                                   g_const, out)
+
+
+@inlined_kernel
+def derivative_at_condition(x, a, mass, inertia, inertia_inv, arm, t_force, t_moment, g_const,
+                            out):
+    """:func:`derivative` with the flight condition of ``x`` already in ``a``."""
     aero_stage(a)
     drag, side, lift, roll, pitch, yaw = aero_axes(a)
     alpha, beta = a[11], a[13]
@@ -139,12 +152,13 @@ def derivative(x, a, alphadot, mass, inertia, inertia_inv, arm, t_force, t_momen
     return f2
 
 
-@njit(cache=True)
+@inlined_kernel
 def thrust_loads(a, n2, throttle, advance, dt, t_dir, t_arm, force, moment):
     """Per-engine N2 (advanced by one frame when ``advance``) and the summed thrust force and
     CG moment (lbf, lbf ft) into ``force``/``moment``; engine functions read ``a``."""
-    force[:] = 0.0
-    moment[:] = 0.0
+    for j in range(3):
+        force[j] = 0.0
+        moment[j] = 0.0
     for i in range(N_ENGINES):
         idle_fn, mil_fn, up, down = engine_functions(a, i)
         n = n2[i]
@@ -169,7 +183,7 @@ def thrust_loads(a, n2, throttle, advance, dt, t_dir, t_arm, force, moment):
     return None
 
 
-@njit(cache=True)
+@inlined_kernel
 def copy_controls(p, a):
     """Aerodynamic inputs written by the control system: ``p`` -> ``a``."""
     for j in range(A_CONTROLS.size):
@@ -177,7 +191,7 @@ def copy_controls(p, a):
     return None
 
 
-@njit(cache=True)
+@inlined_kernel
 def throttles(p, out):
     """Throttle positions (0..1) of the engines from the control system."""
     for i in range(N_ENGINES):
@@ -185,17 +199,16 @@ def throttles(p, out):
     return None
 
 
-@njit(cache=True)
-def state_inputs(p, x):
-    """The control system's inputs from the state of this frame."""
-    phi, theta, _ = euler(x)
+@inlined_kernel
+def state_inputs(p, x, phi, theta):
+    """The control system's inputs from the state of this frame (Euler angles in rad)."""
     p[P_PHI_DEG] = phi * RAD_TO_DEG
     p[P_THETA_DEG] = theta * RAD_TO_DEG
     p[P_P], p[P_Q], p[P_R] = x[10], x[11], x[12]
     return None
 
 
-@njit(cache=True)
+@inlined_kernel
 def auxiliary(p, a, nz, with_functions):
     """JSBSim's auxiliary values from the condition in ``a`` (read one frame late)."""
     _, pressure, _, _, _ = atmosphere(a[21])
@@ -212,7 +225,7 @@ def auxiliary(p, a, nz, with_functions):
     return None
 
 
-@njit(cache=True)
+@kernel
 def loads(x, p, a, throttle, mass, inertia, inertia_inv, arm, t_dir, t_arm, g_const, out):
     """Derivative at ``x`` with steady N2 (trim, first frame); return Nz (g)."""
     n2 = np.empty(N_ENGINES)
@@ -227,7 +240,7 @@ def loads(x, p, a, throttle, mass, inertia, inertia_inv, arm, t_dir, t_arm, g_co
     return -(aero_z + force[2]) / (mass * G0_FPS2)
 
 
-@njit(cache=True)
+@kernel
 def trim_residual(u, p0, p, s, a, x, altitude_ft, airspeed_fps, dt, mass, inertia, inertia_inv,
                   arm, t_dir, t_arm, g_const, xdot, r):
     """Residual (udot, wdot, 100 qdot) of the trim unknowns ``u`` (alpha, throttle, trim);
@@ -248,7 +261,8 @@ def trim_residual(u, p0, p, s, a, x, altitude_ft, airspeed_fps, dt, mass, inerti
     for i in range(N_ENGINES):
         p[P_THROTTLE_CMD[i]] = throttle
     condition(a, x, 0.0)
-    state_inputs(p, x)
+    phi, theta, _ = euler(x)
+    state_inputs(p, x, phi, theta)
     auxiliary(p, a, 1.0, False)
     s[:] = 0.0
     fcs_run(p, s, dt, True)
@@ -263,7 +277,7 @@ def trim_residual(u, p0, p, s, a, x, altitude_ft, airspeed_fps, dt, mass, inerti
     return None
 
 
-@njit(cache=True)
+@inlined_kernel
 def all_finite(x):
     """Whether every element of ``x`` is finite."""
     for value in x:
@@ -272,7 +286,7 @@ def all_finite(x):
     return True
 
 
-@njit(cache=True)
+@inlined_kernel
 def _finite_or_clamped(value):
     """``numpy.nan_to_num``: NaN -> 0, +-inf -> +-largest float."""
     if value != value:
@@ -280,7 +294,7 @@ def _finite_or_clamped(value):
     return min(max(value, -BIG), BIG)
 
 
-@njit(cache=True)
+@kernel
 def trim(p0, p, s, a, x, altitude_ft, airspeed_fps, dt, mass, inertia, inertia_inv, arm,
          t_dir, t_arm, g_const, report):
     """Newton trim of one draw (the numpy trim at B = 1); ``report`` = alpha (rad), throttle,
@@ -313,30 +327,31 @@ def trim(p0, p, s, a, x, altitude_ft, airspeed_fps, dt, mass, inertia, inertia_i
     return None
 
 
-@njit(cache=True)
+@inlined_kernel
 def step(x, n2, alphadot, throttle, a, a_first, dt, mass, inertia, inertia_inv, arm,
-         t_dir, t_arm, g_const, x_new, xdot_first, work):
+         t_dir, t_arm, g_const, x_new, k1, k2, k3, k4, stage, force, moment):
     """One RK4 frame (controls in ``a``, thrust held); the condition and aerodynamic values
-    at ``x`` go to ``a_first``, the first-stage derivative to ``xdot_first``; N2 advances in
-    place; return the new alpha-dot. ``work``: scratch array (6, 13)."""
-    force, moment = work[5, 0:3], work[5, 3:6]
+    at ``x`` that :func:`fly` reads (slots ``A_FIRST``) go to ``a_first``, the first-stage
+    derivative stays in ``k1``; N2 advances in place; return the new alpha-dot. ``k2``..``k4``,
+    ``stage`` (13), ``force`` and ``moment`` (3, the thrust's) are scratch arrays."""
     condition(a, x, 0.0)
     thrust_loads(a, n2, throttle, True, dt, t_dir, t_arm, force, moment)
     aero_frame(a)
-    k1, k2, k3, k4, stage = work[0], work[1], work[2], work[3], work[4]
-    args = (mass, inertia, inertia_inv, arm, force, moment, g_const)
-    derivative(x, a, alphadot, *args, k1)
-    a_first[:] = a
-    xdot_first[:] = k1
+    # the condition with alpha-dot: only its slots 19 and 20 differ from the one above
+    a[19] = alphadot
+    a[20] = alphadot * RAD_TO_DEG
+    derivative_at_condition(x, a, mass, inertia, inertia_inv, arm, force, moment, g_const, k1)
+    for j in range(A_FIRST.size):
+        a_first[A_FIRST[j]] = a[A_FIRST[j]]
     for i in range(13):
         stage[i] = x[i] + (0.5 * dt) * k1[i]
-    derivative(stage, a, alphadot, *args, k2)
+    derivative(stage, a, alphadot, mass, inertia, inertia_inv, arm, force, moment, g_const, k2)
     for i in range(13):
         stage[i] = x[i] + (0.5 * dt) * k2[i]
-    derivative(stage, a, alphadot, *args, k3)
+    derivative(stage, a, alphadot, mass, inertia, inertia_inv, arm, force, moment, g_const, k3)
     for i in range(13):
         stage[i] = x[i] + dt * k3[i]
-    derivative(stage, a, alphadot, *args, k4)
+    derivative(stage, a, alphadot, mass, inertia, inertia_inv, arm, force, moment, g_const, k4)
     for i in range(13):
         x_new[i] = x[i] + (dt / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
     norm = math.sqrt(x_new[6] ** 2 + x_new[7] ** 2 + x_new[8] ** 2 + x_new[9] ** 2)
@@ -346,26 +361,74 @@ def step(x, n2, alphadot, throttle, a, a_first, dt, mass, inertia, inertia_inv, 
     return (u * k1[5] - w * k1[3]) / (u * u + w * w)
 
 
-@njit(cache=True)
+@inlined_kernel
+def lowest_contact(altitude_ft, phi, theta, arms, gear_down):
+    """Index (into ``CONTACT_RETRACTABLE``) and height (ft) of the lowest contact point that
+    can touch the ground (:func:`icerisk.flight.contacts.contact_heights_ft` with the angles
+    through degrees, as the numpy model records them; the first of equal heights)."""
+    phi_rad = (phi * RAD_TO_DEG) * (math.pi / 180.0)
+    theta_rad = (theta * RAD_TO_DEG) * (math.pi / 180.0)
+    along_x = -math.sin(theta_rad)
+    along_y = math.sin(phi_rad) * math.cos(theta_rad)
+    along_z = math.cos(phi_rad) * math.cos(theta_rad)
+    lowest, height = -1, math.inf
+    for j in range(CONTACT_RETRACTABLE.size):
+        if gear_down or not CONTACT_RETRACTABLE[j]:
+            h = altitude_ft - (arms[0, j] * along_x + arms[1, j] * along_y + arms[2, j] * along_z)
+            if h < height:
+                lowest, height = j, h
+    return lowest, height
+
+
+@kernel
+def contact_arms(cg_in):
+    """Body-axis arms (ft, rows x forward, y right, z down) from the CG (structural, in) to
+    the contact points ``CONTACT_IN``: :func:`icerisk.flight.contacts.body_arms_ft`."""
+    arms = np.empty((3, CONTACT_RETRACTABLE.size))
+    for j in range(CONTACT_RETRACTABLE.size):
+        arms[0, j] = -((CONTACT_IN[j, 0] - cg_in[0]) / 12.0)
+        arms[1, j] = (CONTACT_IN[j, 1] - cg_in[1]) / 12.0
+        arms[2, j] = -((CONTACT_IN[j, 2] - cg_in[2]) / 12.0)
+    return arms
+
+
+@kernel
+def blank(record, start):
+    """Fill the rows ``start..`` of ``record`` with NaN (frames not flown)."""
+    for k in range(max(start, 0), record.shape[0]):
+        for j in range(record.shape[1]):
+            record[k, j] = math.nan
+    return None
+
+
+@kernel
 def fly(p0, over_slots, over_values, altitude_ft, airspeed_fps, dt, n_frames, mass, inertia,
-        inertia_inv, arm, t_dir, t_arm, g_const, pilot, task, timeseries, record, report):
+        inertia_inv, arm, t_dir, t_arm, g_const, cg_in, gear_down, pilot, task, record, report):
     """Trim and fly one draw; record its channels (float32, rows = frames).
 
     ``pilot`` = a, b0, b1, m, kp, altitude gain (deg/m), theta limit (deg); ``task`` = flying
     (1/0), altitude task (1/0); ``over_slots``/``over_values``: properties written after the
-    trim. ``report`` receives the trim (:func:`trim`), then status, last recorded frame and
-    the frame where the flight stopped. Returns nothing.
+    trim; ``cg_in``: CG (structural, in) for the contact points, ``gear_down``: whether the
+    retractable ones count. ``record`` has 11 columns (the channels of a run) or 19 (with the
+    time-series details); every row not flown is NaN on return. ``report`` (REPORT_SIZE)
+    receives the trim (:func:`trim`), then status, last recorded frame, the frame where the
+    flight stopped, the lowest contact point at a ground impact (index, -1 if none) and the
+    true airspeed (m/s) at the stop. Returns nothing.
     """
     p, s, a = np.empty(N_P), np.zeros(N_S), np.zeros(N_A)
     a_first, x, x_new = np.zeros(N_A), np.zeros(13), np.zeros(13)
-    xdot = np.zeros(13)
-    work = np.zeros((6, 13))
+    xdot, k2, k3, k4, stage = np.zeros(13), np.zeros(13), np.zeros(13), np.zeros(13), np.zeros(13)
+    force, moment = np.zeros(3), np.zeros(3)
+    details = record.shape[1] > 11
     trim(p0, p, s, a, x, altitude_ft, airspeed_fps, dt, mass, inertia, inertia_inv, arm, t_dir,
          t_arm, g_const, report)
     theta_trim_deg = report[0] * RAD_TO_DEG
     report[5], report[6], report[7] = OK, n_frames - 1, n_frames - 1
+    report[8], report[9] = -1.0, math.nan
     if report[4] == 0.0:
+        blank(record, 0)
         return None
+    arms = contact_arms(cg_in)
     for j in range(over_slots.size):
         p[over_slots[j]] = over_values[j]
     throttle = np.empty(N_ENGINES)
@@ -373,8 +436,7 @@ def fly(p0, over_slots, over_values, altitude_ft, airspeed_fps, dt, n_frames, ma
     n2 = np.empty(N_ENGINES)
     for i in range(N_ENGINES):
         n2[i] = IDLE_N2[i] + throttle[i] * (MAX_N2[i] - IDLE_N2[i])
-    args = (mass, inertia, inertia_inv, arm, t_dir, t_arm, g_const)
-    nz = loads(x, p, a, throttle, *args, xdot)
+    nz = loads(x, p, a, throttle, mass, inertia, inertia_inv, arm, t_dir, t_arm, g_const, xdot)
     auxiliary(p, a, nz, True)
     alphadot = 0.0
     column = 0.0
@@ -386,14 +448,16 @@ def fly(p0, over_slots, over_values, altitude_ft, airspeed_fps, dt, n_frames, ma
     y = 0.0
     target_altitude_m = altitude_ft * M_PER_FT
     for k in range(n_frames):
-        state_inputs(p, x)
+        phi, theta, _ = euler(x)
+        state_inputs(p, x, phi, theta)
         p[P_COLUMN] = column
         p[P_TIME] = k * dt
         fcs_run(p, s, dt, False)
         throttles(p, throttle)
         copy_controls(p, a)
-        alphadot_new = step(x, n2, alphadot, throttle, a, a_first, dt, *args, x_new, xdot, work)
-        phi, theta, _ = euler(x)
+        alphadot_new = step(x, n2, alphadot, throttle, a, a_first, dt, mass, inertia, inertia_inv,
+                            arm, t_dir, t_arm, g_const, x_new, xdot, k2, k3, k4, stage, force,
+                            moment)
         gz = gravity(x, g_const) * (x[6] * x[6] - x[7] * x[7] - x[8] * x[8] + x[9] * x[9])
         nz = -(xdot[5] - gz + (x[10] * x[4] - x[11] * x[3])) / G0_FPS2
         altitude_m = -x[2] * M_PER_FT
@@ -401,33 +465,36 @@ def fly(p0, over_slots, over_values, altitude_ft, airspeed_fps, dt, n_frames, ma
         finite = all_finite(x) and np.isfinite(theta_sensed)
         if not finite:
             report[5], report[6], report[7] = NON_FINITE, k - 1, k
+            blank(record, k)
             return None
-        row = record[k]
-        row[0] = a_first[0] * M_PER_FT
-        row[1] = a_first[12]
-        row[2] = theta * RAD_TO_DEG
-        row[3] = x[11] * RAD_TO_DEG
-        row[4] = nz
-        row[5] = phi * RAD_TO_DEG
-        row[6] = altitude_m
-        row[7] = altitude_m
-        row[8] = a_first[1]
-        row[9] = p[P_ETA]
-        row[10] = theta_sensed
-        if timeseries:
+        record[k, 0] = a_first[0] * M_PER_FT
+        record[k, 1] = a_first[12]
+        record[k, 2] = theta * RAD_TO_DEG
+        record[k, 3] = x[11] * RAD_TO_DEG
+        record[k, 4] = nz
+        record[k, 5] = phi * RAD_TO_DEG
+        record[k, 6] = altitude_m
+        record[k, 7] = altitude_m
+        record[k, 8] = a_first[1]
+        record[k, 9] = p[P_ETA]
+        record[k, 10] = theta_sensed
+        if details:
             q0, q1, q2, q3 = x[6], x[7], x[8], x[9]
             down = (2 * (q1 * q3 - q0 * q2) * x[3] + 2 * (q2 * q3 + q0 * q1) * x[4]
                     + (q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3) * x[5])
-            row[11] = p[P_ALPHA_SENSED]
-            row[12] = a_first[A_ALPHA_STALL]
-            row[13] = p[P_ELEVATOR_LEFT]
-            row[14] = p[P_ELEVATOR_RIGHT]
-            row[15] = p[P_STABILIZER]
-            row[16] = throttle[0]
-            row[17] = column
-            row[18] = math.degrees(math.asin(min(max(-down / a_first[0], -1.0), 1.0)))
-        if altitude_m <= 0.0:
+            record[k, 11] = p[P_ALPHA_SENSED]
+            record[k, 12] = a_first[A_ALPHA_STALL]
+            record[k, 13] = p[P_ELEVATOR_LEFT]
+            record[k, 14] = p[P_ELEVATOR_RIGHT]
+            record[k, 15] = p[P_STABILIZER]
+            record[k, 16] = throttle[0]
+            record[k, 17] = column
+            record[k, 18] = math.degrees(math.asin(min(max(-down / a_first[0], -1.0), 1.0)))
+        lowest, height_ft = lowest_contact(altitude_m / M_PER_FT, phi, theta, arms, gear_down)
+        if height_ft <= 0.0 or altitude_m <= 0.0:
             report[5], report[6], report[7] = GROUND_IMPACT, k, k
+            report[8], report[9] = lowest, a_first[0] * M_PER_FT
+            blank(record, k + 1)
             return None
         if k == n_frames - 1:
             break
@@ -445,6 +512,7 @@ def fly(p0, over_slots, over_values, altitude_ft, airspeed_fps, dt, n_frames, ma
         y = pilot[0] * y + pilot[4] * (pilot[1] * newer + pilot[2] * older)
         column = output if task[0] != 0.0 else 0.0
         if all_finite(x_new):
-            x[:] = x_new
+            for i in range(13):
+                x[i] = x_new[i]
         alphadot = _finite_or_clamped(alphadot_new)
     return None

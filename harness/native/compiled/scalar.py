@@ -11,7 +11,7 @@ in the same order of floating-point operations where that order is visible:
 * :func:`atmosphere`: :func:`icerisk.native.atmosphere.standard_atmosphere_ft`;
 * :func:`calibrated_airspeed_fps`: :func:`icerisk.native.simulation.calibrated_airspeed_fps`.
 
-They are compiled with ``cache=True``: numba keeps their machine code in ``__pycache__``.
+They and the generated kernels are compiled with :data:`kernel` (or :data:`inlined_kernel`).
 """
 
 from __future__ import annotations
@@ -41,8 +41,17 @@ _SEA_LEVEL = _atm.standard_atmosphere_ft(0.0)
 _P_SL_PSF = float(_SEA_LEVEL.pressure_psf)
 _A_SL_FPS = float(_SEA_LEVEL.speed_of_sound_fps)
 
+#: The decorator of every compiled function: machine code kept on disk (``cache=True``, in
+#: ``__pycache__``); a float division by zero gives inf or NaN as in numpy (the numpy model's
+#: semantics) instead of raising, which also spares every division its error branch.
+kernel = njit(cache=True, error_model="numpy")
+#: :data:`kernel` for the small functions of the flight loop, inlined into their callers in
+#: numba's IR: a call of a compiled function costs a reference-count increment and decrement
+#: of each array argument (atomic operations), which inlining removes.
+inlined_kernel = njit(cache=True, error_model="numpy", inline="always")
 
-@njit(cache=True)
+
+@kernel
 def minimum(a, b):
     """``numpy.minimum`` of two floats (NaN if either is NaN)."""
     if a != a or b != b:
@@ -50,7 +59,7 @@ def minimum(a, b):
     return a if a < b else b
 
 
-@njit(cache=True)
+@kernel
 def maximum(a, b):
     """``numpy.maximum`` of two floats (NaN if either is NaN)."""
     if a != a or b != b:
@@ -58,7 +67,7 @@ def maximum(a, b):
     return a if a > b else b
 
 
-@njit(cache=True)
+@kernel
 def quotient(x, y):
     """``x / y``, +inf for a zero denominator (JSBSim's ``<quotient>``)."""
     if y != 0.0:
@@ -66,7 +75,7 @@ def quotient(x, y):
     return math.inf
 
 
-@njit(cache=True)
+@kernel
 def sqrt_or_minus_inf(x):
     """Square root, -inf below 0 or for NaN (JSBSim's ``-HUGE_VAL``; the numpy model's
     ``where(x >= 0, sqrt(x), -inf)``)."""
@@ -75,7 +84,7 @@ def sqrt_or_minus_inf(x):
     return -math.inf
 
 
-@njit(cache=True)
+@kernel
 def truth(x):
     """JSBSim's ``GetBinary``: |x| < 1e-9 false, |x| <= 1 + 1e-9 true, else an error."""
     magnitude = abs(x)
@@ -84,7 +93,7 @@ def truth(x):
     return magnitude >= 1e-9
 
 
-@njit(cache=True)
+@kernel
 def bracket(keys, x):
     """Lower index (0..n-2) and fraction of ``x`` clamped to the breakpoints ``keys``
     (:meth:`icerisk.xmlfunc._Axis.bracket`)."""
@@ -97,7 +106,7 @@ def bracket(keys, x):
     return low, (clamped - keys[low]) / (keys[low + 1] - keys[low])
 
 
-@njit(cache=True)
+@kernel
 def table1(keys, values, x):
     """1-D table at ``x``: ``numpy.interp(x, keys, values)`` (linear, clamped)."""
     n = keys.size
@@ -114,7 +123,7 @@ def table1(keys, values, x):
     return slope * (x - keys[j]) + values[j]
 
 
-@njit(cache=True)
+@kernel
 def interpolate2(grid, r, rf, c, cf):
     """2-D interpolation in ``grid`` (R, C) at brackets (:func:`bracket`): rows, then columns."""
     y00, y01 = grid[r, c], grid[r, c + 1]
@@ -124,7 +133,7 @@ def interpolate2(grid, r, rf, c, cf):
     return cf * (upper_column - lower_column) + lower_column
 
 
-@njit(cache=True)
+@kernel
 def table2(row_keys, column_keys, grid, row, column):
     """2-D table (rows first, then columns; clamped), ``grid`` of shape (R, C)."""
     r, rf = bracket(row_keys, row)
@@ -132,7 +141,7 @@ def table2(row_keys, column_keys, grid, row, column):
     return interpolate2(grid, r, rf, c, cf)
 
 
-@njit(cache=True)
+@kernel
 def interpolate3(grid, r, rf, c, cf, k, kf):
     """3-D interpolation in ``grid`` (K, R, C) at brackets: between the 2-D sub-tables."""
     lower = interpolate2(grid[k], r, rf, c, cf)
@@ -140,7 +149,7 @@ def interpolate3(grid, r, rf, c, cf, k, kf):
     return kf * (upper - lower) + lower
 
 
-@njit(cache=True)
+@kernel
 def table3(row_keys, column_keys, table_keys, grid, row, column, table):
     """3-D table: linear between the 2-D sub-tables of ``grid`` (K, R, C)."""
     r, rf = bracket(row_keys, row)
@@ -149,7 +158,7 @@ def table3(row_keys, column_keys, table_keys, grid, row, column, table):
     return interpolate3(grid, r, rf, c, cf, k, kf)
 
 
-@njit(cache=True)
+@kernel
 def atmosphere(altitude_ft):
     """1976 standard atmosphere at a geometric altitude (ft).
 
@@ -185,7 +194,7 @@ def atmosphere(altitude_ft):
     )
 
 
-@njit(cache=True)
+@kernel
 def calibrated_airspeed_fps(mach, pressure_psf):
     """Calibrated airspeed (ft/s) from Mach and static pressure (subsonic isentropic pitot)."""
     impact = pressure_psf * ((1.0 + 0.2 * mach * mach) ** 3.5 - 1.0)
@@ -193,7 +202,7 @@ def calibrated_airspeed_fps(mach, pressure_psf):
     return _A_SL_FPS * math.sqrt(5.0 * (ratio ** (2.0 / 7.0) - 1.0))
 
 
-@njit(cache=True)
+@kernel
 def solve3(matrix, rhs):
     """Solve a 3x3 system by Gaussian elimination with partial pivoting (NaN if singular)."""
     a = matrix.copy()
