@@ -495,10 +495,10 @@ def generate(airframe, system: fcs.ControlSystem, aero_controls, auxiliary_funct
         "",
         "import numpy as np",
         "",
-        "from icerisk.native.compiled.scalar import (atmosphere, bracket, "
-        "calibrated_airspeed_fps, interpolate2,",
-        "    inlined_kernel, interpolate3, kernel, maximum, minimum, quotient, solve3,",
-        "    sqrt_or_minus_inf, table1, truth)",
+        "from icerisk.native.compiled.scalar import (allocating_kernel, atmosphere, bracket, "
+        "calibrated_airspeed_fps,",
+        "    inlined_kernel, interpolate2, interpolate3, kernel, maximum, minimum, quotient,",
+        "    solve3, sqrt_or_minus_inf, table1, truth)",
         "",
         f"N_A = {len(a.slots)}",
         f"N_P = {len(p.slots)}",

@@ -2,12 +2,12 @@
 """Model-independent part of the compiled kernels: one draw's trim and flight.
 
 This file is not imported: :mod:`icerisk.native.compiled.codegen` appends its text to the
-generated module, which defines the names used here (``kernel``, ``inlined_kernel``,
-``aero_eval``, ``aero_axes``, ``engine_functions``, ``fcs_run``, the slot constants
-``P_*``/``A_*``, ``N_*``). Each function
-is the one-draw form of the numpy model's, in the same order of operations (so the results
-are the numpy model's to round-off; fastmath stays off):
-:func:`condition` of :func:`icerisk.native.dynamics.flight_condition`, :func:`derivative` of
+generated module, which defines the names used here (the decorators ``kernel``,
+``allocating_kernel``, ``inlined_kernel``, ``aero_eval``, ``aero_axes``, ``engine_functions``,
+``fcs_run``, the slot constants ``P_*``/``A_*``, ``N_*``). Each function is the one-draw form
+of the numpy model's, in the same order of operations (so the results are the numpy model's to
+round-off; fastmath stays off): :func:`condition` of
+:func:`icerisk.native.dynamics.flight_condition`, :func:`derivative` of
 :meth:`icerisk.native.model.NativeAircraft.derivative` with
 :func:`icerisk.native.eom.rigid_body_derivative`, :func:`step` of
 :meth:`~icerisk.native.model.NativeAircraft.step` (classical RK4), :func:`trim` and
@@ -225,7 +225,7 @@ def auxiliary(p, a, nz, with_functions):
     return None
 
 
-@kernel
+@allocating_kernel
 def loads(x, p, a, throttle, mass, inertia, inertia_inv, arm, t_dir, t_arm, g_const, out):
     """Derivative at ``x`` with steady N2 (trim, first frame); return Nz (g)."""
     n2 = np.empty(N_ENGINES)
@@ -240,7 +240,7 @@ def loads(x, p, a, throttle, mass, inertia, inertia_inv, arm, t_dir, t_arm, g_co
     return -(aero_z + force[2]) / (mass * G0_FPS2)
 
 
-@kernel
+@allocating_kernel
 def trim_residual(u, p0, p, s, a, x, altitude_ft, airspeed_fps, dt, mass, inertia, inertia_inv,
                   arm, t_dir, t_arm, g_const, xdot, r):
     """Residual (udot, wdot, 100 qdot) of the trim unknowns ``u`` (alpha, throttle, trim);
@@ -294,7 +294,7 @@ def _finite_or_clamped(value):
     return min(max(value, -BIG), BIG)
 
 
-@kernel
+@allocating_kernel
 def trim(p0, p, s, a, x, altitude_ft, airspeed_fps, dt, mass, inertia, inertia_inv, arm,
          t_dir, t_arm, g_const, report):
     """Newton trim of one draw (the numpy trim at B = 1); ``report`` = alpha (rad), throttle,
@@ -380,7 +380,7 @@ def lowest_contact(altitude_ft, phi, theta, arms, gear_down):
     return lowest, height
 
 
-@kernel
+@allocating_kernel
 def contact_arms(cg_in):
     """Body-axis arms (ft, rows x forward, y right, z down) from the CG (structural, in) to
     the contact points ``CONTACT_IN``: :func:`icerisk.flight.contacts.body_arms_ft`."""
@@ -401,7 +401,7 @@ def blank(record, start):
     return None
 
 
-@kernel
+@allocating_kernel
 def fly(p0, over_slots, over_values, altitude_ft, airspeed_fps, dt, n_frames, mass, inertia,
         inertia_inv, arm, t_dir, t_arm, g_const, cg_in, gear_down, pilot, task, record, report):
     """Trim and fly one draw; record its channels (float32, rows = frames).
@@ -415,11 +415,9 @@ def fly(p0, over_slots, over_values, altitude_ft, airspeed_fps, dt, n_frames, ma
     flight stopped, the lowest contact point at a ground impact (index, -1 if none) and the
     true airspeed (m/s) at the stop. Returns nothing.
     """
-    p, s, a = np.empty(N_P), np.zeros(N_S), np.zeros(N_A)
-    a_first, x, x_new = np.zeros(N_A), np.zeros(13), np.zeros(13)
-    xdot, k2, k3, k4, stage = np.zeros(13), np.zeros(13), np.zeros(13), np.zeros(13), np.zeros(13)
-    force, moment = np.zeros(3), np.zeros(3)
-    details = record.shape[1] > 11
+    p, s, a, a_first = np.empty(N_P), np.zeros(N_S), np.zeros(N_A), np.zeros(N_A)
+    work = np.zeros((9, 13))  # the state, the next state, 4 RK4 stages, thrust (see fly_frames)
+    x, xdot = work[0], work[2]
     trim(p0, p, s, a, x, altitude_ft, airspeed_fps, dt, mass, inertia, inertia_inv, arm, t_dir,
          t_arm, g_const, report)
     theta_trim_deg = report[0] * RAD_TO_DEG
@@ -438,15 +436,38 @@ def fly(p0, over_slots, over_values, altitude_ft, airspeed_fps, dt, n_frames, ma
         n2[i] = IDLE_N2[i] + throttle[i] * (MAX_N2[i] - IDLE_N2[i])
     nz = loads(x, p, a, throttle, mass, inertia, inertia_inv, arm, t_dir, t_arm, g_const, xdot)
     auxiliary(p, a, nz, True)
+    history = np.zeros(int(pilot[3]) + 2)
+    fly_frames(p, s, a, a_first, work, throttle, n2, arms, history, dt, mass, inertia,
+               inertia_inv, arm, t_dir, t_arm, g_const, gear_down, pilot, task, theta_trim_deg,
+               altitude_ft * M_PER_FT, record, report)
+    return None
+
+
+@kernel
+def fly_frames(p, s, a, a_first, work, throttle, n2, arms, history, dt, mass, inertia,
+               inertia_inv, arm, t_dir, t_arm, g_const, gear_down, pilot, task, theta_trim_deg,
+               target_altitude_m, record, report):
+    """The frame loop of :func:`fly` from the trimmed state ``work[0]`` (properties ``p``,
+    control-system states ``s``, condition ``a`` of the trimmed frame).
+
+    It allocates nothing and is compiled without numba's reference counting (:data:`kernel`),
+    so that the arrays passing through its inlined functions cost no atomic operations.
+    ``work`` rows: state, next state, the 4 RK4 stage derivatives, the stage state, thrust
+    force and moment (first 3 columns); ``arms``: contact-point arms (:func:`contact_arms`);
+    ``history``: the pilot's ring of past errors (``m + 2`` zeros); the target altitude in m.
+    """
+    n_frames = record.shape[0]
+    details = record.shape[1] > 11
+    x, x_new, xdot, k2, k3, k4, stage = (work[0], work[1], work[2], work[3], work[4], work[5],
+                                         work[6])  # fmt: skip
+    force, moment = work[7, 0:3], work[8, 0:3]
     alphadot = 0.0
     column = 0.0
     # the pilot: y[k+1] = a y[k] + kp (b1 e[k-m-1] + b0 e[k-m]), history ring of m + 2
     m = int(pilot[3])
     length = m + 2
-    history = np.zeros(length)
     head = 0
     y = 0.0
-    target_altitude_m = altitude_ft * M_PER_FT
     for k in range(n_frames):
         phi, theta, _ = euler(x)
         state_inputs(p, x, phi, theta)

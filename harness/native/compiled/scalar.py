@@ -11,7 +11,8 @@ in the same order of floating-point operations where that order is visible:
 * :func:`atmosphere`: :func:`icerisk.native.atmosphere.standard_atmosphere_ft`;
 * :func:`calibrated_airspeed_fps`: :func:`icerisk.native.simulation.calibrated_airspeed_fps`.
 
-They and the generated kernels are compiled with :data:`kernel` (or :data:`inlined_kernel`).
+They and the generated kernels are compiled with :data:`kernel`, :data:`allocating_kernel`
+or :data:`inlined_kernel`.
 """
 
 from __future__ import annotations
@@ -41,13 +42,17 @@ _SEA_LEVEL = _atm.standard_atmosphere_ft(0.0)
 _P_SL_PSF = float(_SEA_LEVEL.pressure_psf)
 _A_SL_FPS = float(_SEA_LEVEL.speed_of_sound_fps)
 
-#: The decorator of every compiled function: machine code kept on disk (``cache=True``, in
-#: ``__pycache__``); a float division by zero gives inf or NaN as in numpy (the numpy model's
-#: semantics) instead of raising, which also spares every division its error branch.
-kernel = njit(cache=True, error_model="numpy")
-#: :data:`kernel` for the small functions of the flight loop, inlined into their callers in
-#: numba's IR: a call of a compiled function costs a reference-count increment and decrement
-#: of each array argument (atomic operations), which inlining removes.
+#: The decorator of the compiled functions that allocate no array: machine code kept on disk
+#: (``cache=True``, in ``__pycache__``); a float division by zero gives inf or NaN as in numpy
+#: (the numpy model's semantics) instead of raising, which also spares every division its
+#: error branch; no reference counting of arrays (numba's ``_nrt=False``): the callers own
+#: every array, and a call then costs no atomic increment and decrement per array argument.
+kernel = njit(cache=True, error_model="numpy", _nrt=False)
+#: :data:`kernel` with reference counting, for the functions that allocate arrays (once a
+#: flight: the trim, the set-up of :func:`fly`).
+allocating_kernel = njit(cache=True, error_model="numpy")
+#: The small functions of the flight loop, inlined into their callers in numba's IR (compiled
+#: with the caller's options).
 inlined_kernel = njit(cache=True, error_model="numpy", inline="always")
 
 
@@ -202,7 +207,7 @@ def calibrated_airspeed_fps(mach, pressure_psf):
     return _A_SL_FPS * math.sqrt(5.0 * (ratio ** (2.0 / 7.0) - 1.0))
 
 
-@kernel
+@allocating_kernel
 def solve3(matrix, rhs):
     """Solve a 3x3 system by Gaussian elimination with partial pivoting (NaN if singular)."""
     a = matrix.copy()
