@@ -14,17 +14,27 @@
    (CPU-per-run ratio); the first factor alone is what the executor would give on two
    independent cores. For comparison the same CPU-time ratio is measured on a reference kernel
    that touches no memory (a pure-Python integer loop, 1 process against 2 at once);
-5. the projected wall time of a paper-size campaign (3000 runs) with 2 workers.
+5. the projected wall time of a paper-size campaign (3000 runs) with 2 workers;
+6. the backends side by side (``--backends``, default jsbsim, native, native-compiled): one
+   campaign of ``--compare-runs`` paper-case runs (seed 1, the same draws) per backend on
+   ``--compare-workers`` workers, each in a fresh child process: wall time, CPU time of the
+   whole process tree (user + system), CPU per run, the ratios to the first backend and the
+   peak memory (max RSS) of the largest worker. ``native-compiled`` runs twice: first with an
+   empty kernel cache (one worker compiles the kernels, the other waits for them), then with
+   the cache it left (workers load the machine code). Campaigns through
+   :func:`icerisk.campaign.runner.run_campaign`, i.e. without the CLI's JSBSim spot check.
 
 Items 3 and 4 are repeated for ``--rounds`` rounds (the machine's contention changes from
-minute to minute); each round is printed, then the median of each figure.
+minute to minute; 0 skips items 1-5); each round is printed, then the median of each figure.
 
-Usage: ``python scripts/bench_campaign.py [--runs N] [--frames F] [--rounds R]``.
+Usage: ``python scripts/bench_campaign.py [--runs N] [--frames F] [--rounds R]
+[--backends jsbsim,native-compiled] [--compare-runs N] [--compare-workers W]``.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import resource
 import statistics
@@ -158,6 +168,80 @@ def reference_cpu_ratio() -> float:
     return pair / statistics.mean([alone_before, cpu_each(1)[0]])
 
 
+CAMPAIGN_PROBE = """
+import json, os, resource, sys, time
+from pathlib import Path
+from icerisk import scenario
+from icerisk.campaign.runner import PoolExecutor, run_campaign
+backend, runs, workers, folder = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+start = time.perf_counter()
+summary = run_campaign(scenario.load("paper-case"), runs, 1, Path(folder),
+                       PoolExecutor(backend, workers), backend, stream=open(os.devnull, "w"))
+wall = time.perf_counter() - start
+own, children = (resource.getrusage(w) for w in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN))
+print(json.dumps({"wall_s": wall, "counts": summary.counts,
+                  "cpu_s": own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime,
+                  "worker_max_rss_mb": children.ru_maxrss / 1024,
+                  "parent_max_rss_mb": own.ru_maxrss / 1024}))
+"""
+
+
+def backend_campaign(backend: str, runs: int, workers: int, folder: Path,
+                     kernel_cache: Path | None = None) -> dict:
+    """One paper-case campaign (seed 1) of ``backend`` in a fresh child process.
+
+    Returns its figures: wall s, CPU s of the process tree (this child, its pool workers, and
+    the interpreter start), statuses, max RSS (MB) of the largest worker and of the parent.
+    ``kernel_cache``: the compiled kernels' cache folder (``ICERISK_KERNEL_CACHE``, and
+    ``NUMBA_CACHE_DIR`` below it: an empty one compiles the scalar functions too).
+    """
+    env = dict(os.environ)
+    if kernel_cache is not None:  # the kernel module and all numba machine code
+        env["ICERISK_KERNEL_CACHE"] = str(kernel_cache)
+        env["NUMBA_CACHE_DIR"] = str(kernel_cache / "numba")
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    completed = subprocess.run(
+        [sys.executable, "-c", CAMPAIGN_PROBE, backend, str(runs), str(workers), str(folder)],
+        capture_output=True, text=True, check=True, env=env,
+    )  # fmt: skip
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    figures = json.loads(completed.stdout.strip().splitlines()[-1])
+    figures["process_wall_s"] = wall  # with the interpreter start and imports
+    figures["process_cpu_s"] = ((after.ru_utime - before.ru_utime)
+                                + (after.ru_stime - before.ru_stime))  # fmt: skip
+    return figures
+
+
+def compare_backends(backends: list[str], runs: int, workers: int) -> None:
+    """Print item 6 of the module docstring."""
+    print(f"backends side by side: paper case, {runs} runs (seed 1), {workers} worker(s), "
+          f"load average {os.getloadavg()[0]:.2f}")
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        cache = Path(tmp) / "kernels"
+        for backend in backends:
+            passes = ([("empty kernel cache", cache), ("warm kernel cache", cache)]
+                      if backend == "native-compiled" else [("", None)])  # fmt: skip
+            for index, (label, folder_cache) in enumerate(passes):
+                folder = Path(tmp) / f"{backend}-{index}"
+                figures = backend_campaign(backend, runs, workers, folder, folder_cache)
+                rows.append((f"{backend} {label}".strip(), figures))
+    reference = rows[0][1]
+    print(f"{'backend':<36}{'wall s':>9}{'CPU s':>9}{'CPU/run s':>11}{'wall x':>8}{'CPU x':>8}"
+          f"{'worker RSS MB':>15}  statuses")
+    for name, f in rows:
+        print(f"{name:<36}{f['process_wall_s']:>9.1f}{f['process_cpu_s']:>9.1f}"
+              f"{f['process_cpu_s'] / runs:>11.4f}"
+              f"{reference['process_wall_s'] / f['process_wall_s']:>8.1f}"
+              f"{reference['process_cpu_s'] / f['process_cpu_s']:>8.1f}"
+              f"{f['worker_max_rss_mb']:>15.0f}  {f['counts']}")
+    print(f"(wall and CPU of the whole process tree: interpreter start, imports, pool, kernels' "
+          f"compile or load, flights, store; ratios are {rows[0][0]} over each row; load "
+          f"average at the end {os.getloadavg()[0]:.2f})")
+
+
 def main() -> None:
     """Run the benchmark and print the figures."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -165,8 +249,24 @@ def main() -> None:
     parser.add_argument("--frames", type=int, default=5_000,
                         help="frames for the per-frame timing (default 5000)")
     parser.add_argument("--rounds", type=int, default=3,
-                        help="rounds of the scaling measurement (default 2)")
+                        help="rounds of the scaling measurement (default 3; 0: skip items 1-5)")
+    parser.add_argument("--backends", default="jsbsim,native,native-compiled",
+                        help="comma-separated backends of item 6, the first is the reference "
+                             "of the ratios ('' skips it)")
+    parser.add_argument("--compare-runs", type=int, default=200,
+                        help="runs per campaign of item 6 (default 200)")
+    parser.add_argument("--compare-workers", type=int, default=2,
+                        help="workers per campaign of item 6 (default 2)")
     args = parser.parse_args()
+    if args.rounds > 0:
+        jsbsim_harness(args)
+    backends = [b for b in args.backends.split(",") if b]
+    if backends:
+        compare_backends(backends, args.compare_runs, args.compare_workers)
+
+
+def jsbsim_harness(args) -> None:
+    """Print items 1-5 of the module docstring (the JSBSim backend's harness and scaling)."""
     print(f"machine: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at start "
           "(other processes share the cores: figures below are then pessimistic)")
     cpu = cpu_per_run()

@@ -70,7 +70,8 @@ class CompiledSimulator(NativeSimulator):
         """Compile (or load from the cache) :func:`fly` for the argument types of a flight,
         by flying two frames of a placeholder aircraft."""
         engines = len(self.airframe.engines)
-        record = np.full((2, len(CHANNELS) + len(DETAILS)), np.nan, dtype=np.float32)
+        # a (frames, channels) view of a (channels, frames, draws) block, as in fly
+        record = np.full((len(CHANNELS) + len(DETAILS), 2, 2), np.nan, dtype=np.float32)[:, :, 0].T
         try:
             self.kernels.fly(
                 np.zeros(self.kernels.N_P), np.zeros(0, dtype=np.int64), np.zeros(0), 10000.0,
@@ -129,10 +130,10 @@ class CompiledSimulator(NativeSimulator):
         gear_down = bool(first.initial.gear_down)
         n_frames = int(round(first.duration_s / first.dt_s)) + 1
         names = CHANNELS + (DETAILS if timeseries else ())
-        # one (frames, channels) block per draw, written by the kernel (NaN where not flown);
-        # data[name] is the (frames, draws) view of one channel, as the numpy model's
-        store = np.empty((n, n_frames, len(names)), dtype=np.float32)
-        data = {name: store[:, :, j].T for j, name in enumerate(names)}
+        # data[name] is one channel (frames, draws), as the numpy model's; the kernel writes
+        # draw i through the (frames, channels) view store[:, :, i].T (NaN where not flown)
+        store = np.empty((len(names), n_frames, n), dtype=np.float32)
+        data = dict(zip(names, store, strict=True))
         report = np.empty(self.kernels.REPORT_SIZE)
         trim = {key: np.empty(n) for key in ("alpha_rad", "throttle", "pitch_trim_norm",
                                              "residual")}  # fmt: skip
@@ -155,7 +156,7 @@ class CompiledSimulator(NativeSimulator):
                 p0, over_slots, over_values, scenario.initial.altitude_m / M_PER_FT,
                 scenario.initial.airspeed_mps / M_PER_FT, first.dt_s, n_frames,
                 airframe.mass_slug, inertia, inertia_inv, arm, t_dir, t_arm, g_const, cg_in,
-                gear_down, pilot, task, store[i], report,
+                gear_down, pilot, task, store[:, :, i].T, report,
             )  # fmt: skip
             trim["alpha_rad"][i], trim["throttle"][i] = report[0], report[1]
             trim["pitch_trim_norm"][i], trim["residual"][i] = report[2], report[3]
@@ -184,7 +185,7 @@ class CompiledBackend(NativeBackend):
     """
 
     name = "native"
-    preferred_batch_size = 25
+    preferred_batch_size = 50
 
     def __init__(self, simulator=None):
         super().__init__(simulator if simulator is not None else CompiledSimulator())
