@@ -215,10 +215,14 @@ def backend_campaign(backend: str, runs: int, workers: int, folder: Path,
 
 
 def compare_backends(backends: list[str], runs: int, workers: int) -> None:
-    """Print item 6 of the module docstring."""
+    """Print item 6 of the module docstring, one row as each campaign ends."""
     print(f"backends side by side: paper case, {runs} runs (seed 1), {workers} worker(s), "
-          f"load average {os.getloadavg()[0]:.2f}")
-    rows = []
+          f"load average {os.getloadavg()[0]:.2f}; wall and CPU of the whole process tree "
+          "(interpreter start, imports, pool, kernels' compile or load, flights, store); "
+          "ratios: the first row over each row")
+    print(f"{'backend':<36}{'wall s':>9}{'CPU s':>9}{'CPU/run s':>11}{'wall x':>8}{'CPU x':>8}"
+          f"{'worker RSS MB':>15}  statuses", flush=True)
+    reference = None
     with tempfile.TemporaryDirectory() as tmp:
         cache = Path(tmp) / "kernels"
         for backend in backends:
@@ -226,20 +230,14 @@ def compare_backends(backends: list[str], runs: int, workers: int) -> None:
                       if backend == "native-compiled" else [("", None)])  # fmt: skip
             for index, (label, folder_cache) in enumerate(passes):
                 folder = Path(tmp) / f"{backend}-{index}"
-                figures = backend_campaign(backend, runs, workers, folder, folder_cache)
-                rows.append((f"{backend} {label}".strip(), figures))
-    reference = rows[0][1]
-    print(f"{'backend':<36}{'wall s':>9}{'CPU s':>9}{'CPU/run s':>11}{'wall x':>8}{'CPU x':>8}"
-          f"{'worker RSS MB':>15}  statuses")
-    for name, f in rows:
-        print(f"{name:<36}{f['process_wall_s']:>9.1f}{f['process_cpu_s']:>9.1f}"
-              f"{f['process_cpu_s'] / runs:>11.4f}"
-              f"{reference['process_wall_s'] / f['process_wall_s']:>8.1f}"
-              f"{reference['process_cpu_s'] / f['process_cpu_s']:>8.1f}"
-              f"{f['worker_max_rss_mb']:>15.0f}  {f['counts']}")
-    print(f"(wall and CPU of the whole process tree: interpreter start, imports, pool, kernels' "
-          f"compile or load, flights, store; ratios are {rows[0][0]} over each row; load "
-          f"average at the end {os.getloadavg()[0]:.2f})")
+                f = backend_campaign(backend, runs, workers, folder, folder_cache)
+                reference = reference or f
+                print(f"{f'{backend} {label}'.strip():<36}{f['process_wall_s']:>9.1f}"
+                      f"{f['process_cpu_s']:>9.1f}{f['process_cpu_s'] / runs:>11.4f}"
+                      f"{reference['process_wall_s'] / f['process_wall_s']:>8.1f}"
+                      f"{reference['process_cpu_s'] / f['process_cpu_s']:>8.1f}"
+                      f"{f['worker_max_rss_mb']:>15.0f}  {f['counts']}", flush=True)
+    print(f"load average at the end {os.getloadavg()[0]:.2f}")
 
 
 def main() -> None:
