@@ -656,9 +656,9 @@ def pseudo_observations(x) -> np.ndarray:
 
 
 def grid_size(n: int) -> int:
-    """Cells per axis of the chi-square grid: ``clip(floor(sqrt(n / 20)), 3, 10)``.
+    """Cells per axis of the chi-square grid: ``clip(floor(sqrt(n / 10)), 3, 10)``.
 
-    With ``k`` cells per axis an independent sample puts ``n / k^2 >= 20`` pairs in each cell.
+    With ``k`` cells per axis an independent sample puts ``n / k^2 >= 10`` pairs in each cell.
     """
     return int(np.clip(math.floor(math.sqrt(n / 10.0)), 3, 10))
 
