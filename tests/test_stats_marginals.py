@@ -6,6 +6,8 @@ approximation); the SEs come from the Fisher information of each family (closed 
 inline, or the numerical Hessian of scipy's independent log-density for the GEV).
 """
 
+from decimal import Decimal, getcontext
+
 import numpy as np
 import pytest
 from scipy import stats as sps
@@ -154,3 +156,78 @@ def test_bad_family_and_support_errors():
         marginals.fit_params("frechet", np.ones(40))
     with pytest.raises(ValueError, match="weibull family needs strictly positive"):
         marginals.fit_params("weibull", np.linspace(-1, 1, 40))
+
+
+def _gev_50_digits(xi, mu, sigma, x):
+    """GEV cdf and log-density at one point in 50-digit decimal arithmetic (no series)."""
+    getcontext().prec = 50
+    xi_d, z = Decimal(xi), (Decimal(x) - Decimal(mu)) / Decimal(sigma)
+    y = (1 + xi_d * z).ln() / xi_d
+    return float((-(-y).exp()).exp()), float(-Decimal(sigma).ln() - (1 + xi_d) * y - (-y).exp())
+
+
+def _gev_ppf_50_digits(xi, mu, sigma, u):
+    getcontext().prec = 50
+    xi_d, a = Decimal(xi), -(-(Decimal(u).ln())).ln()
+    return float(Decimal(mu) + Decimal(sigma) * ((xi_d * a).exp() - 1) / xi_d)
+
+
+@pytest.mark.parametrize("xi", [1e-9, -1e-9, 5e-7, -5e-7])
+def test_gev_series_near_xi_zero_matches_exact_decimal_arithmetic(xi):
+    # |xi| < 1e-6 takes the series log1p(xi z) / xi = z - xi z^2 / 2 + O(xi^2 z^3); the exact
+    # formula in 50 digits is the reference. The dropped term is below 5e-7^2 x 6^3 / 3 = 2e-11
+    # on this grid (|z| < 6), hence 1e-12 on the cdf (a probability; the Gumbel limit itself
+    # is 2.4e-10 away at xi = 1e-9) and 1e-10 on the log-density and the quantile.
+    mu, sigma = 0.5, 1.3
+    x = np.linspace(-3.0, 8.0, 56)
+    ref = np.array([_gev_50_digits(xi, mu, sigma, v) for v in x])
+    np.testing.assert_allclose(marginals.cdf("gev", (xi, mu, sigma), x), ref[:, 0],
+                               rtol=0, atol=1e-12)
+    np.testing.assert_allclose(marginals.logpdf("gev", (xi, mu, sigma), x), ref[:, 1],
+                               rtol=0, atol=1e-10)
+    u = np.linspace(0.001, 0.999, 37)
+    q_ref = [_gev_ppf_50_digits(xi, mu, sigma, p) for p in u]
+    np.testing.assert_allclose(marginals.ppf("gev", (xi, mu, sigma), u), q_ref, rtol=0,
+                               atol=1e-10)
+
+
+def test_gev_batch_mixing_a_near_zero_and_an_ordinary_xi_matches_scipy_row_by_row():
+    # A batch of fits (bootstrap refits) can hold a row with |xi| < 1e-6 next to ordinary ones;
+    # each row must be its own GEV. scipy's genextreme (c = -xi) is the reference (as in
+    # test_distribution_functions_match_scipy; 1e-10 relative on the log-density and quantile).
+    params = np.array([[1e-9, 0.5, 1.3], [0.2, 1.0, 0.5], [-0.3, 1.0, 0.5]])
+    x = np.linspace(-1.0, 2.5, 71)  # inside every row's support
+    cdf = marginals.cdf("gev", params, x)
+    logpdf = marginals.logpdf("gev", params, x)
+    u = np.linspace(0.01, 0.99, 25)
+    q = marginals.ppf("gev", params, u)
+    for row, (xi, mu, sigma) in enumerate(params):
+        ref = sps.genextreme(-xi, mu, sigma)
+        np.testing.assert_allclose(cdf[row], ref.cdf(x), rtol=0, atol=1e-13)
+        np.testing.assert_allclose(logpdf[row], ref.logpdf(x), rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(q[row], ref.ppf(u), rtol=1e-10)
+
+
+@pytest.mark.parametrize("xi,endpoint,cdf_there", [(0.5, -2.0, 0.0), (-0.5, 2.0, 1.0)])
+def test_gev_at_the_end_of_its_support(xi, endpoint, cdf_there):
+    # mu = 0, sigma = 1: the support ends at -1/xi, where 1 + xi z is exactly 0; scipy's
+    # genextreme gives density 0 (log -inf) and cdf 0 at a lower end, 1 at an upper end
+    ref = sps.genextreme(-xi)
+    assert (ref.logpdf(endpoint), ref.cdf(endpoint)) == (-np.inf, cdf_there)
+    x = np.array([endpoint, endpoint - 1.0, endpoint + 1.0])
+    inside = np.isfinite(ref.logpdf(x))
+    out = marginals.logpdf("gev", (xi, 0.0, 1.0), x)
+    assert out[0] == -np.inf and np.all(out[~inside] == -np.inf)
+    np.testing.assert_allclose(out[inside], ref.logpdf(x[inside]), rtol=1e-12)
+    np.testing.assert_array_equal(marginals.cdf("gev", (xi, 0.0, 1.0), x), ref.cdf(x))
+
+
+def test_messages_of_an_unknown_family_and_a_value_at_zero():
+    with pytest.raises(ValueError, match="^unknown marginal family 'frechet'; allowed: gev, "
+                                         "normal, lognormal, weibull, exponential, gumbel$"):
+        marginals.check_family("frechet")
+    positive_but_one = np.append(np.linspace(0.5, 2.0, 39), 0.0)  # zero is not > 0
+    for family in ("lognormal", "weibull", "exponential"):
+        with pytest.raises(ValueError, match=f"^the {family} family needs strictly positive "
+                                             "values$"):
+            marginals.fit_params(family, positive_but_one)
