@@ -463,3 +463,91 @@ def test_bad_names_and_parameters_are_rejected():
     with pytest.raises(cop.CopulaInputError, match=r"'x' holds 1 non-finite value\(s\) "
                                                    r"\(first in row 2\)"):
         cop.pseudo_observations([[1, 2], [3, 4], [np.nan, 5]])
+
+
+
+def _frank_cdf_by_formula(u, v, theta):
+    """Frank's C(u, v) as in Nelsen (2006, eq. 4.2.5), in the textbook form (theta != 0)."""
+    return -np.log1p(np.expm1(-theta * u) * np.expm1(-theta * v) / np.expm1(-theta)) / theta
+
+
+@pytest.mark.parametrize("theta", [-1.0, -0.5, 0.5, 1.0, 3.0])
+def test_frank_cdf_matches_the_textbook_formula_near_and_at_theta_one(theta):
+    # both branches of the evaluation (negative-parameter form, and the reflection used for
+    # theta > 0) against the closed form; no cancellation at these theta and points, 1e-13
+    u, v = np.meshgrid(np.linspace(0.05, 0.95, 7), np.linspace(0.1, 0.9, 5))
+    np.testing.assert_allclose(cop.Copula("frank", 0, theta).cdf(u, v),
+                               _frank_cdf_by_formula(u, v, theta), rtol=0, atol=1e-13)
+
+
+def test_frank_at_theta_zero_is_independence():
+    u, v = np.meshgrid(np.linspace(0.05, 0.95, 7), np.linspace(0.1, 0.9, 5))
+    c = cop.Copula("frank", 0, 0.0)
+    np.testing.assert_allclose(c.cdf(u, v), u * v, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(c.pdf(u, v), 1.0, rtol=0, atol=1e-15)
+    assert c.kendall_tau() == 0.0
+
+
+def test_theta_from_tau_accepts_the_closed_range_and_names_a_value_outside():
+    # tau = +-1 are admissible (the comonotone / countermonotone limits): the nearest bound
+    for family in ("gaussian", "frank", "clayton"):
+        lo, hi = cop.THETA_BOUNDS[family]
+        assert cop.theta_from_tau(family, 1.0) == hi
+        assert cop.theta_from_tau(family, -1.0) == lo
+    for tau in (-1.5, 1.5):
+        with pytest.raises(cop.CopulaInputError, match=r"^icerisk.stats.copulas: tau is "
+                                                       rf"{tau}; allowed range \[-1, 1\]$"):
+            cop.theta_from_tau("gumbel", tau)
+
+
+@pytest.mark.parametrize(("family", "rotation", "theta"), [
+    ("gaussian", 0, -0.9999), ("frank", 0, -100.0), ("clayton", 90, 100.0),
+    ("gumbel", 90, 100.0), ("joe", 270, 100.0), ("gaussian", 0, 0.9999), ("clayton", 0, 100.0),
+])
+def test_cdf_stays_within_the_frechet_hoeffding_bounds_near_the_extremes(family, rotation, theta):
+    # Every copula has max(u + v - 1, 0) <= C(u, v) <= min(u, v) (Nelsen 2006, thm 2.2.3).
+    # Near counter- or comonotonicity the formulas land on a bound up to rounding (2e-16 past
+    # it, unclipped); the returned cdf must not cross it, or a grid cell gets a negative mass.
+    u, v = np.meshgrid(np.linspace(0.001, 0.999, 201), np.linspace(0.001, 0.999, 201))
+    c = cop.Copula(family, rotation, theta).cdf(u, v)
+    assert np.all(c >= np.maximum(u + v - 1.0, 0.0)) and np.all(c <= np.minimum(u, v))
+
+
+def test_cdf_names_the_argument_outside_the_unit_interval():
+    with pytest.raises(cop.CopulaInputError, match=r"^icerisk.stats.copulas: argument 'u' holds "
+                                                   r"1 value\(s\) outside \[0, 1\]"):
+        cop.Copula("joe", 0, 2.0).cdf(1.5, 0.5)
+
+
+def test_sample_checks_its_arguments_with_exact_messages():
+    c = cop.Copula("clayton", 0, 2.0)
+    with pytest.raises(cop.CopulaInputError, match=r"^icerisk.stats.copulas: argument 'rng' "
+                                                   r"must be a numpy.random.Generator, got int$"):
+        c.sample(10, 42)
+    for bad in (0, -3, True, 2.5):
+        with pytest.raises(cop.CopulaInputError, match=r"^icerisk.stats.copulas: argument 'n' "
+                                                       rf"must be an integer >= 1, got {bad!r}$"):
+            c.sample(bad, np.random.default_rng(0))
+    assert c.sample(np.int64(1), np.random.default_rng(0)).shape == (1, 2)  # numpy integer, n = 1
+
+
+def test_ranked_fits_carry_their_chi_square_test():
+    # fit_distinct / fit_all report each model's goodness of fit: the same statistic,
+    # p-value and dof as chi_square_gof on that model (its own tests count the cells by hand)
+    x = cop.Copula("gumbel", 0, 2.0).sample(400, _rng("select", 7))
+    u, v = cop.pseudo_observations(x).T
+    for f in cop.fit_distinct(u, v, models=(("gumbel", 0), ("frank", 0))):
+        stat, p, dof = cop.chi_square_gof(u, v, cop.Copula(f.family, f.rotation, f.theta))
+        assert (f.chi2, f.p, f.dof) == (stat, p, dof) and math.isfinite(f.p)
+
+
+def test_a_fit_on_the_upper_bound_is_flagged():
+    # Comonotone pseudo-observations (tau = 1): the likelihood keeps rising with theta, so the
+    # fit ends on the upper bound of THETA_BOUNDS and must say so (as it does at the lower one)
+    u = np.arange(1, 201) / 201.0
+    for family in ("clayton", "gaussian"):
+        f = cop.fit(u, u, family, gof=False)
+        assert f.theta == cop.THETA_BOUNDS[family][1] and f.at_bound
+    x = cop.Copula("clayton", 0, 2.0).sample(300, _rng("select", 8))
+    u, v = cop.pseudo_observations(x).T
+    assert not cop.fit(u, v, "clayton", gof=False).at_bound  # inside: tau 0.5, theta near 2
