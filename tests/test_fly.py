@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -408,6 +409,84 @@ def test_non_finite_state_ends_the_run(backend, monkeypatch):
     assert "t = 2.00 s" in result.record.reason
     assert len(result.timeseries["time_s"]) == 100  # frames 0..99, the NaN frame left out
     assert np.all(np.isfinite(result.timeseries["airspeed_mps"]))
+
+
+def _reading_replaced(monkeypatch, prop, value_at):
+    """Make the per-frame reading of ``prop`` return ``value_at(frame, real reading)``.
+
+    Each reading is taken once per airborne frame, so the call count is the frame index; a
+    stand-in for states these flights do not reach (a CG on the ground, a force on one axis).
+    """
+    from icerisk.fdm import fly as flight
+
+    real = flight.JSBSimBackend._fast_getter
+
+    def getter(self, name):
+        get = real(self, name)
+        if name != prop:
+            return get
+        frames = iter(range(10**9))
+        return lambda: value_at(next(frames), get())
+
+    monkeypatch.setattr(flight.JSBSimBackend, "_fast_getter", getter)
+
+
+def test_ground_impact_ends_the_run_when_the_cg_reaches_the_ground(backend, monkeypatch):
+    # No contact force; the CG height above ground reads 0.5 ft at frame 100 (still airborne:
+    # only a height <= 0 is the ground) and 0 from frame 150 on: the run ends at frame 150
+    # (t = 3.00 s, dt 0.02 s) with the CG as the first contact (no point compressed)
+    _reading_replaced(monkeypatch, "position/h-agl-ft",
+                      lambda k, real: 0.0 if k >= 150 else (0.5 if k == 100 else real))
+    result = fly(backend, ["scenario.duration_s=20"])
+    rec, ts = result.record, result.timeseries
+    assert rec.status == "ground_impact" and rec.extremes["ground_impact"]
+    assert rec.reason == (f"ground impact at t = 3.00 s, true airspeed "
+                          f"{ts['airspeed_mps'][-1]:.1f} m/s, first contact CG")
+    assert len(ts["time_s"]) == 151 and ts["altitude_agl_m"][-1] == 0.0
+    assert ts["altitude_agl_m"][100] == pytest.approx(0.5 * 0.3048, rel=1e-12)
+
+
+@pytest.mark.parametrize("axis", ["x", "y", "z"])
+def test_ground_impact_ends_the_run_on_one_gear_force_component(backend, monkeypatch, axis):
+    # A ground reaction on one body axis alone (50 lbf from frame 100 on, the other two zero)
+    # is a contact: the run ends at frame 100 (t = 2.00 s)
+    _reading_replaced(monkeypatch, f"forces/fb{axis}-gear-lbs",
+                      lambda k, real: 50.0 if k >= 100 else real)
+    result = fly(backend, ["scenario.duration_s=20"])
+    rec, ts = result.record, result.timeseries
+    assert rec.status == "ground_impact"
+    assert rec.reason.startswith("ground impact at t = 2.00 s, true airspeed ")
+    assert rec.reason.endswith(", first contact CG") and len(ts["time_s"]) == 101
+
+
+def test_ground_impact_ends_the_run_naming_the_most_compressed_point(backend, monkeypatch):
+    # The contact named in the reason: the point of <ground_reactions> with the largest
+    # compression, in the aircraft file's order (read here with ElementTree), the CG when no
+    # point is compressed; compressions well below 1 ft still count
+    import xml.etree.ElementTree as ET
+
+    names = [c.get("name") for c in ET.parse(backend.fdm.root / "aircraft" / backend.fdm.aircraft
+                                             / f"{backend.fdm.aircraft}.xml").iter("contact")]
+    props = [prop for _, prop in backend.contacts]
+    compression = dict.fromkeys(props, 0.0)
+    monkeypatch.setattr(backend.fdm, "get", lambda name: compression[name])
+    assert backend._first_contact() == "CG"
+    compression[props[5]], compression[props[2]] = 0.2, 0.05
+    assert backend._first_contact() == names[5]
+    compression[props[2]] = 0.3
+    assert backend._first_contact() == names[2]
+
+
+def test_non_finite_state_ends_the_run_at_the_first_frame(backend, monkeypatch):
+    # NaN from the first frame: nothing is recorded, the run is a failed record
+    _reading_replaced(monkeypatch, "velocities/vt-fps", lambda k, real: math.nan)
+    start = time.perf_counter()
+    result = fly(backend, ["scenario.duration_s=20"])
+    elapsed = time.perf_counter() - start
+    rec = result.record
+    assert rec.status == "non_finite" and rec.reason == "non-finite state at t = 0.00 s"
+    assert 0.0 < rec.wall_time_s <= elapsed  # the trim and the one frame, timed
+    assert result.timeseries is None and math.isnan(rec.to_row()["v_min_mps"])
 
 
 def test_trim_failure_is_recorded(backend):
