@@ -77,6 +77,26 @@ def test_no_exceedance_and_a_model_risk_above_the_empirical_bound_is_tail_extrap
     assert any("empirical risk is not settled" in w and "level B" in w for w in warnings)
 
 
+def test_each_model_risk_is_compared_with_the_fraction_of_its_own_event():
+    """The demo's case: the union 30/200 (with 24 ground impacts) is far above the one-parameter
+    risks of the 176 fitted runs; V_min and alpha_max are judged against their own fractions."""
+    from icerisk.stats.risk import empirical_risk
+
+    analysis = _analysis(k=30, n=200, p_model=0.16)
+    analysis["risk"]["empirical"]["v_min"] = empirical_risk(np.arange(176) < 6)  # 0.034
+    analysis["risk"]["empirical"]["alpha_max"] = empirical_risk(np.arange(176) < 4)  # 0.023
+    analysis["risk"]["v_min"] = {**analysis["risk"]["v_min"], "p": 0.04}
+    analysis["risk"]["alpha_max"] = {**analysis["risk"]["alpha_max"], "p": 0.024}
+    assert not any("disagree" in w for w in claim_warnings(analysis, {"ok": 176,
+                                                                      "ground_impact": 24}))
+    # a V_min model risk of 0.2 is outside 6/176 [0.0126, 0.0727]: named with that interval
+    analysis["risk"]["v_min"]["p"] = 0.2
+    text = " ".join(claim_warnings(analysis, {"ok": 176, "ground_impact": 24}))
+    assert "the v_min model risk 0.2 lies outside the empirical 95 % interval [0.0126, 0.0727] " \
+           "of 6/176" in text
+    assert "alpha_max model risk" not in text and "joint model risk" not in text
+
+
 def test_failed_bootstrap_resamples_are_warned_when_the_statistics_count_them():
     analysis = _analysis(k=6, p_model=0.1)
     assert not any("bootstrap resamples" in w for w in claim_warnings(analysis, {"ok": 60}))

@@ -144,8 +144,12 @@ def claim_warnings(analysis: Mapping | None, counts: Mapping[str, int]) -> list[
     risk = analysis["risk"]
     emp = risk["empirical"]
     model_keys = [k for k in ("v_min", "alpha_max", "joint") if k in risk]
-    above = [k for k in model_keys if risk[k]["p"] > emp["ci_high"]]
-    below = [k for k in model_keys if risk[k]["p"] < emp["ci_low"]]
+    # each model risk against the data of its own event: the one-parameter fraction of the
+    # fitted runs for V_min and alpha_max (when recorded), the union with the excluded runs for
+    # the joint risk
+    own = {k: emp.get(k, emp) if k != "joint" else emp for k in model_keys}
+    above = [k for k in model_keys if risk[k]["p"] > own[k]["ci_high"]]
+    below = [k for k in model_keys if risk[k]["p"] < own[k]["ci_low"]]
     if emp.get("k", 1) == 0:
         closest = "; ".join(
             f"largest {info['fitted_variable']} = {analysis['describe_oriented'][name]['max']:.3g}"
@@ -160,9 +164,10 @@ def claim_warnings(analysis: Mapping | None, counts: Mapping[str, int]) -> list[
                          "upper bound: the data contradict it.")
         out.append(sentence)
     elif above or below:
-        out.append("Model and data disagree: the model risk of "
-                   + ", ".join(above + below) + " lies outside the empirical 95 % interval "
-                   f"[{emp['ci_low']:.3g}, {emp['ci_high']:.3g}] of {emp['k']}/{emp['n']}.")
+        out.append("Model and data disagree: " + "; ".join(
+            f"the {k} model risk {risk[k]['p']:.3g} lies outside the empirical 95 % interval "
+            f"[{own[k]['ci_low']:.3g}, {own[k]['ci_high']:.3g}] of {own[k].get('k', '?')}/"
+            f"{own[k].get('n', '?')}" for k in above + below) + ".")
     for key in model_keys:
         failed = risk[key].get("n_boot_failed")
         if failed:
