@@ -56,6 +56,7 @@ MUTATION_TARGETS := \
 	stats/marginals.py:tests/test_stats_marginals.py \
 	stats/copulas.py:tests/test_stats_copulas.py \
 	stats/analysis.py:tests/test_stats_analysis.py \
+	stats/profile.py:tests/test_stats_profile.py \
 	harness/fdm/fly.py:tests/test_fly.py
 MUTATE ?=
 mutation: $(STAMP)

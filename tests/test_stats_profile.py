@@ -80,3 +80,25 @@ def test_the_hull_takes_the_wider_end_of_each_interval_and_keeps_both():
     kept = risk.with_profile_interval(_record(0.01, 0.03), None)
     assert (kept["ci_low"], kept["ci_high"]) == (pytest.approx(0.0105), pytest.approx(0.0295))
     assert "not available" in kept["interval"]
+
+
+@pytest.mark.parametrize("xi", [0.0, 1e-9, 0.2, -0.3])
+def test_the_location_of_a_given_exceedance_probability_is_scipys(xi):
+    """mu(xi, sigma, p) puts P(Y > threshold) at p: scipy's genextreme (c = -xi) or, for
+    |xi| < 1e-6 (where the GEV differs from the Gumbel by about xi, and scipy's genextreme loses
+    digits), its Gumbel gives that probability back (rel 1e-8)."""
+    sigma, p, threshold = 0.06, 0.03, 1.0
+    mu = profile._mu(xi, sigma, p, threshold)
+    law = (sps.gumbel_r(loc=mu, scale=sigma) if abs(xi) < 1e-6
+           else sps.genextreme(-xi, loc=mu, scale=sigma))
+    assert law.sf(threshold) == pytest.approx(p, rel=1e-8)
+
+
+def test_the_defaults_are_the_limit_1_at_95_percent_and_an_unrejected_bound_is_0():
+    y = sps.genextreme.rvs(-0.1, loc=0.8, scale=0.06, size=300, random_state=5)
+    assert profile.gev_exceedance_interval(y) == profile.gev_exceedance_interval(y, 1.0, 0.95)
+    # 8 runs: no probability down to p_hat e^-32 can be rejected, so the lower bound is 0 (the
+    # conservative reading), while the upper one is found
+    few = sps.genextreme.rvs(-0.1, loc=0.8, scale=0.06, size=8, random_state=3)
+    p_hat, low, high = profile.gev_exceedance_interval(few)
+    assert low == 0.0 and p_hat < high < 1.0
