@@ -11,13 +11,12 @@ from __future__ import annotations
 
 import json
 import math
-import sqlite3
 from pathlib import Path
 
 import numpy as np
 
 from icerisk.campaign import sampling
-from icerisk.campaign.store import DATABASE
+from icerisk.campaign.store import read_columns
 from icerisk.scenario import ResolvedScenario, Scenario
 
 SPOTCHECK = "spotcheck.json"
@@ -33,14 +32,11 @@ def sample_indices(n_runs: int, k: int, root_seed: int) -> list[int]:
 
 
 def _stored(folder: Path, indices: list[int]) -> dict[int, dict]:
-    db = sqlite3.connect(f"file:{folder / DATABASE}?mode=ro", uri=True)
-    try:
-        rows = db.execute(
-            f"SELECT run_index, status, v_min_mps, alpha_max_deg FROM runs WHERE run_index IN "
-            f"({', '.join('?' * len(indices))})", indices).fetchall()
-    finally:
-        db.close()
-    return {r[0]: {"status": r[1], "v_min_mps": r[2], "alpha_max_deg": r[3]} for r in rows}
+    """Status, V_min and alpha_max of the stored runs among ``indices`` (NaN where NULL)."""
+    columns = read_columns(folder)
+    row_of = {int(i): j for j, i in enumerate(columns["run_index"])}
+    return {i: {key: columns[key][row_of[i]] for key in ("status", *TOLERANCE)}
+            for i in indices if i in row_of}
 
 
 def spot_check(folder: Path, scenario: Scenario, n_runs: int, root_seed: int, executor, *,
@@ -101,16 +97,12 @@ def spot_check_stored(folder: Path, scenario: Scenario, inputs: list[str], root_
         As :func:`spot_check`.
     """
     folder = Path(folder)
-    columns = ", ".join(f'"draw.{key}"' for key in inputs)
-    db = sqlite3.connect(f"file:{folder / DATABASE}?mode=ro", uri=True)
-    try:
-        rows = db.execute(f"SELECT run_index{', ' + columns if inputs else ''} FROM runs "
-                          "ORDER BY run_index").fetchall()
-    finally:
-        db.close()
-    chosen = [rows[i] for i in sample_indices(len(rows), k, root_seed)]
-    runs = [scenario.resolve(dict(zip(inputs, row[1:], strict=True)), run_index=row[0],
-                             seed=sampling.run_seed(root_seed, row[0])) for row in chosen]
+    columns = read_columns(folder)
+    runs = []
+    for j in sample_indices(columns["run_index"].size, k, root_seed):
+        index = int(columns["run_index"][j])
+        runs.append(scenario.resolve({key: float(columns[f"draw.{key}"][j]) for key in inputs},
+                                     run_index=index, seed=sampling.run_seed(root_seed, index)))
     return compare_stored(folder, runs, executor)
 
 

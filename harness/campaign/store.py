@@ -8,6 +8,7 @@ quantity, ``status``, ``reason``, ``wall_time_s``, the extremes and the flags of
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import math
@@ -263,6 +264,27 @@ def export_parquet(database: Path, parquet_path: Path) -> int:
     return len(rows)
 
 
+@contextlib.contextmanager
+def _reading(folder: Path):
+    """``(connection, runs columns)`` of a campaign folder's database, opened read-only.
+
+    Raises
+    ------
+    StoreError
+        If the folder holds no results database, or it is damaged (naming the file).
+    """
+    db_path = Path(folder) / DATABASE
+    if not db_path.is_file():
+        raise StoreError(f"{folder}: no {DATABASE} (not a campaign folder)")
+    db, names = open_existing(db_path)
+    try:
+        yield db, names
+    except sqlite3.DatabaseError as error:
+        raise _damaged(db_path, error) from None
+    finally:
+        db.close()
+
+
 def read_status_counts(folder: Path) -> dict[str, int]:
     """Return ``{status: number of runs}`` of a campaign folder's database (read-only).
 
@@ -271,29 +293,15 @@ def read_status_counts(folder: Path) -> dict[str, int]:
     StoreError
         If the folder holds no readable results database.
     """
-    db_path = Path(folder) / DATABASE
-    if not db_path.is_file():
-        raise StoreError(f"{folder}: no {DATABASE} (not a campaign folder)")
-    db, _ = open_existing(db_path)
-    try:
+    with _reading(folder) as (db, _):
         return dict(db.execute("SELECT status, COUNT(*) FROM runs GROUP BY status"))
-    except sqlite3.DatabaseError as error:
-        raise _damaged(db_path, error) from None
-    finally:
-        db.close()
 
 
 def read_ok_run_indices(folder: Path) -> list[int]:
     """Return the run indices of the ``ok`` runs of a campaign folder, in order."""
-    db_path = Path(folder) / DATABASE
-    db, _ = open_existing(db_path)
-    try:
+    with _reading(folder) as (db, _):
         return [row[0] for row in db.execute(
             "SELECT run_index FROM runs WHERE status = 'ok' ORDER BY run_index")]
-    except sqlite3.DatabaseError as error:
-        raise _damaged(db_path, error) from None
-    finally:
-        db.close()
 
 
 def read_columns(folder: Path) -> dict[str, np.ndarray]:
@@ -316,17 +324,9 @@ def read_columns(folder: Path) -> dict[str, np.ndarray]:
     StoreError
         If the folder holds no readable results database.
     """
-    db_path = Path(folder) / DATABASE
-    if not db_path.is_file():
-        raise StoreError(f"{folder}: no {DATABASE} (not a campaign folder)")
-    db, names = open_existing(db_path)
-    try:
+    with _reading(folder) as (db, names):
         kinds = [row[2].upper() for row in db.execute("PRAGMA table_info(runs)")]
         rows = db.execute("SELECT * FROM runs ORDER BY run_index").fetchall()
-    except sqlite3.DatabaseError as error:
-        raise _damaged(db_path, error) from None
-    finally:
-        db.close()
     out = {}
     for j, (name, kind) in enumerate(zip(names, kinds, strict=True)):
         values = [r[j] for r in rows]
@@ -358,22 +358,15 @@ def read_ok_extremes(folder: Path) -> dict[str, list[float]]:
     ValueError
         If the folder holds no database, or its ``runs`` table lacks a needed column.
     """
-    db_path = Path(folder) / DATABASE
-    if not db_path.is_file():
-        raise StoreError(f"{folder}: no {DATABASE} (not a campaign folder)")
-    db, names = open_existing(db_path)
-    try:
+    with _reading(folder) as (db, names):
         for name in EXTREME_COLUMNS + ("status",):
             if name not in names:
-                raise StoreError(f"{db_path}: table 'runs' has no column '{name}'")
+                raise StoreError(f"{Path(folder) / DATABASE}: table 'runs' has no column "
+                                 f"'{name}'")
         present = [c for c in EXTREME_COLUMNS + LIMIT_COLUMNS if c in names]
         query = (f"SELECT {', '.join(present)} FROM runs WHERE status = 'ok' "
                  "ORDER BY run_index")
         rows = db.execute(query).fetchall()
-    except sqlite3.DatabaseError as error:
-        raise _damaged(db_path, error) from None
-    finally:
-        db.close()
     data = {c: [math.nan if r[j] is None else float(r[j]) for r in rows]
             for j, c in enumerate(present)}
     for c in LIMIT_COLUMNS:  # a campaign without a limit model stores NULL critical values

@@ -42,10 +42,10 @@ from icerisk.window import run as window_run
 STUDY_MARKER = ".icerisk-study"
 STUDY_MANIFEST = "study.json"
 #: Study-manifest fields that must match for a study folder to be resumed.
+STUDY_MUST_MATCH = ("scenario", "overrides", "seed", "backend")
 #: Flights at most of the direct estimate, in units of its flights per level: room for eleven
 #: subset levels with p0 = 0.1, down to a risk of about 1e-11.
 RELIABILITY_LEVELS = 10
-STUDY_MUST_MATCH = ("scenario", "overrides", "seed", "backend")
 
 
 class StudyFolderError(RuntimeError):

@@ -350,6 +350,11 @@ def risk_matrix_rows(marks: Mapping[str, list[str]]) -> list[list[str]]:
     return rows
 
 
+#: Names of the direct estimators in the headline.
+RELIABILITY_METHODS = {"subset": "subset simulation", "is": "importance sampling",
+                       "mc": "Monte-Carlo"}
+
+
 def direct_estimate_record(reliability: Mapping) -> dict:
     """The direct estimate of ``reliability.json`` as a headline risk record (with its levels)."""
     return {"p": reliability["p"], "ci_low": reliability["ci_low"],
@@ -414,11 +419,6 @@ def spot_check_text(check: Mapping | None) -> tuple[list[str], list[str]]:
     return [], [text + f": outside the tolerance ({tol['v_min_mps']:g} m/s, "
                 f"{tol['alpha_max_deg']:g} deg) or with other statuses; the native results "
                 "are not confirmed by JSBSim."]
-
-
-#: Names of the direct estimators in the headline.
-RELIABILITY_METHODS = {"subset": "subset simulation", "is": "importance sampling",
-                       "mc": "Monte-Carlo"}
 
 
 def _answer_sections(outcome: StudyOutcome, scenario: Scenario, options: StudyOptions,

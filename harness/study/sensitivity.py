@@ -45,13 +45,9 @@ def _outputs(columns: dict[str, np.ndarray]) -> tuple[np.ndarray, dict[str, np.n
     """Mask of runs with an outcome and the three outputs of those runs."""
     status = columns["status"].astype(str)
     keep = ~np.isin(status, rel.NO_OUTCOME_STATUSES)
-
-    def col(name):
-        return columns[name][keep]
-
     ok = status[keep] == "ok"
-    v_min, v_c, a_max, a_c = (col(n) for n in ("v_min_mps", "v_c_mps", "alpha_max_deg",
-                                               "alpha_c_deg"))
+    v_min, v_c, a_max, a_c = (columns[n][keep] for n in ("v_min_mps", "v_c_mps",
+                                                         "alpha_max_deg", "alpha_c_deg"))
     g = np.full(ok.size, rel.FAILED_FLIGHT_MARGIN)
     g[ok] = rel.limit_state(v_min[ok], v_c[ok], a_max[ok], a_c[ok], "ok")
     return keep, {"v_min_mps": v_min, "alpha_max_deg": a_max, "g": g}
