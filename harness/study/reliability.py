@@ -294,7 +294,8 @@ def run_reliability(scenario_name: str, overrides, options: ReliabilityOptions, 
                "limit_state": "g = min(1 - V_c/V_min, 1 - alpha_max/alpha_c); -1 for "
                               "ground_impact, non_finite and runs without outcome"}
     (out_dir / "reliability.json").write_text(json.dumps(summary, indent=2, default=float) + "\n")
-    plot_convergence(result, out_dir / "convergence.png", scenario_name)
+    plot_convergence(result, out_dir / "convergence.png",
+                     " ".join([scenario_name, *(f"--set {o}" for o in overrides)]))
     return summary
 
 
@@ -348,7 +349,7 @@ def plot_convergence(result, path: Path, title: str) -> None:
         ax.set_yscale("log")
     ax.set_xlabel("flights (evaluations of g)")
     ax.set_ylabel("probability (-)")
-    ax.set_title(f"{title}: {result.method} estimate, p = {result.p:.3g} "
+    ax.set_title(f"{title}\n{result.method} estimate, p = {result.p:.3g} "
                  f"[{result.ci_low:.3g}, {result.ci_high:.3g}]", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(loc="best", fontsize=9)
