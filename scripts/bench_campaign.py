@@ -15,20 +15,24 @@
    independent cores. For comparison the same CPU-time ratio is measured on a reference kernel
    that touches no memory (a pure-Python integer loop, 1 process against 2 at once);
 5. the projected wall time of a paper-size campaign (3000 runs) with 2 workers;
-6. the backends side by side (``--backends``, default jsbsim, native, native-compiled): one
-   campaign of ``--compare-runs`` paper-case runs (seed 1, the same draws) per backend on
+6. the backends side by side (``--backends``, default jsbsim, native): one campaign of
+   ``--compare-runs`` paper-case runs (seed 1, the same draws) per backend on
    ``--compare-workers`` workers, each in a fresh child process: wall time, CPU time of the
    whole process tree (user + system), CPU per run, the ratios to the first backend and the
-   peak memory (max RSS) of the largest worker. ``native-compiled`` runs twice: first with an
-   empty kernel cache (one worker compiles the kernels, the other waits for them), then with
-   the cache it left (workers load the machine code). Campaigns through
-   :func:`icerisk.campaign.runner.run_campaign`, i.e. without the CLI's JSBSim spot check.
+   peak memory (max RSS) of the largest worker. ``native`` runs twice: first with an empty
+   kernel cache (one worker compiles the kernels, the other waits for them), then with the
+   cache it left (workers load the machine code); then once more followed by the JSBSim
+   spot-check of ``--spot-check K`` of its runs, as ``icerisk campaign --backend native``
+   does (the row's figures include it). ``numpy-oracle`` is the numpy evaluator of the native
+   model (the compiled kernels' test oracle). Campaigns run through
+   :func:`icerisk.campaign.runner.run_campaign`.
 
 Items 3 and 4 are repeated for ``--rounds`` rounds (the machine's contention changes from
 minute to minute; 0 skips items 1-5); each round is printed, then the median of each figure.
 
 Usage: ``python scripts/bench_campaign.py [--runs N] [--frames F] [--rounds R]
-[--backends jsbsim,native-compiled] [--compare-runs N] [--compare-workers W]``.
+[--backends jsbsim,native,numpy-oracle] [--compare-runs N] [--compare-workers W]
+[--spot-check K]``.
 """
 
 from __future__ import annotations
@@ -50,6 +54,7 @@ from icerisk import scenario as scenario_mod  # noqa: E402
 from icerisk.campaign import sampling  # noqa: E402
 from icerisk.campaign.runner import PoolExecutor, run_campaign  # noqa: E402
 from icerisk.fdm.fly import CORE_CHANNELS, JSBSimBackend  # noqa: E402
+from icerisk.flight.backend import NUMPY_ORACLE  # noqa: E402
 from icerisk.flight.extremes import run_extremes  # noqa: E402
 from icerisk.flight.run_properties import engage_properties, run_properties  # noqa: E402
 
@@ -172,11 +177,17 @@ CAMPAIGN_PROBE = """
 import json, os, resource, sys, time
 from pathlib import Path
 from icerisk import scenario
+from icerisk.campaign import spotcheck
 from icerisk.campaign.runner import PoolExecutor, run_campaign
 backend, runs, workers, folder = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+checked = int(sys.argv[5])
 start = time.perf_counter()
-summary = run_campaign(scenario.load("paper-case"), runs, 1, Path(folder),
-                       PoolExecutor(backend, workers), backend, stream=open(os.devnull, "w"))
+paper = scenario.load("paper-case")
+executor = PoolExecutor(backend, workers)
+summary = run_campaign(paper, runs, 1, Path(folder), executor, backend,
+                       stream=open(os.devnull, "w"))
+if checked:
+    spotcheck.spot_check(Path(folder), paper, runs, 1, executor.with_backend("jsbsim"), k=checked)
 wall = time.perf_counter() - start
 own, children = (resource.getrusage(w) for w in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN))
 print(json.dumps({"wall_s": wall, "counts": summary.counts,
@@ -186,14 +197,19 @@ print(json.dumps({"wall_s": wall, "counts": summary.counts,
 """
 
 
+#: Labels of backend specs the benchmark accepts besides the command line's names.
+SPECS = {"numpy-oracle": NUMPY_ORACLE}
+
+
 def backend_campaign(backend: str, runs: int, workers: int, folder: Path,
-                     kernel_cache: Path | None = None) -> dict:
+                     kernel_cache: Path | None = None, spot_check: int = 0) -> dict:
     """One paper-case campaign (seed 1) of ``backend`` in a fresh child process.
 
     Returns its figures: wall s, CPU s of the process tree (this child, its pool workers, and
     the interpreter start), statuses, max RSS (MB) of the largest worker and of the parent.
     ``kernel_cache``: the compiled kernels' cache folder (``ICERISK_KERNEL_CACHE``, and
     ``NUMBA_CACHE_DIR`` below it: an empty one compiles the scalar functions too).
+    ``spot_check``: runs of the campaign flown again on JSBSim after it (0: none).
     """
     env = dict(os.environ)
     if kernel_cache is not None:  # the kernel module and all numba machine code
@@ -202,7 +218,8 @@ def backend_campaign(backend: str, runs: int, workers: int, folder: Path,
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     completed = subprocess.run(
-        [sys.executable, "-c", CAMPAIGN_PROBE, backend, str(runs), str(workers), str(folder)],
+        [sys.executable, "-c", CAMPAIGN_PROBE, SPECS.get(backend, backend), str(runs),
+         str(workers), str(folder), str(spot_check)],
         capture_output=True, text=True, check=True, env=env,
     )  # fmt: skip
     wall = time.perf_counter() - start
@@ -214,7 +231,7 @@ def backend_campaign(backend: str, runs: int, workers: int, folder: Path,
     return figures
 
 
-def compare_backends(backends: list[str], runs: int, workers: int) -> None:
+def compare_backends(backends: list[str], runs: int, workers: int, spot_check: int) -> None:
     """Print item 6 of the module docstring, one row as each campaign ends."""
     print(f"backends side by side: paper case, {runs} runs (seed 1), {workers} worker(s), "
           f"load average {os.getloadavg()[0]:.2f}; wall and CPU of the whole process tree "
@@ -226,11 +243,12 @@ def compare_backends(backends: list[str], runs: int, workers: int) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         cache = Path(tmp) / "kernels"
         for backend in backends:
-            passes = ([("empty kernel cache", cache), ("warm kernel cache", cache)]
-                      if backend == "native-compiled" else [("", None)])  # fmt: skip
-            for index, (label, folder_cache) in enumerate(passes):
+            passes = ([("empty kernel cache", cache, 0), ("warm kernel cache", cache, 0),
+                       (f"+ spot-check of {spot_check}", cache, spot_check)]
+                      if backend == "native" else [("", None, 0)])  # fmt: skip
+            for index, (label, folder_cache, checked) in enumerate(passes):
                 folder = Path(tmp) / f"{backend}-{index}"
-                f = backend_campaign(backend, runs, workers, folder, folder_cache)
+                f = backend_campaign(backend, runs, workers, folder, folder_cache, checked)
                 reference = reference or f
                 print(f"{f'{backend} {label}'.strip():<36}{f['process_wall_s']:>9.1f}"
                       f"{f['process_cpu_s']:>9.1f}{f['process_cpu_s'] / runs:>11.4f}"
@@ -248,19 +266,23 @@ def main() -> None:
                         help="frames for the per-frame timing (default 5000)")
     parser.add_argument("--rounds", type=int, default=3,
                         help="rounds of the scaling measurement (default 3; 0: skip items 1-5)")
-    parser.add_argument("--backends", default="jsbsim,native,native-compiled",
+    parser.add_argument("--backends", default="jsbsim,native",
                         help="comma-separated backends of item 6, the first is the reference "
-                             "of the ratios ('' skips it)")
+                             "of the ratios; numpy-oracle: the native model's numpy evaluator "
+                             "('' skips it)")
     parser.add_argument("--compare-runs", type=int, default=200,
                         help="runs per campaign of item 6 (default 200)")
     parser.add_argument("--compare-workers", type=int, default=2,
                         help="workers per campaign of item 6 (default 2)")
+    parser.add_argument("--spot-check", type=int, default=10,
+                        help="JSBSim spot-check runs of the last native campaign of item 6 "
+                             "(default 10, as icerisk campaign)")
     args = parser.parse_args()
     if args.rounds > 0:
         jsbsim_harness(args)
     backends = [b for b in args.backends.split(",") if b]
     if backends:
-        compare_backends(backends, args.compare_runs, args.compare_workers)
+        compare_backends(backends, args.compare_runs, args.compare_workers, args.spot_check)
 
 
 def jsbsim_harness(args) -> None:

@@ -1,4 +1,4 @@
-"""Aircraft-steps per second of JSBSim, the numpy native model and its compiled kernels.
+"""Aircraft-steps per second of JSBSim, the compiled native model and its numpy oracle.
 
 Measurements at dt = 0.02 s, transport747 at the study point, each flight measurement in a
 fresh child process (one core each, one after the other):
@@ -9,11 +9,11 @@ fresh child process (one core each, one after the other):
   entry point and are measured in the flights only;
 * ``flight`` (what a campaign costs): whole paper-case flights (icing ramp, faults, normal
   law, pilot in the loop, extremes) through the backends: JSBSim's ``JSBSimBackend`` flying
-  its runs one by one, the numpy simulator flying B draws at once, the compiled simulator
-  (``--backend native-compiled``) flying its runs draw by draw. Trim included; set-up (XML,
-  kernels) excluded and printed apart. Printed: aircraft-steps per second of flight time,
-  ratio to JSBSim, CPU time per aircraft-step and per flight, set-up CPU time and the peak
-  memory (max RSS) of the child process;
+  its runs one by one, the numpy simulator (the test oracle) flying B draws at once, the
+  compiled simulator (``--backend native``) flying its runs draw by draw. Trim included;
+  set-up (XML, kernels) excluded and printed apart. Printed: aircraft-steps per second of
+  flight time, ratio to JSBSim, CPU time per aircraft-step and per flight, set-up CPU time and
+  the peak memory (max RSS) of the child process;
 * ``compile``: the compiled kernels' set-up in a child process with an empty kernel cache
   (numba compiles them) and again with the cache it left (loaded): wall and CPU seconds of
   building the simulator (XML, code generation, compile or load) and the max RSS.
@@ -95,7 +95,7 @@ wall, cpu = time.perf_counter(), time.process_time()
 if backend == "jsbsim":
     from icerisk.fdm.fly import JSBSimBackend
     simulator = JSBSimBackend()
-elif backend == "native":
+elif backend == "numpy-oracle":
     from icerisk.native.simulation import NativeSimulator
     simulator = NativeSimulator()
 else:
@@ -160,7 +160,7 @@ def main(argv: list[str] | None = None) -> int:
     if not 1.0 <= args.flight_s <= 420.0:
         parser.error(f"--flight-s = {args.flight_s}: allowed range is 1..420 s")
     jsbsim_rate = jsbsim_steps_per_second(max(args.frames * 10, 1000))
-    results = {"airframe": {"jsbsim_steps_per_s": jsbsim_rate, "native": {}}}
+    results = {"airframe": {"jsbsim_steps_per_s": jsbsim_rate, "numpy": {}}}
     print(
         f"{'measurement':<12}{'backend':<10}{'batch':>8}{'aircraft-steps/s':>20}{'vs JSBSim':>12}"
     )
@@ -168,17 +168,17 @@ def main(argv: list[str] | None = None) -> int:
     for batch in batches:
         frames = args.frames if batch > 1 else args.frames * 4
         rate = native_steps_per_second(batch, frames)
-        results["airframe"]["native"][str(batch)] = {
+        results["airframe"]["numpy"][str(batch)] = {
             "steps_per_s": rate,
             "ratio": rate / jsbsim_rate,
         }
-        print(f"{'airframe':<12}{'native':<10}{batch:>8}{rate:>20.0f}{rate / jsbsim_rate:>12.2f}")
+        print(f"{'airframe':<12}{'numpy':<10}{batch:>8}{rate:>20.0f}{rate / jsbsim_rate:>12.2f}")
     print()
     print(f"{'measurement':<12}{'backend':<18}{'batch':>6}{'aircraft-steps/s':>18}"
           f"{'vs JSBSim':>10}{'CPU us/step':>12}{'CPU ms/flight':>14}{'setup CPU s':>12}"
           f"{'max RSS MB':>11}")
-    cases = [("jsbsim", "jsbsim", 20)] + [("native", f"native B={b}", b) for b in batches]
-    cases.append(("native-compiled", "native-compiled", args.compiled_runs))
+    cases = [("jsbsim", "jsbsim", 20)] + [("numpy-oracle", f"numpy B={b}", b) for b in batches]
+    cases.append(("native", "native (compiled)", args.compiled_runs))
     results["flight"] = {"duration_s": args.flight_s}
     reference = None
     for backend, label, runs in cases:
@@ -186,7 +186,7 @@ def main(argv: list[str] | None = None) -> int:
         reference = reference or figures["steps_per_s"]
         figures["ratio"] = figures["steps_per_s"] / reference
         results["flight"][label] = figures
-        batch = runs if backend == "native" else 1
+        batch = runs if backend == "numpy-oracle" else 1
         print(f"{'flight':<12}{label:<18}{batch:>6}{figures['steps_per_s']:>18.0f}"
               f"{figures['ratio']:>10.2f}{figures['cpu_per_step_s'] * 1e6:>12.2f}"
               f"{figures['cpu_per_flight_s'] * 1e3:>14.1f}{figures['setup_cpu_s']:>12.2f}"
@@ -194,7 +194,7 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         results["compile"] = {}
         for label in ("empty kernel cache", "warm kernel cache"):
-            figures = flight_probe("native-compiled", 1.0, 1, Path(tmp))
+            figures = flight_probe("native", 1.0, 1, Path(tmp))
             results["compile"][label] = figures
             print(f"{'compile':<12}{label:<30} simulator set-up {figures['setup_wall_s']:.2f} s "
                   f"wall, {figures['setup_cpu_s']:.2f} s CPU (of which kernels compiled or "

@@ -25,7 +25,7 @@ from icerisk.campaign.runner import (
     run_campaign,
 )
 from icerisk.campaign.store import ResultStore
-from icerisk.flight.backend import FlightResult, RunRecord, failed_record
+from icerisk.flight.backend import NUMPY_ORACLE, FlightResult, RunRecord, failed_record
 from icerisk.scenario import build
 
 TOY = "test_campaign:toy"
@@ -304,8 +304,12 @@ def test_batch_plan_gives_every_worker_work():
     assert batch_plan(TOY_BATCHED, 6, 2) == 3
     assert batch_plan(TOY_BATCHED, 3, 4) == 1
     assert batch_plan(TOY, 100, 2) == 1  # no preferred size: one run per call
-    assert batch_plan("native", 3000, 2) == 1500
-    assert batch_plan("native", 600, 2) == 300
+    # the numpy oracle amortises numpy's per-operation cost over big batches; the compiled
+    # model flies draw by draw and takes small batches, so the two workers' shares stay even
+    assert batch_plan(NUMPY_ORACLE, 3000, 2) == 1500
+    assert batch_plan(NUMPY_ORACLE, 600, 2) == 300
+    assert batch_plan("native", 3000, 2) == 50
+    assert batch_plan("native", 60, 2) == 30
 
 
 def test_batched_backend_gets_batches_and_failures_stay_per_run(tmp_path, monkeypatch):

@@ -1,5 +1,8 @@
 """Abnormal endings on both backends: ground contact of any part of the airframe, non-finite state.
 
+The native model is checked on both of its evaluators: the compiled kernels (``--backend
+native``) and the numpy model (their test oracle).
+
 References: the contact geometry against closed forms (a point ahead of the CG rises by
 L sin(theta), a wing tip falls by y sin(phi)); JSBSim's detection (ground-reaction forces)
 against the geometric height of the contact points recomputed from JSBSim's own recorded
@@ -19,6 +22,7 @@ from icerisk import paths
 from icerisk import scenario as sc
 from icerisk.campaign.sampling import resolved_runs
 from icerisk.flight import contacts
+from icerisk.flight.backend import NUMPY_ORACLE, make_backend
 from icerisk.flight.extremes import extremes_window_end_s
 
 DT_S = 0.02
@@ -40,11 +44,9 @@ def jsbsim():
     return JSBSimBackend()
 
 
-@pytest.fixture(scope="module")
-def native():
-    from icerisk.native import NativeBackend
-
-    return NativeBackend()
+@pytest.fixture(scope="module", params=["native", NUMPY_ORACLE], ids=["compiled", "numpy"])
+def native(request):
+    return make_backend(request.param)
 
 
 def resolve(sets, name="paper-case"):
@@ -238,10 +240,38 @@ def test_native_contacts_in_a_batch_end_like_jsbsim(jsbsim, native):
         assert abs(t_n - t_j) <= dh_m / sink_mps + DT_S + 1e-9, (t_j, t_n, dh_m, sink_mps)
 
 
-def test_non_finite_state_ends_both_backends_alike(jsbsim, native, monkeypatch):
+@pytest.mark.slow
+def test_a_nan_sensor_bias_ends_every_model_alike(jsbsim, monkeypatch):
+    """A NaN in the run's properties (the pitch-attitude bias, active from 2 s) reaches the
+    state through the displayed attitude, the pilot and the elevators. No model may fly on,
+    raise or see it at another frame: JSBSim, the compiled kernels and the numpy model end at
+    t = 2.00 s as non_finite, with frames 0..99 kept."""
+    from icerisk.fdm import fly as flight
+    from icerisk.flight import run_properties
+    from icerisk.native import compiled, simulation
+
+    real = run_properties.run_properties
+
+    def poisoned(scenario):
+        return {**real(scenario), "fault/theta/mode": 3.0, "fault/theta/onset-s": 2.0,
+                "fault/theta/bias-deg": math.nan}  # fmt: skip
+
+    for module in (flight, compiled, simulation):  # each backend's own import of it
+        monkeypatch.setattr(module, "run_properties", poisoned)
+    scenario = resolve(["scenario.duration_s=10"])
+    for backend in (jsbsim, make_backend("native"), make_backend(NUMPY_ORACLE)):
+        result = backend.fly([scenario], timeseries=True)[0]
+        assert result.record.status == "non_finite", backend
+        assert result.record.reason == "non-finite state at t = 2.00 s"
+        assert len(result.timeseries["time_s"]) == 100
+        assert np.all(np.isfinite(result.timeseries["airspeed_mps"]))
+
+
+def test_non_finite_step_ends_jsbsim_and_the_numpy_model_alike(jsbsim, monkeypatch):
     # The same fault on both: the state turns NaN at frame 100 (t = 2.00 s). JSBSim: the
-    # airspeed reading is NaN from frame 100 on; native: the integration step of frame 99
-    # returns a NaN state (x_100). Both must stop there, keep frames 0..99 and say so.
+    # airspeed reading is NaN from frame 100 on; the numpy model: the integration step of frame
+    # 99 returns a NaN state (x_100). Both must stop there, keep frames 0..99 and say so (the
+    # compiled kernels are held to the same ending by the NaN-bias test above).
     from icerisk.fdm import fly as flight
     from icerisk.native.model import FrameState, NativeAircraft
 
@@ -270,7 +300,7 @@ def test_non_finite_state_ends_both_backends_alike(jsbsim, native, monkeypatch):
     from icerisk.fdm.fly import JSBSimBackend
 
     j = JSBSimBackend(jsbsim.fdm).fly([scenario], timeseries=True)[0]
-    n = native.fly([scenario], timeseries=True)[0]
+    n = make_backend(NUMPY_ORACLE).fly([scenario], timeseries=True)[0]
     for result in (j, n):
         assert result.record.status == "non_finite" and result.record.extremes["non_finite"]
         assert result.record.reason == "non-finite state at t = 2.00 s"

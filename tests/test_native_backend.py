@@ -10,7 +10,7 @@ import pytest
 from icerisk import scenario
 from icerisk.campaign import sampling
 from icerisk.cli.main import main
-from icerisk.flight.backend import STATUSES, make_backend
+from icerisk.flight.backend import NUMPY_ORACLE, STATUSES, make_backend
 from icerisk.native import batch_size
 
 
@@ -34,9 +34,9 @@ def test_extremes_in_chunks_equal_the_whole_batch(monkeypatch):
     from icerisk.native import simulation
 
     runs = paper_runs(5, duration_s=4.0)
-    whole = make_backend("native").fly(runs)
+    whole = make_backend(NUMPY_ORACLE).fly(runs)
     monkeypatch.setattr(simulation, "EXTREMES_CHUNK", 2)
-    chunked = make_backend("native").fly(runs)
+    chunked = make_backend(NUMPY_ORACLE).fly(runs)
     for a, b in zip(whole, chunked, strict=True):
         assert a.record.extremes == b.record.extremes
         assert a.record.status == b.record.status

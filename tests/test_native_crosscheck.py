@@ -6,7 +6,9 @@ JSBSim runs in a child process (one FGFDMExec per process) through
 evaluates every model once at it.
 The stub airframe ``tests/jsbsim/aircraft/native_stub`` exercises every path (offset CG and
 reference point, product of inertia, point mass, fuel, tilted and toed engines, six axes);
-the transport747 grid adds icing, surface deflections, flaps, gear and stability-axis moments.
+the transport747 grid adds icing, surface deflections, flaps, gear and stability-axis moments,
+and is checked on both evaluators of the native model: the numpy one and the compiled kernels
+(``--backend native``).
 """
 
 from __future__ import annotations
@@ -312,6 +314,44 @@ def test_aircraft_coefficients_and_loads_equal_jsbsim(aircraft, aircraft_referen
     for name, value in zip(
         AERO_LOADS, [*loads.force_body_lbf, *loads.moment_body_lbft], strict=True
     ):
+        scale = np.max(np.abs(jsb[name])) + 1.0
+        error = np.max(np.abs(value - jsb[name])) / scale
+        assert error < 1e-10, f"{name}: error {error:.2e} of the largest value"
+
+
+@pytest.mark.slow
+def test_compiled_aircraft_coefficients_and_loads_equal_jsbsim(aircraft_reference):
+    """The compiled kernels on the same 80 states: every aerodynamic function (``aero_eval``)
+    and the body forces and moments of the state derivative (``derivative_at_condition``)."""
+    from icerisk.native.compiled import CompiledSimulator
+
+    jsb, inputs, functions = aircraft_reference
+    compiled = CompiledSimulator()
+    kernels, slots = compiled.kernels, compiled.layout["a"]
+    arm = np.ascontiguousarray(compiled.airframe.body_arm_ft(compiled.airframe.aero_rp_in))
+    # a probe of the derivative: unit mass and inertia, no gravity, thrust, velocity or rates,
+    # so that the velocity and rate derivatives are the aerodynamic body force and moment
+    x = np.zeros(eom.STATE_SIZE)
+    x[6] = 1.0
+    unit, none = np.eye(3), np.zeros(3)
+    worst = dict.fromkeys(functions, 0.0)
+    body = np.empty((len(AERO_LOADS), jsb[AERO_LOADS[0]].size))
+    out = np.empty(eom.STATE_SIZE)
+    for i in range(body.shape[1]):
+        a = np.zeros(kernels.N_A)
+        for name in inputs:
+            a[slots[xmlfunc.canonical_name(name)]] = jsb[name][i]
+        kernels.aero_eval(a)
+        for name in functions:
+            error = abs(a[slots[name]] - jsb[name][i]) / max(abs(jsb[name][i]), 1.0)
+            worst[name] = max(worst[name], error)
+        kernels.derivative_at_condition(x, a, 1.0, unit, unit, arm, none, none, 0.0, out)
+        body[:, i] = [*out[3:6], *out[10:13]]
+    # the same tables and products as JSBSim in double precision: round-off, as for the numpy
+    # evaluator above
+    bad = {name: f"{error:.2e}" for name, error in worst.items() if error >= 1e-11}
+    assert not bad, f"{len(bad)} of {len(functions)} functions differ: {bad}"
+    for name, value in zip(AERO_LOADS, body, strict=True):
         scale = np.max(np.abs(jsb[name])) + 1.0
         error = np.max(np.abs(value - jsb[name])) / scale
         assert error < 1e-10, f"{name}: error {error:.2e} of the largest value"

@@ -56,6 +56,17 @@ def test_standard_atmosphere_rejects_bad_altitude():
         atmosphere.standard_atmosphere([1000.0, math.nan])
     with pytest.raises(ValueError, match="within"):
         atmosphere.standard_atmosphere(90_000.0)
+    with pytest.raises(ValueError, match="within"):  # a NaN beside it does not hide it
+        atmosphere.standard_atmosphere([90_000.0, math.nan], nan_for_non_finite=True)
+
+
+def test_standard_atmosphere_of_a_diverged_draw_is_nan():
+    """In a batch, a non-finite altitude gives NaN air and leaves the other draws exact."""
+    air = atmosphere.standard_atmosphere([1000.0, math.nan], nan_for_non_finite=True)
+    alone = atmosphere.standard_atmosphere(1000.0)
+    for name in ("temperature_k", "pressure_pa", "density_kgpm3", "speed_of_sound_mps"):
+        got = getattr(air, name)
+        assert got[0] == getattr(alone, name) and math.isnan(got[1]), name
 
 
 def make_state(u=0.0, v=0.0, w=0.0, phi=0.0, theta=0.0, psi=0.0, p=0.0, q=0.0, r=0.0):

@@ -5,7 +5,8 @@ JSBSim flies the transport747 (child process, one FGFDMExec) from a trim with th
 engaged, a column doublet, an icing ramp and, from t = 4 s, an AOA bias and a jammed left
 elevator. Each frame it records every property the control system reads from outside itself
 and every value the components compute. The native :class:`ControlSystem` is then run on the
-recorded inputs, frame by frame, and must compute the same values.
+recorded inputs, frame by frame, and must compute the same values; so must the compiled
+control system (``fcs_run`` of the kernels generated from the same files, ``--backend native``).
 """
 
 from __future__ import annotations
@@ -130,6 +131,57 @@ def fly_native(system, inputs, data, channel_dt_s):
     return results
 
 
+def fly_compiled(kernels, slots, inputs, data):
+    """:func:`fly_native` on the compiled kernels' ``fcs_run`` (one property vector ``p``)."""
+    p = np.zeros(kernels.N_P)
+    s = np.zeros(kernels.N_S)
+
+    def put(name, value):
+        name = canonical_name(name)
+        if name in slots:  # a property no component reads has no slot
+            p[slots[name]] = value
+
+    for values in (load_systems_defaults(), aircraft.configuration_properties(), RUN):
+        for name, value in values.items():
+            put(name, value)
+    rows = data["inputs"]
+
+    def load(row, names):
+        for name in names:
+            put(name, row[inputs.index(name)])
+
+    load(rows[0], inputs)
+    put("simulation/sim-time-sec", rows[0][-1])
+    for _ in range(2):
+        kernels.fcs_run(p, s, DT_S, True)
+    put("fcs/fbw/engaged", 1.0)
+    results = []
+    for k in range(FRAMES):
+        load(rows[k + 1], STATE_INPUTS + COMMAND_INPUTS)
+        load(rows[k], AUXILIARY_INPUTS)
+        put("simulation/sim-time-sec", rows[k][-1] + DT_S)
+        put("pilot/column-norm", data["columns"][k])
+        kernels.fcs_run(p, s, DT_S, False)
+        results.append({name: float(p[slot]) for name, slot in slots.items()})
+    return results
+
+
+def load_systems_defaults() -> dict[str, float]:
+    """The declared property values of the aircraft's system files."""
+    root = paths.jsbsim_root() / "systems"
+    return load_systems([root / f"{name}.xml" for name in SYSTEMS]).defaults
+
+
+def _worst_errors(results, outputs, reference) -> dict[str, float]:
+    """Largest |ours - JSBSim| of each output, relative to max(its range, 1)."""
+    worst = {}
+    for j, name in enumerate(outputs):
+        ours = np.array([row[name] for row in results])
+        scale = max(np.max(np.abs(reference[:, j])), 1.0)
+        worst[name] = float(np.max(np.abs(ours - reference[:, j])) / scale)
+    return worst
+
+
 def test_every_system_component_is_inside_the_native_model(system):
     assert len(system.components) > 100
     assert {c.kind for c in system.components} >= {"actuator", "pid", "switch", "fcs_function"}
@@ -140,17 +192,29 @@ def test_control_system_equals_jsbsim_frame_by_frame(system, recording):
     inputs, outputs, data = recording
     results = fly_native(system, inputs, data, DT_S)
     reference = np.array(data["outputs"])
-    worst = {}
-    for j, name in enumerate(outputs):
-        ours = np.array([row[name] for row in results])
-        scale = max(np.max(np.abs(reference[:, j])), 1.0)
-        worst[name] = float(np.max(np.abs(ours - reference[:, j])) / scale)
+    worst = _worst_errors(results, outputs, reference)
     bad = {name: f"{error:.2e}" for name, error in worst.items() if error > 1e-9}
     # same component formulas in double precision: round-off relative to each signal's range
     assert not bad, f"{len(bad)} of {len(outputs)} signals differ: {bad}"
     # the run exercised the law, the faults and the icing ramp
     column = outputs.index("fcs/elevator-left-pos-deg")
     assert np.ptp(reference[:, column]) > 5.0
+
+
+@pytest.mark.slow
+def test_compiled_control_system_equals_jsbsim_frame_by_frame(recording):
+    from icerisk.native.compiled import CompiledSimulator
+
+    inputs, outputs, data = recording
+    compiled = CompiledSimulator()
+    slots = compiled.layout["p"]
+    assert set(outputs) <= set(slots)  # every signal JSBSim computes has a compiled slot
+    results = fly_compiled(compiled.kernels, slots, inputs, data)
+    worst = _worst_errors(results, outputs, np.array(data["outputs"]))
+    bad = {name: f"{error:.2e}" for name, error in worst.items() if error > 1e-9}
+    # the generated code evaluates the same formulas in double precision: round-off
+    assert not bad, f"{len(bad)} of {len(outputs)} signals differ: {bad}"
+    assert len(outputs) > 100
 
 
 AUTOPILOT_INPUTS = {"sensors/airspeed-mps": 118.0, "sensors/theta-deg": -1.0,

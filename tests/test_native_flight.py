@@ -1,4 +1,8 @@
-"""Cross-model tests of whole flights: native backend against the JSBSim backend.
+"""Cross-model tests of whole flights: the native model against the JSBSim backend.
+
+Each test runs on both evaluators of the native model: the compiled kernels (``--backend
+native``) and the numpy model (their test oracle), so neither agrees with JSBSim only through
+the other.
 
 Both fly the same resolved scenario through the same XML (aircraft, engines, systems) and the
 same pilot model. Differences come from
@@ -27,7 +31,11 @@ import numpy as np
 import pytest
 
 from icerisk import scenario
+from icerisk.native.compiled import CompiledSimulator
 from icerisk.native.simulation import NativeSimulator
+
+SIMULATORS = pytest.mark.parametrize("simulator", [CompiledSimulator, NativeSimulator],
+                                     ids=["compiled", "numpy"])
 
 OMEGA_EARTH_RAD_S = 7.292115e-5
 EQUATORIAL_RADIUS_FT = 20925646.32546
@@ -72,10 +80,11 @@ def apparent_gravity_fps2(jsbsim_gravity, altitude_m, airspeed_mps):
 
 
 @pytest.mark.slow
-def test_trims_agree(jsbsim_flight):
+@SIMULATORS
+def test_trims_agree(jsbsim_flight, simulator):
     # the trim does not depend on the duration: fly two frames only
     run = scenario.load("paper-case", [*OVERRIDES, "scenario.duration_s=0.04"]).resolve()
-    native = NativeSimulator().fly([run])[0].trim
+    native = simulator().fly([run])[0].trim
     jsb = jsbsim_flight["trim"]
     # left: the curvature term (0.02 % of the weight, 0.002 deg of alpha), the atmosphere
     # constants (2e-5) and JSBSim's trim tolerance (1e-3 ft/s^2 in wdot, 3e-5 g)
@@ -85,11 +94,12 @@ def test_trims_agree(jsbsim_flight):
 
 
 @pytest.mark.slow
-def test_paper_case_flight_agrees_over_the_whole_flight(jsbsim_flight):
+@SIMULATORS
+def test_paper_case_flight_agrees_over_the_whole_flight(jsbsim_flight, simulator):
     """Icing ramp, AOA bias and left elevator jam at 10 s, pilot in the loop: 30 s."""
     run = scenario.load("paper-case", OVERRIDES).resolve()
     gravity = apparent_gravity_fps2(jsbsim_flight["gravity"], 3000.0, 120.0)
-    native = NativeSimulator(gravity_fps2=gravity).fly([run], timeseries=True)[0]
+    native = simulator(gravity_fps2=gravity).fly([run], timeseries=True)[0]
     ours, theirs = native.timeseries, {k: np.array(v) for k, v in jsbsim_flight["series"].items()}
     assert native.record.status == "ok"
     n = min(ours["time_s"].size, theirs["time_s"].size)

@@ -14,10 +14,11 @@ import numpy as np
 import pytest
 
 from icerisk import scenario as sc
-from icerisk.flight.backend import make_backend
+from icerisk.flight.backend import NUMPY_ORACLE, make_backend
 from icerisk.pilot import ScalarPilot
 
-BACKENDS = ("jsbsim", "native")
+#: JSBSim, the compiled native model (``--backend native``) and its numpy oracle
+BACKENDS = ("jsbsim", "native", NUMPY_ORACLE)
 BIAS = ["icing.eta_final=0.0", "faults.aoa.mode=none", "faults.elevator_left.mode=none",
         "faults.theta.mode=bias", "faults.theta.value_deg=2", "faults.theta.onset_s=5"]
 

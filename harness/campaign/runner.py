@@ -143,7 +143,8 @@ def batch_plan(spec: str, n_runs: int, workers: int) -> int:
 
     Examples
     --------
-    3000 native runs on 2 workers: 1500 (the preferred size); 600 on 2 workers: 300 each.
+    3000 native runs on 2 workers: 50 (the compiled model's preferred size); 60 on 2 workers:
+    30 each.
     """
     share = -(-max(n_runs, 1) // max(workers, 1))
     return max(1, min(batch_size_of(spec), share))

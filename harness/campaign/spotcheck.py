@@ -1,6 +1,6 @@
 """JSBSim spot-check of a campaign flown on a native backend.
 
-JSBSim stays the reference: whenever a campaign runs on ``native`` or ``native-compiled``, a
+JSBSim stays the reference: whenever a campaign runs on the ``native`` backend, a
 seeded random sample of its runs is flown again on JSBSim with the same draws and the per-draw
 differences of V_min and alpha_max (and of the status) are written to ``spotcheck.json`` in the
 campaign folder and printed, so that a user of the fast path sees that it still agrees. The same

@@ -17,7 +17,7 @@ from pathlib import Path
 from icerisk.campaign import sampling
 
 #: Flight models a sub-command can fly on.
-BACKENDS = ("jsbsim", "native", "native-compiled")
+BACKENDS = ("jsbsim", "native")
 #: Largest --runs accepted (see :data:`icerisk.campaign.sampling.MAX_RUNS`).
 MAX_RUNS = sampling.MAX_RUNS
 #: Largest --workers accepted.
@@ -91,8 +91,9 @@ def add_overrides(parser: argparse.ArgumentParser) -> None:
 def add_backend(parser: argparse.ArgumentParser) -> None:
     """Add ``--backend jsbsim|native``."""
     parser.add_argument("--backend", default="jsbsim", choices=BACKENDS,
-                        help="flight model (default jsbsim, the reference; native: the numpy "
-                             "model; native-compiled: its numba kernels, needs icerisk[fast])")
+                        help="flight model (default jsbsim, the reference; native: the "
+                             "independent native model, compiled from the same XML, about 10x "
+                             "faster)")
 
 
 def add_execution(parser: argparse.ArgumentParser) -> None:

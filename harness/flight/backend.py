@@ -8,8 +8,9 @@ scenario, in order, whose :class:`RunRecord` has the fields of docs/interfaces.m
 raises for one bad run: a trim failure or an exception of one run is that run's status.
 
 Backends are named by a *spec* string, so a worker process can build its own: ``"jsbsim"``,
-``"native"`` (the numpy model), ``"native-compiled"`` (its numba kernels, generated from the same
-XML), or ``"package.module:factory"`` (a callable returning a backend; used by tests).
+``"native"`` (the native model as numba kernels generated from the same XML), or
+``"package.module:factory"`` (a callable returning a backend). The numpy evaluator of the native
+model, the test oracle of the kernels, is :data:`NUMPY_ORACLE`; it is not a user-facing backend.
 """
 
 from __future__ import annotations
@@ -135,10 +136,11 @@ class Backend(Protocol):
 
 BACKENDS = {
     "jsbsim": "icerisk.fdm.fly:JSBSimBackend",
-    "native": "icerisk.native:NativeBackend",
-    # the same native model as numba kernels generated from the same XML (needs numba)
-    "native-compiled": "icerisk.native.compiled:compiled_backend",
+    "native": "icerisk.native.compiled:CompiledBackend",
 }
+#: Spec of the numpy evaluator of the native model (batched over draws), against which the
+#: compiled kernels are tested; tests and benchmarks fly it, the command line does not.
+NUMPY_ORACLE = "icerisk.native:NativeBackend"
 
 
 def resolve_factory(spec: str):
@@ -147,8 +149,7 @@ def resolve_factory(spec: str):
     Raises
     ------
     ValueError
-        If the spec is unknown or the backend is not available (e.g. the native model is not
-        written yet).
+        If the spec is unknown or its module cannot be imported.
     """
     target = BACKENDS.get(spec, spec)
     if ":" not in target:

@@ -70,7 +70,7 @@ def geopotential_altitude_m(altitude_m):
     return altitude_m * EARTH_RADIUS_GEOPOTENTIAL_M / (EARTH_RADIUS_GEOPOTENTIAL_M + altitude_m)
 
 
-def standard_atmosphere(altitude_m) -> AirState:
+def standard_atmosphere(altitude_m, nan_for_non_finite: bool = False) -> AirState:
     """Temperature, pressure, density and speed of sound of the 1976 standard atmosphere.
 
     Parameters
@@ -78,6 +78,9 @@ def standard_atmosphere(altitude_m) -> AirState:
     altitude_m : float or numpy.ndarray
         Geometric altitude above mean sea level (m), -5 km .. 86 km (below sea level the
         first layer is extended).
+    nan_for_non_finite : bool, optional
+        Give NaN values for a non-finite altitude instead of raising (a diverged draw of a
+        batch, which the simulation then ends as ``non_finite``).
 
     Returns
     -------
@@ -87,19 +90,30 @@ def standard_atmosphere(altitude_m) -> AirState:
     Raises
     ------
     ValueError
-        If an altitude is outside [-5000, 86000] m or not finite.
+        If an altitude is outside [-5000, 86000] m, or not finite (unless
+        ``nan_for_non_finite``).
     """
     altitude_m = np.asarray(altitude_m, dtype=float)
-    if not np.all(np.isfinite(altitude_m)) or np.any((altitude_m < -5e3) | (altitude_m > 86e3)):
+    finite = np.isfinite(altitude_m)
+    if nan_for_non_finite:
+        altitude_m = np.where(finite, altitude_m, np.nan)
+    elif not np.all(finite):
+        raise ValueError("standard_atmosphere: altitude_m must be finite and within "
+                         f"[-5000, 86000] m, got {np.count_nonzero(~finite)} non-finite")
+    with np.errstate(invalid="ignore"):  # NaN compares False: only finite ones are refused
+        outside = (altitude_m < -5e3) | (altitude_m > 86e3)
+    if np.any(outside):
         raise ValueError(
             "standard_atmosphere: altitude_m must be finite and within [-5000, 86000] m, got "
-            f"min {np.min(altitude_m):.6g}, max {np.max(altitude_m):.6g}"
+            f"min {np.nanmin(altitude_m):.6g}, max {np.nanmax(altitude_m):.6g}"
         )
-    h = np.minimum(geopotential_altitude_m(altitude_m), _TOP_H_M)
+    h = np.minimum(geopotential_altitude_m(np.where(finite, altitude_m, 0.0)), _TOP_H_M)
     layer = np.clip(np.searchsorted(_BASE_H_M, h, side="right") - 1, 0, _BASE_H_M.size - 1)
     temperature, pressure = _layer_state(
         _BASE_T_K[layer], _BASE_P_PA[layer], _LAPSE_K_PER_M[layer], h - _BASE_H_M[layer]
     )
+    temperature = np.where(finite, temperature, np.nan)
+    pressure = np.where(finite, pressure, np.nan)
     density = pressure / (R_AIR_J_PER_KG_K * temperature)
     sound = np.sqrt(GAMMA_AIR * R_AIR_J_PER_KG_K * temperature)
     return AirState(temperature, pressure, density, sound)
@@ -116,13 +130,14 @@ class AirStateImperial:
     density_ratio: np.ndarray
 
 
-def standard_atmosphere_ft(altitude_ft) -> AirStateImperial:
+def standard_atmosphere_ft(altitude_ft, nan_for_non_finite: bool = False) -> AirStateImperial:
     """:func:`standard_atmosphere` with the altitude in ft and the results in JSBSim units.
 
     Returns temperature (Rankine), pressure (lbf/ft^2), density (slug/ft^3), speed of sound
     (ft/s) and density ratio rho / rho_SL (dimensionless).
     """
-    air = standard_atmosphere(np.asarray(altitude_ft, dtype=float) * M_PER_FT)
+    air = standard_atmosphere(np.asarray(altitude_ft, dtype=float) * M_PER_FT,
+                              nan_for_non_finite)
     sea_level_density = _SEA_LEVEL_P_PA / (R_AIR_J_PER_KG_K * _SEA_LEVEL_T_K)
     return AirStateImperial(
         temperature_r=air.temperature_k * RANKINE_PER_KELVIN,

@@ -84,7 +84,7 @@ def flight_condition(
     vt = np.sqrt(uw2 + v * v)
     alpha = np.arctan2(w, u)
     beta = np.arctan2(v, np.sqrt(uw2))
-    air = standard_atmosphere_ft(altitude_ft)
+    air = standard_atmosphere_ft(altitude_ft, nan_for_non_finite=True)
     phi, theta, psi = eom.euler_from_quaternion(state[eom.QUATERNION])
     half_over_v = 0.5 / np.maximum(vt, 1e-6)
     h_over_b = altitude_ft / airframe.span_ft

@@ -462,8 +462,6 @@ class NativeWindowBackend(WindowBackend):
 WINDOW_BACKENDS = {
     "jsbsim": "icerisk.window.run:jsbsim_window_backend",
     "native": "icerisk.window.run:NativeWindowBackend",
-    # windows need the channels of the numpy model's batches: the compiled path flies them there
-    "native-compiled": "icerisk.window.run:NativeWindowBackend",
 }
 
 
