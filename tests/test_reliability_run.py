@@ -188,3 +188,32 @@ def test_a_saltelli_design_on_a_fast_backend_is_spot_checked(toy_file, tmp_path,
     assert result["spot_check"]["n_checked"] == 3
     assert result["spot_check"]["max_abs_diff"] == {"v_min_mps": 0.0, "alpha_max_deg": 0.0}
     assert (tmp_path / "s" / "campaign" / SPOTCHECK).is_file()
+
+
+@pytest.mark.parametrize("command", ["reliability", "sensitivity"])
+def test_json_output_is_strict_json_when_a_figure_is_nan(command, tmp_path, capsys,
+                                                          monkeypatch):
+    """A run without a failure has p = 0 and an undefined CoV (NaN): ``--json`` prints it as
+    null (``json.dumps`` would print ``NaN``, which no strict JSON reader accepts)."""
+    from icerisk.cli.main import main
+
+    nan = float("nan")
+    if command == "reliability":
+        monkeypatch.setattr(drv, "run_reliability", lambda *a, **k: {"p": 0.0, "cov": nan})
+        args = ["reliability", "paper-case", "--out", str(tmp_path / "r"), "--json"]
+    else:
+        monkeypatch.setattr(sensitivity_drv, "from_design",
+                            lambda *a, **k: {"indices": {"v_min_mps": {"first": [nan]}}})
+        monkeypatch.setattr(sensitivity_drv, "write", lambda result, out: [])
+        args = ["sensitivity", "paper-case", "--runs", "16", "--out", str(tmp_path / "s"),
+                "--json"]
+    assert main(args) == 0
+
+    def refuse(constant):
+        raise ValueError(f"not strict JSON: {constant}")
+
+    printed = json.loads(capsys.readouterr().out, parse_constant=refuse)
+    if command == "reliability":
+        assert printed == {"p": 0.0, "cov": None}
+    else:
+        assert printed["indices"]["v_min_mps"]["first"] == [None]

@@ -56,7 +56,13 @@ def emit(args: argparse.Namespace, lines, summary: dict) -> None:
     if text:
         print(text, file=sys.stderr if as_json else sys.stdout)
     if as_json:
-        print(json.dumps(_plain(summary), sort_keys=True, allow_nan=False))
+        print(json_text(summary))
+
+
+def json_text(summary: dict) -> str:
+    """``summary`` as strict JSON (NaN and inf as null, NumPy scalars as numbers, sorted keys),
+    the form every ``--json`` prints."""
+    return json.dumps(_plain(summary), sort_keys=True, allow_nan=False)
 
 
 def _plain(value):

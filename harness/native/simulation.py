@@ -38,7 +38,7 @@ import numpy as np
 from icerisk import aircraft, envelope, paths, xmlfunc
 from icerisk.flight import contacts as ground
 from icerisk.flight.backend import FlightResult, RunRecord, failed_record
-from icerisk.flight.extremes import extremes, extremes_window_end_s, stall_limits
+from icerisk.flight.extremes import REQUIRED, extremes, extremes_window_end_s, stall_limits
 from icerisk.flight.run_properties import engage_properties, run_properties
 from icerisk.native import dynamics, eom
 from icerisk.native.airframe import load_airframe
@@ -508,7 +508,11 @@ class NativeSimulator:
         parts = []
         for start in range(0, valid.size, EXTREMES_CHUNK):
             chunk = valid[start : start + EXTREMES_CHUNK]
-            batch = {name: values[:, chunk].astype(float) for name, values in data.items()}
+            # a run of draws is a slice, a cheaper copy than gathering the columns
+            run = chunk.size and chunk[-1] - chunk[0] + 1 == chunk.size
+            columns = slice(chunk[0], chunk[-1] + 1) if run else chunk
+            batch = {name: data[name][:, columns].astype(float)
+                     for name in REQUIRED if name != "time_s"}
             batch["time_s"] = np.broadcast_to(
                 (np.arange(n_frames) * dt)[:, None], (n_frames, chunk.size)
             )

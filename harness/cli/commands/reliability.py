@@ -4,7 +4,6 @@ Monte-Carlo on the simulator, with its reliability index and a convergence plot.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 from icerisk.cli import options
@@ -62,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"icerisk reliability: {error}", file=sys.stderr)
         return 2
     if args.json:
-        print(json.dumps(summary, default=float))
+        print(options.json_text(summary))
         return 0
     print(f"{summary['method']}: p = {summary['p']:.4g} [{summary['ci_low']:.4g}, "
           f"{summary['ci_high']:.4g}], CoV {summary['cov']:.3g}, beta {summary['beta']:.3g}, "

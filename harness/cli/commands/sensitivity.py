@@ -4,7 +4,6 @@ inputs, from a Saltelli design flown now or from a finished campaign at no extra
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -56,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"icerisk sensitivity: {error}", file=sys.stderr)
         return 2
     if args.json:
-        print(json.dumps(result, default=float))
+        print(options.json_text(result))
         return 0
     for name, idx in result["indices"].items():
         if idx is None:
