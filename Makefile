@@ -43,34 +43,12 @@ browser:
 		     "the browser test will be skipped"; \
 	fi
 
-# Mutation testing (mutmut, in place, one module at a time with only the tests that cover it;
-# docs/testing.md has the scores). MUTATE=<module> runs one entry of the list below.
-MUTATION_TARGETS := \
-	stats/risk.py:tests/test_stats_risk.py \
-	harness/flight/extremes.py:tests/test_fly.py \
-	harness/pilot.py:tests/test_pilot.py \
-	harness/campaign/store.py:tests/test_store.py \
-	stats/describe.py:tests/test_stats_describe_twosample.py \
-	stats/twosample.py:tests/test_stats_describe_twosample.py \
-	stats/gof.py:tests/test_stats_gof.py \
-	stats/marginals.py:tests/test_stats_marginals.py \
-	stats/copulas.py:tests/test_stats_copulas.py \
-	stats/analysis.py:tests/test_stats_analysis.py \
-	stats/profile.py:tests/test_stats_profile.py \
-	harness/fdm/fly.py:tests/test_fly.py
-MUTATE ?=
+# Mutation testing (mutmut, in place, one module at a time with only the tests that cover it,
+# on the functions scripts/mutation.py selects in large modules; docs/testing.md has the
+# scores). MUTATE=<module> runs one target (`python scripts/mutation.py --list`).
 mutation: $(STAMP)
-	$(BIN)/pip install --quiet "mutmut>=2.4,<3"
-	@for target in $(MUTATION_TARGETS); do \
-		module=$${target%%:*}; tests=$${target#*:}; \
-		if [ -n "$(MUTATE)" ] && [ "$(MUTATE)" != "$$module" ]; then continue; fi; \
-		echo "== $$module ($$tests)"; rm -f .mutmut-cache; \
-		OPENBLAS_NUM_THREADS=1 JSBSIM_DEBUG=0 MPLBACKEND=Agg $(BIN)/mutmut run \
-			--paths-to-mutate $$module --simple-output \
-			--runner "$(BIN)/python -m pytest -x -q -p no:randomly -p no:cacheprovider $$tests" \
-			> /dev/null || true; \
-		$(BIN)/mutmut show all; \
-	done
+	$(BIN)/pip install --quiet "mutmut[patch]>=2.4,<3"
+	$(BIN)/python scripts/mutation.py $(if $(MUTATE),--module $(MUTATE))
 
 lint: $(STAMP)
 	$(BIN)/ruff check harness stats tests scripts
