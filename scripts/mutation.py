@@ -68,11 +68,15 @@ TARGETS = (
     Target("stats/selection.py", ("tests/test_stats_selection.py",)),
     Target("stats/caveats.py", ("tests/test_stats_caveats.py",)),
     Target("stats/marginals.py", ("tests/test_stats_marginals.py",),
-           ("check_family", "_split", "_gev_y", "fit_params", "cdf", "ppf", "sample")),
+           ("check_family", "_split", "_gev_y", "fit_params", "cdf", "ppf", "sample",
+            "logpdf", "gev_lmoment_start", "fit_gumbel", "fit_weibull", "loglik")),
     Target("stats/copulas.py", ("tests/test_stats_copulas.py",),
            ("_gaussian_cdf", "_frank_cdf_negative", "_frank_cdf", "_clayton_cdf",
             "_gumbel_cdf", "_joe_cdf", "theta_from_tau", "_to_base", "_rotated_cdf",
-            "Copula.cdf", "Copula.sample", "Copula.kendall_tau", "_fit_checked")),
+            "Copula.cdf", "Copula.sample", "Copula.kendall_tau", "_fit_checked",
+            "_gaussian_logpdf", "_frank_logpdf", "_clayton_log_sum", "_clayton_logpdf",
+            "_gumbel_parts", "_gumbel_logpdf", "_joe_parts", "_joe_logpdf", "_gaussian_sample",
+            "_frank_sample", "_clayton_sample", "_conditional_inversion", "fit")),
     Target("stats/analysis.py", ("tests/test_stats_analysis.py",),
            ("_limit", "orient", "_check_excluded", "_risk_records", "_risks")),
     Target("stats/reliability.py", ("tests/test_stats_reliability.py", "-m", "not slow"),
@@ -87,10 +91,13 @@ TARGETS = (
     Target("harness/campaign/store.py", ("tests/test_store.py",)),
     Target("harness/fdm/fly.py",
            ("tests/test_fly.py", "tests/test_ground_contact.py", "-k",
-            "ground_impact_ends or non_finite_state_ends or undisturbed_flight_holds or "
+            "ground_impact_ends or non_finite_state_ends or non_finite_step_ends or "
+            "undisturbed_flight_holds or "
             "dive_ends_at_the_first_contact"),
-           ("JSBSimBackend._first_contact", "text:isfinite(", "text:non_finite",
-            "text:ground_impact", "text:frames.shape[0] == 0")),
+           ("JSBSimBackend._first_contact", "text:frames.shape[0] == 0",
+            'text:status, reason, k = "ok"', "text:for k in range(n_frames):",
+            "text:isfinite(vt", "text:non_finite", "text:agl <= 0.0", "text:ground_impact",
+            "text:impact_reason(", "text:if k == n_frames - 1:")),
 )
 
 

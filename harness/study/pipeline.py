@@ -195,7 +195,6 @@ def run_study(options: StudyOptions, out_dir: Path, stream: TextIO | None = None
             outcome.spot_check = spotcheck.spot_check(
                 out_dir / "campaign", scenario, options.runs, options.seed,
                 executor.with_backend("jsbsim"), k=options.spot_check)
-            print(f"[study] {spotcheck.summary_line(outcome.spot_check)}", file=stream)
     with _timed(outcome, "statistics", stream):
         try:
             outcome.analysis = analyze_campaign(out_dir / "campaign", out_dir / "analysis",

@@ -284,9 +284,10 @@ def run_reliability(scenario_name: str, overrides, options: ReliabilityOptions, 
     store.close()
     check = None
     if backend != "jsbsim" and spot_check:
+        print(f"[reliability] JSBSim spot-check of {spot_check} flights ...", file=stream,
+              flush=True)  # the result is in the summary
         check = spotcheck.spot_check_stored(out_dir, loaded, keys, options.seed,
                                             executor.with_backend("jsbsim"), k=spot_check)
-        print(f"[reliability] {spotcheck.summary_line(check)}", file=stream, flush=True)
     summary = {**result.to_dict(), "n_flights": result.n_evaluations, "flown_now": flown[0],
                "spot_check": check,
                "scenario": scenario_name, "overrides": list(overrides), "inputs": keys,

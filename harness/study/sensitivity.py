@@ -103,9 +103,10 @@ def from_design(scenario_name: str, overrides, n_base: int, seed: int, out_dir: 
     _, outputs = _outputs(columns)
     check = None
     if backend != "jsbsim" and spot_check:
+        print(f"[sensitivity] JSBSim spot-check of {spot_check} flights ...", file=stream,
+              flush=True)  # the result is in the summary
         check = spotcheck.spot_check_stored(folder, loaded, keys, seed,
                                             executor.with_backend("jsbsim"), k=spot_check)
-        print(f"[sensitivity] {spotcheck.summary_line(check)}", file=stream, flush=True)
     result = {"source": scenario_name, "method": "saltelli", "inputs": keys,
               "n_runs": len(design.x), "n_base": n_base, "spot_check": check, "indices": {}}
     for name, _ in OUTPUTS:
