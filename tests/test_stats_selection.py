@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from scipy import stats as sps
 
 from icerisk.stats import copulas, marginals, selection
 
@@ -26,6 +27,60 @@ def test_resamples_reselect_the_marginal_family():
         assert pick[b] == j
         p = marginals.fit_params(families[j], xb[b])
         np.testing.assert_allclose(f[b], marginals.cdf(families[j], p, [1.0])[0], rtol=1e-5)
+
+
+#: scipy's log-density of each family, in icerisk.stats.marginals' parameters (genextreme's
+#: c = -xi; lognormal: s = sigma_log, scale = exp(mu_log); weibull: c = shape)
+SCIPY_LOGPDF = {
+    "gev": lambda p, x: sps.genextreme.logpdf(x, -p[0], p[1], p[2]),
+    "gumbel": lambda p, x: sps.gumbel_r.logpdf(x, p[0], p[1]),
+    "normal": lambda p, x: sps.norm.logpdf(x, p[0], p[1]),
+    "lognormal": lambda p, x: sps.lognorm.logpdf(x, p[1], scale=np.exp(p[0])),
+    "weibull": lambda p, x: sps.weibull_min.logpdf(x, p[0], scale=p[1]),
+}
+
+
+def test_every_resample_picks_the_lowest_aic_by_scipys_densities():
+    """On 200 resamples the pick of each row is the argmin of AIC = 2k - 2 log L, with log L
+    summed from scipy's densities at the fitted parameters and k the family's parameter count:
+    a wrong penalty (3k) or likelihood weight (3 log L) moves the pick of the rows whose GEV
+    and Gumbel AIC differ by less than one parameter's penalty."""
+    rng = np.random.default_rng(7)
+    x = marginals.sample("gev", (0.1, 0.8, 0.05), 300, rng)
+    xb = x[rng.integers(0, x.size, (200, x.size))]
+    families = list(SCIPY_LOGPDF)
+    _, pick, failed = selection.select_marginals(xb, families, 1.0,
+                                                 gev_start=marginals.fit_gev(x))
+    aic = np.array([2 * len(marginals.PARAM_NAMES[fam]) - 2 * np.array(
+        [SCIPY_LOGPDF[fam](marginals.fit_params(fam, row), row).sum() for row in xb])
+        for fam in families])
+    assert not failed.any()
+    # the fits are the same in both; the densities agree to 1e-12 relative, far below the
+    # AIC gaps that decide a pick (rows within 1e-6 of a tie are left out)
+    decided = np.sort(aic, axis=0)[1] - np.min(aic, axis=0) > 1e-6
+    assert decided.sum() > 190
+    np.testing.assert_array_equal(pick[decided], np.argmin(aic, axis=0)[decided])
+
+
+def test_a_family_whose_fit_is_nan_loses_to_one_that_fits(monkeypatch):
+    """A Gumbel fit that fails (NaN parameters) on one resample, listed before the normal: that
+    resample takes the normal and its cdf at the limit stays finite (a NaN AIC must not be
+    compared, as numpy's argmin would pick it)."""
+    rng = np.random.default_rng(8)
+    xb = rng.normal(5.0, 1.0, (3, 100))
+    real = marginals.fit_params
+
+    def failing(family, x, start=None):
+        p = real(family, x, start)
+        if family == "gumbel":
+            p[1] = np.nan
+        return p
+
+    monkeypatch.setattr(selection.marginals, "fit_params", failing)
+    f, pick, failed = selection.select_marginals(xb, ["gumbel", "normal"], 6.0)
+    assert not failed.any() and pick[1] == 1 and np.isfinite(f).all()
+    p = real("normal", xb[1])
+    assert f[1] == pytest.approx(sps.norm.cdf(6.0, p[0], p[1]), rel=1e-9)
 
 
 def test_a_family_whose_fit_fails_is_not_selected():
