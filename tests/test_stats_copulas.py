@@ -17,7 +17,7 @@ from statsmodels.distributions.copula.api import (
 from icerisk.stats import copulas as cop
 
 ROOT_ENTROPY = 20261214
-STREAMS = ("recover", "sample", "select", "ties")
+STREAMS = ("recover", "sample", "select", "ties", "tau")
 
 
 def _rng(name, index=0):
@@ -105,6 +105,7 @@ def test_theta_from_tau_inverts_tau(family):
     ("family", "theta", "reference"),
     [("gaussian", 0.6, GaussianCopula(corr=0.6)), ("gaussian", -0.7, GaussianCopula(corr=-0.7)),
      ("frank", 4.0, FrankCopula(theta=4.0)), ("frank", -6.0, FrankCopula(theta=-6.0)),
+     ("frank", 0.5, FrankCopula(theta=0.5)), ("frank", -0.5, FrankCopula(theta=-0.5)),
      ("clayton", 2.5, ClaytonCopula(theta=2.5)), ("gumbel", 1.8, GumbelCopula(theta=1.8))],
 )
 def test_pdf_and_cdf_match_statsmodels(family, theta, reference):
@@ -245,6 +246,20 @@ def test_samples_reproduce_cdf_and_tau(family, rotation):
     tau_hat = sps.kendalltau(x[:, 0], x[:, 1]).statistic
     tau = c.kendall_tau()
     # var(tau_hat) <= 2 (1 - tau^2) / n (Kendall & Gibbons); 4 of those standard errors
+    assert abs(tau_hat - tau) < 4.0 * math.sqrt(2.0 * (1.0 - tau**2) / n), (tau_hat, tau)
+
+
+@pytest.mark.parametrize("family", ["gaussian", "frank"])
+@pytest.mark.parametrize("tau", [0.2, -0.35])
+def test_samples_reproduce_tau_away_from_one_half(family, tau):
+    """At tau = 0.5 the Gaussian's rho = sin(pi / 4) equals sqrt(1 - rho^2), so a sampler that
+    pairs the wrong normal with the mixture passes the test above; here it gives tau 0.80
+    (at 0.2) instead of the model's."""
+    n = 20000
+    c = cop.Copula(family, 0, cop.theta_from_tau(family, tau))
+    x = c.sample(n, _rng("tau", 2 * (tau < 0) + (family == "frank")))
+    tau_hat = sps.kendalltau(x[:, 0], x[:, 1]).statistic
+    # 4 standard errors of Kendall's tau, as above
     assert abs(tau_hat - tau) < 4.0 * math.sqrt(2.0 * (1.0 - tau**2) / n), (tau_hat, tau)
 
 
