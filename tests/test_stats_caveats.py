@@ -144,3 +144,74 @@ def test_level_of_the_estimate_and_of_its_upper_bound():
     assert (r["level_upper"], r["level_upper_name"]) == ("A", "Frequent")
     m = risk.model_risk_record(0.004, [0.001, 0.003, 0.02, 0.03])
     assert (m["level"], m["level_upper"], m["level_upper_name"]) == ("C", "B", "Probable")
+
+
+def _fit(p, rank=1, at_bound=False, theta=1.5):
+    return copulas.CopulaFit("gumbel", 0, theta, loglik=10.0, aic=-18.0, bic=-15.0, chi2=3.0,
+                             p=p, rank=rank, n=200, dof=4.0, at_bound=at_bound)
+
+
+@pytest.mark.parametrize("below", [True, False])
+def test_each_warning_of_a_test_turns_on_just_below_its_level(below):
+    """p-values 1e-3 on either side of ALPHA = 0.05: each test is named when its p-value of
+    the selected family (rank 1, not the others) or of the selected copula is below it."""
+    p = caveats.ALPHA - 1e-3 if below else caveats.ALPHA + 1e-3
+    ok = 0.9
+    marginals_ = {
+        "v_min_mps": {"gev": {"family": "gev", "rank": 1, "ks_p": ok, "ad_p": p, "chi2_p": None,
+                              "bic": -1e9},
+                      "gumbel": {"family": "gumbel", "rank": 2, "ks_p": 0.0, "ad_p": 0.0,
+                                 "chi2_p": 0.0, "bic": -1e9}},
+        "alpha_max_deg": {"normal": {"family": "normal", "rank": 1, "ks_p": p, "ad_p": ok,
+                                     "chi2_p": p, "bic": -1e9}},
+    }
+    summary = {"marginals": marginals_, "excluded_runs": {"n_excluded": 0}, "risk": None}
+    rng = np.random.default_rng(3)
+    oriented = {k: rng.normal(1.0, 0.1, 200) for k in marginals_}
+    found = caveats.collect(summary, oriented, [_fit(0.0, rank=2), _fit(p)])
+    messages = {(w["code"], w["subject"]): w["message"] for w in found}
+    if not below:
+        assert messages == {}
+        return
+    assert list(messages) == [("marginal_gof_fail", "v_min_mps"),
+                              ("marginal_gof_fail", "alpha_max_deg"),
+                              ("copula_gof_fail", "copula")]
+    assert messages[("marginal_gof_fail", "v_min_mps")] == (
+        "the selected gev marginal of v_min_mps fails its Anderson-Darling test at 0.05")
+    assert messages[("marginal_gof_fail", "alpha_max_deg")] == (
+        "the selected normal marginal of alpha_max_deg fails its Kolmogorov-Smirnov, "
+        "chi-square test at 0.05")
+    assert messages[("copula_gof_fail", "copula")] == (
+        f"the selected gumbel copula rotated 0 deg fails its chi-square test at 0.05 "
+        f"(p = {p:.3g})")
+
+
+def test_a_selected_copula_on_its_bound_is_warned_and_a_ranked_one_is_not():
+    summary = {"marginals": {}, "excluded_runs": {"n_excluded": 0}, "risk": None}
+    found = caveats.collect(summary, {}, [_fit(0.5, rank=2, at_bound=True), _fit(0.5)])
+    assert found == []
+    found = caveats.collect(summary, {}, [_fit(0.5, at_bound=True, theta=1.0)])
+    assert [(w["code"], w["theta"]) for w in found] == [("fit_at_bound", 1.0)]
+
+
+def test_mixture_loglik_is_the_maximum_found_by_another_optimiser():
+    """The EM maximum of a two-normal mixture against Nelder-Mead on the same likelihood
+    (scipy's normal density, started at the truth): equal to 1e-6 relative."""
+    from scipy import optimize
+
+    rng = np.random.default_rng(11)
+    x = np.concatenate([rng.normal(0.0, 1.0, 300), rng.normal(4.0, 0.5, 200)])
+
+    def negative(t):
+        w = 1.0 / (1.0 + np.exp(-t[0]))
+        dens = ((1 - w) * sps.norm.pdf(x, t[1], np.exp(t[2]))
+                + w * sps.norm.pdf(x, t[3], np.exp(t[4])))
+        return -np.sum(np.log(dens))
+
+    best = optimize.minimize(negative, [np.log(0.4 / 0.6), 0.0, 0.0, 4.0, np.log(0.5)],
+                             method="Nelder-Mead",
+                             options={"xatol": 1e-10, "fatol": 1e-10, "maxiter": 20000})
+    assert caveats._normal_mixture_loglik(x) == pytest.approx(-best.fun, rel=1e-6)
+    # the BIC of the check: 5 parameters
+    check = caveats.mixture_check(x, {"bic": 0.0})
+    assert check["bic_mixture"] == pytest.approx(5 * np.log(x.size) + 2 * best.fun, rel=1e-6)
