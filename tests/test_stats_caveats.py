@@ -184,6 +184,10 @@ def test_each_warning_of_a_test_turns_on_just_below_its_level(below):
     assert messages[("copula_gof_fail", "copula")] == (
         f"the selected gumbel copula rotated 0 deg fails its chi-square test at 0.05 "
         f"(p = {p:.3g})")
+    # the records carry the p-values behind them
+    assert {k: found[0][k] for k in ("ks_p", "ad_p", "chi2_p")} == {
+        "ks_p": ok, "ad_p": p, "chi2_p": None}
+    assert found[2]["p"] == p
 
 
 def test_a_selected_copula_on_its_bound_is_warned_and_a_ranked_one_is_not():
@@ -215,3 +219,53 @@ def test_mixture_loglik_is_the_maximum_found_by_another_optimiser():
     # the BIC of the check: 5 parameters
     check = caveats.mixture_check(x, {"bic": 0.0})
     assert check["bic_mixture"] == pytest.approx(5 * np.log(x.size) + 2 * best.fun, rel=1e-6)
+
+
+def test_risk_warnings_are_whole_records():
+    """The excluded-run, tail-extrapolation and bootstrap-failure records, field by field."""
+    emp0 = risk.empirical_risk(np.zeros(40, bool))
+    emp1 = risk.empirical_risk(np.r_[np.ones(1, bool), np.zeros(39, bool)])
+    summary = {
+        "excluded_runs": {"n_excluded": 3, "n_total": 43,
+                          "by_reason": {"ground_impact": 2, "failed": 1}},
+        "risk": {"v_min": {"p": 0.2, "n_boot_failed": 0},
+                 "alpha_max": {"p": 0.2, "n_boot_failed": 4},  # 1 exceedance: no warning
+                 "joint": {"p": emp0["ci_high"], "n_boot_failed": 0},  # on the bound: none
+                 "empirical": emp0 | {"v_min": emp0, "alpha_max": emp1}}}
+    assert caveats._risk_warnings(summary) == [
+        {"code": "excluded_runs", "subject": "runs", "n_excluded": 3,
+         "message": "3 of 43 runs had no extremes to fit (ground_impact: 2, failed: 1); they "
+                    "count as risk events in the empirical and joint risks"},
+        {"code": "tail_extrapolation", "subject": "v_min", "p_model": 0.2,
+         "empirical_ci_high": emp0["ci_high"],
+         "message": f"no run of 40 had the v_min risk event (empirical upper bound "
+                    f"{emp0['ci_high']:.3g}), yet the model gives 0.2: the number comes from "
+                    "the fitted tail"},
+        {"code": "bootstrap_failures", "subject": "alpha_max", "n_boot_failed": 4,
+         "message": "4 bootstrap resamples of the alpha_max risk failed to refit and were left "
+                    "out of its interval"},
+    ]
+
+
+@pytest.mark.parametrize("advantage,mixed", [(15.0, True), (5.0, False), (-5.0, False)])
+def test_a_mixture_is_flagged_only_beyond_the_bic_margin(advantage, mixed):
+    """The mixture's BIC against the selected family's moved by +-5 and 15 around the margin of
+    10, and the mixed-sample record as collect() writes it."""
+    rng = np.random.default_rng(12)
+    x = rng.normal(1.0, 0.1, 300)
+    bic_mix = 5 * np.log(x.size) - 2 * caveats._normal_mixture_loglik(x)
+    check = caveats.mixture_check(x, {"bic": bic_mix + advantage})
+    assert check == {"bic_mixture": pytest.approx(bic_mix, rel=1e-12),
+                     "bic_selected": pytest.approx(bic_mix + advantage, rel=1e-12),
+                     "mixed": mixed}
+    best = {"family": "normal", "rank": 1, "ks_p": 0.9, "ad_p": 0.9, "chi2_p": 0.9,
+            "bic": bic_mix + advantage}
+    summary = {"marginals": {"v_min_mps": {"normal": best}}, "excluded_runs": {"n_excluded": 0},
+               "risk": None}
+    found = caveats.collect(summary, {"v_min_mps": x}, [_fit(0.5)])
+    if mixed:
+        assert found == [{"code": "mixed_sample", "subject": "v_min_mps", **check,
+                          "message": "v_min_mps looks bimodal or mixed: a two-component normal "
+                                     "mixture has a BIC lower by 15.0 than the selected family"}]
+    else:
+        assert found == []
