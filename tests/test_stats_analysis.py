@@ -159,3 +159,58 @@ def test_without_limits_no_risk_and_stated_reference(tmp_path):
     assert info_a["units"] == "deg" and info_a["limit"] is None
     names = {f.name for f in analysis.write_outputs(res, tmp_path)}
     assert "table_risk.csv" not in names and "fig8_marginals.png" in names
+
+
+def test_orientation_records_and_values_with_and_without_limits():
+    """The records orient() states, word for word, and the oriented values they describe."""
+    v = np.linspace(90.0, 120.0, 31)  # median 105
+    a = np.linspace(8.0, 12.0, 31)
+    ac = np.linspace(14.0, 16.0, 31)
+    raw, oriented, info = analysis.orient(v, a, 80.0, ac)
+    assert set(raw) == {"v_min_mps", "alpha_max_deg", "v_c_mps", "alpha_c_deg"}
+    np.testing.assert_array_equal(oriented["v_min_mps"], 80.0 / v)
+    np.testing.assert_array_equal(oriented["alpha_max_deg"], a / ac)
+    assert info == {
+        "v_min_mps": {
+            "orientation": "maxima of the relative velocity V_c / V_min (per-run critical "
+                           "speed); larger is closer to stall, the risk event is > 1",
+            "fitted_variable": "v_c_mps / v_min_mps", "units": "1", "limit": 1.0,
+            "v_ref_mps": None},
+        "alpha_max_deg": {
+            "orientation": "maxima of alpha_max / alpha_c (per-run stall angle of attack); the "
+                           "risk event is > 1",
+            "fitted_variable": "alpha_max_deg / alpha_c_deg", "units": "1", "limit": 1.0,
+            "v_ref_mps": None}}
+    raw, oriented, info = analysis.orient(v, a)
+    assert set(raw) == {"v_min_mps", "alpha_max_deg"}
+    np.testing.assert_array_equal(oriented["v_min_mps"], 105.0 / v)  # the median speed
+    np.testing.assert_array_equal(oriented["alpha_max_deg"], a)
+    assert info == {
+        "v_min_mps": {
+            "orientation": "maxima of the relative velocity V_ref / V_min with V_ref the "
+                           "sample median of v_min_mps (no critical speed given)",
+            "fitted_variable": "v_ref_mps / v_min_mps", "units": "1", "limit": None,
+            "v_ref_mps": 105.0},
+        "alpha_max_deg": {
+            "orientation": "maxima of alpha_max_deg as measured (no stall angle given)",
+            "fitted_variable": "alpha_max_deg", "units": "deg", "limit": None,
+            "v_ref_mps": None}}
+
+
+_V, _A = list(np.linspace(90.0, 120.0, 30)), list(np.linspace(8.0, 12.0, 30))
+
+
+@pytest.mark.parametrize("args,message", [
+    ((_V, _A + [9.0]),
+     "src: 'v_min_mps' has 30 values, 'alpha_max_deg' 31; they must pair run by run"),
+    ((_V, _A, [80.0] * 31),
+     "src: 'v_c_mps' must be one value or one per run (30), got shape (31,)"),
+    ((_V, _A, 80.0, [14.0] * 29 + [np.nan]),
+     "src: 'alpha_c_deg' must be finite and > 0 for every run"),
+    ((_V, _A, 80.0, 95.0), "'alpha_c_deg'"),  # the physical range of a stall angle: <= 90
+    ((_V, _A, 500.0, 14.0), "'v_c_mps'"),  # <= 400 m/s
+])
+def test_orient_refuses_bad_input_naming_it(args, message):
+    with pytest.raises(SampleError) as error:
+        analysis.orient(*args, source="src")
+    assert message in str(error.value)
