@@ -113,3 +113,15 @@ def test_design_is_seeded():
 def test_bad_input_is_named(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+@pytest.mark.parametrize("n_base", [True, 64.0, 1, 0, -4, 48])
+def test_a_base_size_that_is_not_a_power_of_two_is_refused_by_value(n_base):
+    with pytest.raises(ValueError) as error:
+        sens.saltelli_design(PI_INPUTS, n_base)
+    assert str(error.value) == f"n_base must be a power of 2 >= 2, got {n_base!r}"
+
+
+def test_the_smallest_base_size_is_accepted():
+    design = sens.saltelli_design(PI_INPUTS, 2, seed=1)
+    assert design.x.shape == (2 * (3 + 2), 3)  # N (d + 2) points of d = 3 inputs
