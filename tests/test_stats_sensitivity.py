@@ -125,3 +125,27 @@ def test_a_base_size_that_is_not_a_power_of_two_is_refused_by_value(n_base):
 def test_the_smallest_base_size_is_accepted():
     design = sens.saltelli_design(PI_INPUTS, 2, seed=1)
     assert design.x.shape == (2 * (3 + 2), 3)  # N (d + 2) points of d = 3 inputs
+
+
+def test_outputs_that_do_not_fit_the_design_are_refused_by_value():
+    design = sens.saltelli_design(PI_INPUTS, 64, seed=2)  # 64 (3 + 2) = 320 points
+    with pytest.raises(ValueError) as error:
+        sens.sobol_indices(design, np.ones(10))
+    assert str(error.value) == ("y must have shape (320,) (one output per design point), "
+                                "got (10,)")
+    y = np.arange(320.0)
+    y[[3, 7, 8, 100, 200, 300]] = np.nan
+    with pytest.raises(ValueError) as error:
+        sens.sobol_indices(design, y)
+    assert str(error.value) == "y is not finite at rows [3, 7, 8, 100, 200]"  # the first five
+
+
+def test_the_default_bootstrap_has_500_resamples():
+    """Same design, same seed: the default intervals are those of n_bootstrap = 500."""
+    design = sens.saltelli_design(PI_INPUTS, 64, seed=3)
+    y = ishigami(design.x)
+    default, explicit = sens.sobol_indices(design, y), sens.sobol_indices(design, y,
+                                                                          n_bootstrap=500)
+    np.testing.assert_array_equal(default.first_low, explicit.first_low)
+    other = sens.sobol_indices(design, y, n_bootstrap=501)
+    assert not np.array_equal(default.first_low, other.first_low)
