@@ -149,3 +149,20 @@ def test_the_default_bootstrap_has_500_resamples():
     np.testing.assert_array_equal(default.first_low, explicit.first_low)
     other = sens.sobol_indices(design, y, n_bootstrap=501)
     assert not np.array_equal(default.first_low, other.first_low)
+
+
+def test_the_options_of_the_indices_are_checked_at_their_edges():
+    design = sens.saltelli_design(PI_INPUTS, 64, seed=4)
+    y = ishigami(design.x)
+    for confidence in (0.0, 1.0):
+        with pytest.raises(ValueError) as error:
+            sens.sobol_indices(design, y, confidence=confidence)
+        assert str(error.value) == f"confidence must be in (0, 1), got {confidence!r}"
+    with pytest.raises(ValueError) as error:
+        sens.sobol_indices(design, y, n_bootstrap=1)
+    assert str(error.value) == "n_bootstrap must be >= 2, got 1"
+    with pytest.raises(ValueError) as error:
+        sens.sobol_indices(design, np.full(320, 2.0))
+    assert str(error.value) == "y is constant: Sobol' indices are undefined"
+    two = sens.sobol_indices(design, y, n_bootstrap=2, confidence=0.5)
+    assert (two.method, two.confidence, two.n_evaluations) == ("saltelli", 0.5, 320)
