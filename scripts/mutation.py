@@ -14,7 +14,7 @@ with the reason it is equivalent or not worth a test.
 
 Usage::
 
-    python scripts/mutation.py [--module stats/risk.py] [--list]
+    python scripts/mutation.py [--module stats/risk.py] [--resume] [--list]
 
 (``make mutation``, ``make mutation MUTATE=stats/risk.py``). Run it on a tree without
 uncommitted work: a killed run (Ctrl-C) can leave a mutant in a source file (``git diff``
@@ -162,9 +162,15 @@ def survivors() -> list[int]:
             "SELECT id FROM Mutant WHERE status = 'bad_survived' ORDER BY id")]
 
 
-def run_target(target: Target, mutmut: str) -> dict:
-    """Mutate ``target`` and print its survivors; return its counts and score."""
-    CACHE.unlink(missing_ok=True)
+def run_target(target: Target, mutmut: str, resume: bool = False) -> dict:
+    """Mutate ``target`` and print its survivors; return its counts and score.
+
+    With ``resume``, mutmut continues on the cache of the last run of this target: the killed
+    mutants stay killed, the survivors and the untested ones are tested again (after new
+    tests, or after an interrupted run).
+    """
+    if not resume:
+        CACHE.unlink(missing_ok=True)
     runner = " ".join([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:randomly",
                        "-p", "no:cacheprovider", "-p", "no:xdist",
                        *(f"'{t}'" if " " in t else t for t in target.tests)])
@@ -201,6 +207,9 @@ def main(argv=None) -> int:
     """Run the targets (or one) and print a table of the scores."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--module", help="mutate this target only (a path of --list)")
+    parser.add_argument("--resume", action="store_true",
+                        help="continue on the last run's cache (with --module): test its "
+                             "survivors and untested mutants again")
     parser.add_argument("--list", action="store_true", help="list the targets and exit")
     args = parser.parse_args(argv)
     names = [t.module for t in TARGETS]
@@ -211,11 +220,14 @@ def main(argv=None) -> int:
         return 0
     if args.module is not None and args.module not in names:
         parser.error(f"--module {args.module!r}: allowed: {', '.join(names)}")
+    if args.resume and args.module is None:
+        parser.error("--resume continues one target's run: give --module")
     for target in TARGETS:  # a stale selection fails before any mutant runs
         if target.select:
             selected_lines(ROOT / target.module, target.select)
     mutmut = str(Path(sys.executable).with_name("mutmut"))
-    rows = [run_target(t, mutmut) for t in TARGETS if args.module in (None, t.module)]
+    rows = [run_target(t, mutmut, args.resume) for t in TARGETS
+            if args.module in (None, t.module)]
     print(f"\n{'module':<30}{'mutants':>9}{'killed':>8}{'score':>8}  survivors")
     for row in rows:
         print(f"{row['module']:<30}{row['mutants']:>9}{row['killed']:>8}{row['score']:>8.1%}  "
