@@ -346,3 +346,76 @@ def test_stated_interval_and_cov_over_repeated_runs(method, case, runs):
     assert cover >= 0.90, (cover, spread, stated)
     assert 0.75 <= spread / stated <= 1.33, (spread, stated)
     assert abs(p.mean() / p_true - 1) < 3 * spread / np.sqrt(runs)
+
+
+# ----------------------------------------------------------- input checks and closed forms
+
+
+@pytest.mark.parametrize("field,value,message", [
+    ("v_min_mps", 0.0, "v_min_mps of an ok flight must be finite and > 0; bad rows [[1]]"),
+    ("v_c_mps", np.nan, "v_c_mps of an ok flight must be finite and > 0; bad rows [[1]]"),
+    ("alpha_max_deg", np.inf, "alpha_max_deg of an ok flight must be finite; bad rows [[1]]"),
+    ("alpha_c_deg", -3.0, "alpha_c_deg of an ok flight must be finite and > 0; bad rows [[1]]"),
+])
+def test_limit_state_names_the_field_and_row_of_a_bad_ok_flight(field, value, message):
+    values = {"v_min_mps": [100.0, 100.0, np.nan], "v_c_mps": [80.0, 80.0, np.nan],
+              "alpha_max_deg": [10.0, 10.0, np.nan], "alpha_c_deg": [15.0, 15.0, np.nan]}
+    status = ["ok", "ok", "ground_impact"]  # the NaN extremes of row 2 are not read
+    good = rel.limit_state(*values.values(), status)
+    # min(1 - 80 / 100, 1 - 10 / 15) = 0.2 for the ok rows, -1 for the ground impact
+    np.testing.assert_allclose(good, [0.2, 0.2, -1.0], rtol=1e-15)
+    values[field][1] = value
+    with pytest.raises(ValueError) as error:
+        rel.limit_state(*values.values(), status)
+    assert str(error.value) == f"limit_state: {message}"
+
+
+def test_limit_state_accepts_a_negative_alpha_max_and_refuses_an_unknown_status():
+    # a dive can end with a negative maximum angle of attack: margin 1 - (-2 / 15)
+    g = rel.limit_state(100.0, 80.0, -2.0, 15.0, "ok")
+    assert g == pytest.approx(min(1 - 0.8, 1 + 2 / 15), rel=1e-15)
+    with pytest.raises(ValueError) as error:
+        rel.limit_state(100.0, 80.0, 10.0, 15.0, "crashed")
+    assert str(error.value).startswith("limit_state: unknown status ['crashed']; allowed: [")
+
+
+def test_lognormal_interval_is_the_closed_form():
+    z = sps.norm.ppf(0.975)
+    s = np.sqrt(np.log(1 + 0.3**2))
+    assert rel._lognormal_interval(0.01, 0.3, z) == pytest.approx(
+        (0.01 * np.exp(-z * s), 0.01 * np.exp(z * s)), rel=1e-14)
+    assert rel._lognormal_interval(0.9, 2.0, z)[1] == 1.0  # the upper bound stops at 1
+    for p, cov in ((0.0, 0.3), (0.01, np.inf), (0.01, np.nan)):
+        assert all(np.isnan(rel._lognormal_interval(p, cov, z)))
+
+
+@pytest.mark.parametrize("k,n,confidence", [(0, 50, 0.95), (3, 50, 0.95), (50, 50, 0.95),
+                                            (7, 20, 0.9), (1, 1000, 0.99)])
+def test_clopper_pearson_equals_scipys_exact_binomial_interval(k, n, confidence):
+    ci = sps.binomtest(k, n).proportion_ci(confidence_level=confidence, method="exact")
+    assert rel._clopper_pearson(k, n, confidence) == pytest.approx((ci.low, ci.high),
+                                                                   rel=1e-10, abs=1e-15)
+
+
+@pytest.mark.parametrize("value", [0.0, 1.0])
+def test_chain_gamma_of_chains_that_never_change_is_zero(value):
+    assert rel.chain_gamma(np.full((4, 10), value)) == 0.0
+
+
+def test_monte_carlo_result_fields_are_the_binomial_estimate():
+    """k failures in n: p = k / n, CoV sqrt((1 - p) / (n p)), the exact interval, one level,
+    and the history's last point the final estimate."""
+    marg = [sps.norm()] * 2
+    res = rel.monte_carlo(lambda x: 1.5 - x[:, 0], marg, n=4000, seed=3)
+    k = res.details["n_failures"]
+    assert 0 < k < 4000 and res.p == k / 4000 and res.converged
+    assert res.cov == pytest.approx(np.sqrt((1 - res.p) / (4000 * res.p)), rel=1e-14)
+    ci = sps.binomtest(k, 4000).proportion_ci(method="exact")
+    assert (res.ci_low, res.ci_high) == pytest.approx((ci.low, ci.high), rel=1e-10)
+    assert res.levels == (rel.Level(0.0, res.p, 4000, 4000),)
+    last = res.history[-1]
+    assert (last.n_evaluations, last.threshold, last.p) == (4000, 0.0, res.p)
+    assert (last.ci_low, last.ci_high) == (res.ci_low, res.ci_high)
+    none = rel.monte_carlo(lambda x: 10.0 - x[:, 0], marg, n=100, seed=3)
+    assert none.p == 0.0 and np.isnan(none.cov) and not none.converged
+    assert none.details == {"n_failures": 0} and none.ci_low == 0.0
