@@ -419,3 +419,34 @@ def test_monte_carlo_result_fields_are_the_binomial_estimate():
     none = rel.monte_carlo(lambda x: 10.0 - x[:, 0], marg, n=100, seed=3)
     assert none.p == 0.0 and np.isnan(none.cov) and not none.converged
     assert none.details == {"n_failures": 0} and none.ci_low == 0.0
+
+
+def test_subset_simulation_levels_account_for_every_evaluation():
+    """Level 0 evaluates N points, each later level N - Nc (its Nc seeds are reused); the
+    thresholds fall to 0 at the last level, whose conditional probability is its failure
+    fraction; p is the product of the levels' conditional probabilities; the last level is
+    reached with at least Nc failures (converged)."""
+    marg = [sps.norm()] * 2
+    beta = 3.0  # p = Phi(-3) = 1.35e-3: three levels at p0 = 0.1
+    res = rel.subset_simulation(lambda x: beta - x[:, 0], marg, n_per_level=500, p0=0.1,
+                                seed=5)
+    n, nc = 500, 50
+    assert [lv.n_evaluations for lv in res.levels] == [n] + [n - nc] * (len(res.levels) - 1)
+    assert res.n_evaluations == sum(lv.n_evaluations for lv in res.levels)
+    thresholds = [lv.threshold for lv in res.levels]
+    assert thresholds[-1] == 0.0 and all(a > b for a, b in zip(thresholds, thresholds[1:]))
+    assert [lv.conditional_p for lv in res.levels[:-1]] == [0.1] * (len(res.levels) - 1)
+    last = res.levels[-1]
+    assert last.conditional_p == res.details["n_failures_last_level"] / n
+    assert res.details["n_failures_last_level"] >= nc and res.converged
+    assert res.p == pytest.approx(np.prod([lv.conditional_p for lv in res.levels]), rel=1e-12)
+    assert [h.n_evaluations for h in res.history] == list(
+        np.cumsum([lv.n_evaluations for lv in res.levels]))
+
+
+def test_subset_simulation_stopped_by_its_level_limit_is_not_converged():
+    marg = [sps.norm()] * 2
+    res = rel.subset_simulation(lambda x: 6.0 - x[:, 0], marg, n_per_level=200, p0=0.1,
+                                seed=6, max_levels=2)  # p = 1e-9: two levels reach ~1e-2
+    assert len(res.levels) == 2 and res.levels[-1].threshold == 0.0
+    assert res.details["n_failures_last_level"] < 20 and not res.converged
