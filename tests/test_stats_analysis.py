@@ -214,3 +214,67 @@ def test_orient_refuses_bad_input_naming_it(args, message):
     with pytest.raises(SampleError) as error:
         analysis.orient(*args, source="src")
     assert message in str(error.value)
+
+
+def test_joint_interval_of_excluded_runs_is_their_binomial_count():
+    """Far from the limits (fitted risk about 1e-4 or less) the joint risk is carried by 20
+    excluded failures among 220 runs: its bootstrap interval is the 2.5 and 97.5 % points of
+    Binomial(220, 20/220) / 220, within 2 counts (400 resamples estimate those quantiles to
+    about one count)."""
+    from scipy import stats as sps
+
+    v, a = known_sample(200, 21)
+    result = analysis.analyze(v, a, V_C / 2.0, ALPHA_C * 2.0, n_boot_gof=9, n_boot_risk=400,
+                              seed=4, excluded={"ground_impact": 20})
+    joint = result.summary["risk"]["joint"]
+    assert joint["p_fitted_runs"] < 1e-3
+    assert joint["p"] == pytest.approx((20 + 200 * joint["p_fitted_runs"]) / 220, rel=1e-12)
+    low, high = (sps.binom.ppf(q, 220, 20 / 220) / 220 for q in (0.025, 0.975))
+    assert abs(joint["ci_low"] - low) <= 2 / 220 and abs(joint["ci_high"] - high) <= 2 / 220
+
+
+def test_empirical_risks_count_the_runs_beyond_each_limit():
+    """Speeds and angles built to cross their limits in known runs: 3 below V_c, 4 above
+    alpha_c, one run both, plus 2 excluded runs; the model's name gives both families and the
+    copula."""
+    v, a = known_sample(100, 22)
+    v, a = np.clip(v, 85.0, None), np.clip(a, None, 13.0)  # every run inside its limits
+    v[[0, 1, 2]] = [79.0, 70.0, 60.0]
+    a[[2, 5, 6, 7]] = [14.5, 15.0, 20.0, 14.01]
+    s = analysis.analyze(v, a, V_C, ALPHA_C, n_boot_gof=9, n_boot_risk=10, seed=5,
+                         excluded={"failed": 2}).summary
+    emp = s["risk"]["empirical"]
+    assert (emp["v_min"]["k"], emp["alpha_max"]["k"]) == (3, 4)
+    assert (emp["k"], emp["n"]) == (6 + 2, 102)
+    joint = s["risk"]["joint"]
+    name = f"{s['risk']['v_min']['model']} x {s['risk']['alpha_max']['model']}, " \
+           f"{joint['copula_family']} rotated {joint['copula_rotation']} deg"
+    assert joint["model"] == name
+
+
+def test_excluded_counts_are_checked_by_value_and_returned_as_ints():
+    assert analysis._check_excluded(None, "src") == {}
+    got = analysis._check_excluded({"ground_impact": np.int64(2), "failed": 0}, "src")
+    assert got == {"ground_impact": 2, "failed": 0}
+    assert all(type(c) is int for c in got.values())
+    cases = [([3], "src: 'excluded' must be a mapping of reason to run count, e.g. "
+                   "{'ground_impact': 2, 'failed': 1}; got list"),
+             ({"": 1}, "src: 'excluded' reasons must be non-empty strings, got ''"),
+             ({4: 1}, "src: 'excluded' reasons must be non-empty strings, got 4"),
+             ({"failed": True}, "src: 'excluded['failed']' must be an integer >= 0, got True"),
+             ({"failed": 2.0}, "src: 'excluded['failed']' must be an integer >= 0, got 2.0"),
+             ({"failed": -1}, "src: 'excluded['failed']' must be an integer >= 0, got -1")]
+    for bad, message in cases:
+        with pytest.raises(SampleError) as error:
+            analysis._check_excluded(bad, "src")
+        assert str(error.value) == message
+
+
+def test_risk_records_keep_the_applicable_risk_families():
+    records = {"gev": {"applicable": True}, "gumbel": {"applicable": True},
+               "weibull": {"applicable": False}}
+    assert list(analysis._risk_records(records, None)) == ["gev", "gumbel"]
+    assert list(analysis._risk_records(records, ["gumbel", "weibull"])) == ["gumbel"]
+    with pytest.raises(SampleError) as error:
+        analysis._risk_records(records, ["weibull"])
+    assert str(error.value) == "none of the risk families ['weibull'] is applicable"

@@ -434,7 +434,7 @@ def test_subset_simulation_levels_account_for_every_evaluation():
     assert [lv.n_evaluations for lv in res.levels] == [n] + [n - nc] * (len(res.levels) - 1)
     assert res.n_evaluations == sum(lv.n_evaluations for lv in res.levels)
     thresholds = [lv.threshold for lv in res.levels]
-    assert thresholds[-1] == 0.0 and all(a > b for a, b in zip(thresholds, thresholds[1:]))
+    assert thresholds[-1] == 0.0 and all(np.diff(thresholds) < 0)
     assert [lv.conditional_p for lv in res.levels[:-1]] == [0.1] * (len(res.levels) - 1)
     last = res.levels[-1]
     assert last.conditional_p == res.details["n_failures_last_level"] / n
