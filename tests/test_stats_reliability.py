@@ -450,3 +450,34 @@ def test_subset_simulation_stopped_by_its_level_limit_is_not_converged():
                                 seed=6, max_levels=2)  # p = 1e-9: two levels reach ~1e-2
     assert len(res.levels) == 2 and res.levels[-1].threshold == 0.0
     assert res.details["n_failures_last_level"] < 20 and not res.converged
+
+
+def test_subset_simulation_cov_and_interval_compose_its_levels():
+    """CoV^2 = sum over levels of (1 - p_i) / (N p_i) (1 + max(gamma_i, gamma_cluster_i))
+    (Au & Beck 2001, Eq. 30, with the larger correlation factor); the interval is the
+    log-normal one of p and that CoV; cov_upper is the sum of the levels' deltas."""
+    marg = [sps.norm()] * 2
+    res = rel.subset_simulation(lambda x: 3.0 - x[:, 0], marg, n_per_level=500, p0=0.1, seed=7)
+    deltas = [np.sqrt((1 - lv.conditional_p) / (500 * lv.conditional_p)
+                      * (1 + max(lv.gamma, lv.gamma_cluster))) for lv in res.levels]
+    assert res.cov == pytest.approx(np.sqrt(np.sum(np.square(deltas))), rel=1e-12)
+    assert res.details["cov_upper"] == pytest.approx(np.sum(deltas), rel=1e-12)
+    z = sps.norm.ppf(0.975)
+    assert (res.ci_low, res.ci_high) == pytest.approx(
+        rel._lognormal_interval(res.p, res.cov, z), rel=1e-12)
+    assert res.levels[0].gamma_cluster == 0.0  # level 0 has no chains
+    assert any(lv.gamma > 0 for lv in res.levels[1:])  # the chains are correlated
+    assert (res.details["n_per_level"], res.details["p0"]) == (500, 0.1)
+    assert 0.0 < res.details["final_lambda"] < 10.0
+
+
+def test_subset_simulation_without_a_failure_bounds_p_from_the_level_above():
+    """No failure at the last level: p = 0, CoV NaN, not converged, and the upper bound is the
+    level above's probability times the Clopper-Pearson bound of 0 failures in N."""
+    marg = [sps.norm()] * 2
+    res = rel.subset_simulation(lambda x: 9.0 - x[:, 0], marg, n_per_level=100, p0=0.1,
+                                seed=8, max_levels=2)  # p = 1e-19
+    assert res.p == 0.0 and np.isnan(res.cov) and not res.converged
+    assert res.details["n_failures_last_level"] == 0 and np.isnan(res.details["cov_upper"])
+    bound = res.levels[0].conditional_p * rel._clopper_pearson(0, 100, 0.95)[1]
+    assert (res.ci_low, res.ci_high) == (0.0, pytest.approx(bound, rel=1e-12))
