@@ -481,3 +481,13 @@ def test_subset_simulation_without_a_failure_bounds_p_from_the_level_above():
     assert res.details["n_failures_last_level"] == 0 and np.isnan(res.details["cov_upper"])
     bound = res.levels[0].conditional_p * rel._clopper_pearson(0, 100, 0.95)[1]
     assert (res.ci_low, res.ci_high) == (0.0, pytest.approx(bound, rel=1e-12))
+
+
+def test_a_last_level_with_fewer_than_nc_failures_is_not_converged():
+    """Stopped by the level limit with some failures (about 9 of the 20 needed): p > 0 from
+    them, but the run says it did not converge."""
+    marg = [sps.norm()] * 2
+    res = rel.subset_simulation(lambda x: 2.6 - x[:, 0], marg, n_per_level=200, p0=0.1,
+                                seed=9, max_levels=2)  # p = 4.7e-3
+    assert 0 < res.details["n_failures_last_level"] < 20
+    assert res.p > 0 and not res.converged
