@@ -491,3 +491,19 @@ def test_a_last_level_with_fewer_than_nc_failures_is_not_converged():
                                 seed=9, max_levels=2)  # p = 4.7e-3
     assert 0 < res.details["n_failures_last_level"] < 20
     assert res.p > 0 and not res.converged
+
+
+def test_importance_sampling_estimate_is_the_weighted_mean_with_its_standard_error():
+    """p = mean of the failure weights, se = their sample standard deviation / sqrt(n), the
+    normal interval p -+ z se clipped to [0, 1]; no failure (or one point) has no CoV."""
+    sampler = rel.ImportanceSampling([sps.norm()] * 2, seed=1)
+    z = sps.norm.ppf(0.975)
+    wf = np.array([0.0, 0.5, 0.0, 1.5, 0.2])
+    p, se = wf.mean(), np.std(wf, ddof=1) / np.sqrt(wf.size)
+    got = sampler._estimate(wf)
+    assert got[0] == p and got[1] == pytest.approx(se / p, rel=1e-14)
+    assert got[2] == pytest.approx((max(0.0, p - z * se), p + z * se), rel=1e-14)
+    assert sampler._estimate(np.array([0.0, 1.9, 2.0]))[2][1] == 1.0  # clipped at 1
+    for wf in (np.zeros(4), np.array([0.3])):
+        p, cov, ci = sampler._estimate(wf)
+        assert p == wf.mean() and np.isnan(cov) and ci[0] == 0.0 and np.isnan(ci[1])
