@@ -195,7 +195,9 @@ def test_a_selected_copula_on_its_bound_is_warned_and_a_ranked_one_is_not():
     found = caveats.collect(summary, {}, [_fit(0.5, rank=2, at_bound=True), _fit(0.5)])
     assert found == []
     found = caveats.collect(summary, {}, [_fit(0.5, at_bound=True, theta=1.0)])
-    assert [(w["code"], w["theta"]) for w in found] == [("fit_at_bound", 1.0)]
+    assert found == [{"code": "fit_at_bound", "subject": "copula", "theta": 1.0,
+                      "message": "the selected gumbel copula rotated 0 deg has theta = 1 on a "
+                                 "bound of its range"}]
 
 
 def test_mixture_loglik_is_the_maximum_found_by_another_optimiser():
