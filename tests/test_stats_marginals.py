@@ -231,3 +231,26 @@ def test_messages_of_an_unknown_family_and_a_value_at_zero():
         with pytest.raises(ValueError, match=f"^the {family} family needs strictly positive "
                                              "values$"):
             marginals.fit_params(family, positive_but_one)
+
+
+@pytest.mark.parametrize("family", ["gumbel", "weibull"])
+def test_batch_fits_equal_row_fits_and_solve_the_likelihood_equations(family):
+    """The resampling code fits (B, n) batches: each row equals its own fit (to the solvers'
+    1e-12 stopping tolerance), and each fit is a stationary point of scipy's log-likelihood
+    (central differences: relative gradient below 1e-6)."""
+    rng = np.random.default_rng(13)
+    xb = (1.1 * rng.weibull(3.5, (4, 400)) if family == "weibull"
+          else rng.gumbel(2.0, 0.4, (4, 400)))
+    batch = marginals.fit_params(family, xb)
+    rows = np.array([marginals.fit_params(family, row) for row in xb])
+    np.testing.assert_allclose(batch, rows, rtol=1e-10)
+    frozen = {"weibull": lambda t, x: sps.weibull_min.logpdf(x, t[0], scale=t[1]),
+              "gumbel": lambda t, x: sps.gumbel_r.logpdf(x, t[0], t[1])}[family]
+    for theta, x in zip(batch, xb, strict=True):
+        for j in range(2):
+            h = 1e-6 * abs(theta[j])
+            up, down = theta.copy(), theta.copy()
+            up[j] += h
+            down[j] -= h
+            grad = (frozen(up, x).sum() - frozen(down, x).sum()) / (2 * h)
+            assert abs(grad * theta[j]) < 1e-6 * x.size, (family, j, grad)
