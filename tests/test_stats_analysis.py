@@ -278,3 +278,40 @@ def test_risk_records_keep_the_applicable_risk_families():
     with pytest.raises(SampleError) as error:
         analysis._risk_records(records, ["weibull"])
     assert str(error.value) == "none of the risk families ['weibull'] is applicable"
+
+
+def test_the_risk_records_state_their_events_and_the_profile_interval_at_the_limit(
+        small_result):
+    """Each record says which event it counts, and the one-parameter risks carry the GEV
+    profile interval of P(Y > 1) of their own oriented sample."""
+    from icerisk.stats import profile
+
+    r = small_result.summary["risk"]
+    for key, var in (("v_min", "v_min_mps"), ("alpha_max", "alpha_max_deg")):
+        p_gev, low, high = profile.gev_exceedance_interval(small_result.oriented[var], 1.0)
+        assert (r[key]["p_gev"], r[key]["ci_low_profile"], r[key]["ci_high_profile"]) == (
+            pytest.approx(p_gev, rel=1e-12), pytest.approx(low, rel=1e-9),
+            pytest.approx(high, rel=1e-9))
+    assert r["v_min"]["event"] == "v_min_mps < v_c_mps (fitted runs)"
+    assert r["alpha_max"]["event"] == "alpha_max_deg > alpha_c_deg (fitted runs)"
+    assert r["joint"]["event"] == ("v_min_mps < v_c_mps or alpha_max_deg > alpha_c_deg, or an "
+                                   "excluded run")
+    assert r["joint"]["formula"] == ("(n_excluded + n_fitted (1 - C(F_v(1), F_a(1)))) / "
+                                     "(n_excluded + n_fitted) on the oriented variables")
+    assert r["empirical"]["event"] == ("v_min_mps < v_c_mps or alpha_max_deg > alpha_c_deg, or "
+                                       "a run excluded from the fits (ground impact, failed)")
+    assert r["empirical"]["n_excluded"] == 0
+    assert r["bootstrap"] == (
+        "runs resampled with replacement; on each resample the marginal families and the "
+        "copula are selected again by AIC and refitted; the excluded runs of a resample are a "
+        "binomial count")
+
+
+def test_a_limit_below_one_is_accepted():
+    """A stall angle of 0.9 deg is inside its range (> 0): only values <= 0 are refused."""
+    v, a = np.linspace(90.0, 120.0, 30), np.linspace(0.1, 0.8, 30)
+    raw, _, _ = analysis.orient(v, a, 0.9 * 80.0, 0.9)
+    np.testing.assert_array_equal(raw["alpha_c_deg"], np.full(30, 0.9))
+    with pytest.raises(SampleError) as error:
+        analysis.orient(v, a, 80.0, 0.0, source="src")
+    assert str(error.value) == "src: 'alpha_c_deg' must be finite and > 0 for every run"
