@@ -353,6 +353,7 @@ def test_stated_interval_and_cov_over_repeated_runs(method, case, runs):
 
 @pytest.mark.parametrize("field,value,message", [
     ("v_min_mps", 0.0, "v_min_mps of an ok flight must be finite and > 0; bad rows [[1]]"),
+    ("v_min_mps", np.inf, "v_min_mps of an ok flight must be finite and > 0; bad rows [[1]]"),
     ("v_c_mps", np.nan, "v_c_mps of an ok flight must be finite and > 0; bad rows [[1]]"),
     ("alpha_max_deg", np.inf, "alpha_max_deg of an ok flight must be finite; bad rows [[1]]"),
     ("alpha_c_deg", -3.0, "alpha_c_deg of an ok flight must be finite and > 0; bad rows [[1]]"),
@@ -507,3 +508,28 @@ def test_importance_sampling_estimate_is_the_weighted_mean_with_its_standard_err
     for wf in (np.zeros(4), np.array([0.3])):
         p, cov, ci = sampler._estimate(wf)
         assert p == wf.mean() and np.isnan(cov) and ci[0] == 0.0 and np.isnan(ci[1])
+
+
+def test_monte_carlo_with_one_failure_has_converged():
+    marg = [sps.norm()]
+    res = rel.monte_carlo(lambda x: np.where(np.arange(len(x)) == 7, -1.0, 1.0), marg, n=50,
+                          seed=1)
+    assert res.details["n_failures"] == 1 and res.p == 1 / 50 and res.converged
+
+
+def test_subset_simulation_level_thresholds_keep_exactly_nc_points():
+    """Level 0's threshold lies between its Nc-th and (Nc+1)-th lowest margins: exactly Nc of
+    its N points are at or below it (p0 = Nc / N is then exact); the chains of level 1 are
+    grouped by ancestry (a non-zero cluster factor)."""
+    marg = [sps.norm()] * 2
+    seen = []
+
+    def g(x):
+        v = 3.0 - x[:, 0]
+        seen.append(v)
+        return v
+
+    res = rel.subset_simulation(g, marg, n_per_level=500, p0=0.1, seed=5)
+    level0 = np.concatenate(seen)[:500]
+    assert np.count_nonzero(level0 <= res.levels[0].threshold) == 50
+    assert res.levels[1].gamma_cluster != 0.0
