@@ -505,6 +505,12 @@ def test_importance_sampling_estimate_is_the_weighted_mean_with_its_standard_err
     assert got[0] == p and got[1] == pytest.approx(se / p, rel=1e-14)
     assert got[2] == pytest.approx((max(0.0, p - z * se), p + z * se), rel=1e-14)
     assert sampler._estimate(np.array([0.0, 1.9, 2.0]))[2][1] == 1.0  # clipped at 1
+    wf = np.full(400, 0.01)
+    wf[::2] = 0.02  # a small spread: the lower bound is not clipped
+    p, se = wf.mean(), np.std(wf, ddof=1) / np.sqrt(wf.size)
+    assert sampler._estimate(wf)[2] == pytest.approx((p - z * se, p + z * se), rel=1e-12)
+    assert sampler._estimate(np.array([0.1, 0.3]))[1] == pytest.approx(  # n = 2 has a CoV
+        np.std([0.1, 0.3], ddof=1) / np.sqrt(2) / 0.2, rel=1e-12)
     for wf in (np.zeros(4), np.array([0.3])):
         p, cov, ci = sampler._estimate(wf)
         assert p == wf.mean() and np.isnan(cov) and ci[0] == 0.0 and np.isnan(ci[1])
