@@ -566,3 +566,24 @@ def test_a_fit_on_the_upper_bound_is_flagged():
     x = cop.Copula("clayton", 0, 2.0).sample(300, _rng("select", 8))
     u, v = cop.pseudo_observations(x).T
     assert not cop.fit(u, v, "clayton", gof=False).at_bound  # inside: tau 0.5, theta near 2
+
+
+def test_frank_samples_near_independence_keep_their_sign():
+    """Frank at theta = +-0.5 (tau = +-0.055) and 0: the sampler's flip for positive theta
+    is taken for every theta > 0, not only above 1; theta = 0 is exact independence."""
+    n = 20000
+    for i, theta in enumerate((0.5, -0.5, 0.0)):
+        c = cop.Copula("frank", 0, theta)
+        x = c.sample(n, _rng("tau", 10 + i))
+        assert np.all(np.isfinite(x))
+        tau_hat = sps.kendalltau(x[:, 0], x[:, 1]).statistic
+        tau = c.kendall_tau()
+        # 4 standard errors of Kendall's tau, as above (0.019 here, against a gap of 0.11)
+        assert abs(tau_hat - tau) < 4.0 * math.sqrt(2.0 * (1.0 - tau**2) / n), (theta, tau_hat)
+
+
+def test_a_fit_carries_its_chi_square_test_by_default():
+    uv = cop.Copula("gumbel", 0, 1.5).sample(300, _rng("tau", 20))
+    u, v = cop.pseudo_observations(uv[:, 0]), cop.pseudo_observations(uv[:, 1])
+    fit = cop.fit(u, v, "gumbel", 0)
+    assert np.isfinite(fit.chi2) and 0.0 <= fit.p <= 1.0 and fit.dof > 0
