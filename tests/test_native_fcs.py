@@ -131,8 +131,9 @@ def fly_native(system, inputs, data, channel_dt_s):
     return results
 
 
-def fly_compiled(kernels, slots, inputs, data):
-    """:func:`fly_native` on the compiled kernels' ``fcs_run`` (one property vector ``p``)."""
+def fly_compiled(kernels, slots, defaults, inputs, data):
+    """:func:`fly_native` on the compiled kernels' ``fcs_run`` (one property vector ``p``);
+    ``defaults`` are the system files' declared property values."""
     p = np.zeros(kernels.N_P)
     s = np.zeros(kernels.N_S)
 
@@ -141,7 +142,7 @@ def fly_compiled(kernels, slots, inputs, data):
         if name in slots:  # a property no component reads has no slot
             p[slots[name]] = value
 
-    for values in (load_systems_defaults(), aircraft.configuration_properties(), RUN):
+    for values in (defaults, aircraft.configuration_properties(), RUN):
         for name, value in values.items():
             put(name, value)
     rows = data["inputs"]
@@ -164,12 +165,6 @@ def fly_compiled(kernels, slots, inputs, data):
         kernels.fcs_run(p, s, DT_S, False)
         results.append({name: float(p[slot]) for name, slot in slots.items()})
     return results
-
-
-def load_systems_defaults() -> dict[str, float]:
-    """The declared property values of the aircraft's system files."""
-    root = paths.jsbsim_root() / "systems"
-    return load_systems([root / f"{name}.xml" for name in SYSTEMS]).defaults
 
 
 def _worst_errors(results, outputs, reference) -> dict[str, float]:
@@ -202,14 +197,14 @@ def test_control_system_equals_jsbsim_frame_by_frame(system, recording):
 
 
 @pytest.mark.slow
-def test_compiled_control_system_equals_jsbsim_frame_by_frame(recording):
+def test_compiled_control_system_equals_jsbsim_frame_by_frame(system, recording):
     from icerisk.native.compiled import CompiledSimulator
 
     inputs, outputs, data = recording
     compiled = CompiledSimulator()
     slots = compiled.layout["p"]
     assert set(outputs) <= set(slots)  # every signal JSBSim computes has a compiled slot
-    results = fly_compiled(compiled.kernels, slots, inputs, data)
+    results = fly_compiled(compiled.kernels, slots, system.defaults, inputs, data)
     worst = _worst_errors(results, outputs, np.array(data["outputs"]))
     bad = {name: f"{error:.2e}" for name, error in worst.items() if error > 1e-9}
     # the generated code evaluates the same formulas in double precision: round-off
