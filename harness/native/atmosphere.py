@@ -95,19 +95,16 @@ def standard_atmosphere(altitude_m, nan_for_non_finite: bool = False) -> AirStat
     """
     altitude_m = np.asarray(altitude_m, dtype=float)
     finite = np.isfinite(altitude_m)
-    if nan_for_non_finite:
-        altitude_m = np.where(finite, altitude_m, np.nan)
-    elif not np.all(finite):
+    if not nan_for_non_finite and not np.all(finite):
         raise ValueError("standard_atmosphere: altitude_m must be finite and within "
                          f"[-5000, 86000] m, got {np.count_nonzero(~finite)} non-finite")
-    with np.errstate(invalid="ignore"):  # NaN compares False: only finite ones are refused
-        outside = (altitude_m < -5e3) | (altitude_m > 86e3)
-    if np.any(outside):
+    known = np.where(finite, altitude_m, 0.0)  # the non-finite ones get NaN values below
+    if np.any((known < -5e3) | (known > 86e3)):
         raise ValueError(
             "standard_atmosphere: altitude_m must be finite and within [-5000, 86000] m, got "
-            f"min {np.nanmin(altitude_m):.6g}, max {np.nanmax(altitude_m):.6g}"
+            f"min {np.min(altitude_m[finite]):.6g}, max {np.max(altitude_m[finite]):.6g}"
         )
-    h = np.minimum(geopotential_altitude_m(np.where(finite, altitude_m, 0.0)), _TOP_H_M)
+    h = np.minimum(geopotential_altitude_m(known), _TOP_H_M)
     layer = np.clip(np.searchsorted(_BASE_H_M, h, side="right") - 1, 0, _BASE_H_M.size - 1)
     temperature, pressure = _layer_state(
         _BASE_T_K[layer], _BASE_P_PA[layer], _LAPSE_K_PER_M[layer], h - _BASE_H_M[layer]
