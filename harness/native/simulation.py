@@ -509,8 +509,8 @@ class NativeSimulator:
         for start in range(0, valid.size, EXTREMES_CHUNK):
             chunk = valid[start : start + EXTREMES_CHUNK]
             # a run of draws is a slice, a cheaper copy than gathering the columns
-            run = chunk.size and chunk[-1] - chunk[0] + 1 == chunk.size
-            columns = slice(chunk[0], chunk[-1] + 1) if run else chunk
+            contiguous = chunk[-1] - chunk[0] + 1 == chunk.size
+            columns = slice(chunk[0], chunk[-1] + 1) if contiguous else chunk
             batch = {name: data[name][:, columns].astype(float)
                      for name in REQUIRED if name != "time_s"}
             batch["time_s"] = np.broadcast_to(
