@@ -110,17 +110,17 @@ def selected_lines(path: Path, select: tuple[str, ...]) -> list[int]:
         If a name or a text is not found in the module (a stale selection).
     """
     source = path.read_text()
-    tree = ast.parse(source)
+
+    def span(node) -> tuple[int, int]:  # decorators included
+        return min([node.lineno, *(d.lineno for d in node.decorator_list)]), node.end_lineno
+
     spans: dict[str, tuple[int, int]] = {}
-    for node in tree.body:
+    for node in ast.parse(source).body:
         if isinstance(node, ast.FunctionDef | ast.ClassDef):
-            first = min([node.lineno, *(d.lineno for d in node.decorator_list)])
-            spans[node.name] = (first, node.end_lineno)
+            spans[node.name] = span(node)
         if isinstance(node, ast.ClassDef):
-            for member in node.body:
-                if isinstance(member, ast.FunctionDef):
-                    first = min([member.lineno, *(d.lineno for d in member.decorator_list)])
-                    spans[f"{node.name}.{member.name}"] = (first, member.end_lineno)
+            spans.update({f"{node.name}.{m.name}": span(m) for m in node.body
+                          if isinstance(m, ast.FunctionDef)})
     lines: set[int] = set()
     text = source.splitlines()
     for item in select:
